@@ -32,7 +32,7 @@ struct Particles {
   // bookkeeping
   std::vector<double> mass;       // m (kept for glued grains too, for output)
   std::vector<std::uint32_t> id;  // permanent grain id
-  std::vector<std::uint8_t> glued;  // 1: glued (immobile) grain
+  std::vector<std::uint8_t> glued;  // 0 free, 1 glued to a wall, 2 + b member of World::bodies[b] (state/loaded_body.hpp)
   std::vector<std::uint32_t> ghost_owner;  // for ghost k: index of its owner, size() - n_real entries
   std::size_t n_real = 0;
 

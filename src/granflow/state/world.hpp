@@ -10,6 +10,7 @@
 #include "granflow/neighbor/cell_grid.hpp"
 #include "granflow/neighbor/verlet_list.hpp"
 #include "granflow/state/domain.hpp"
+#include "granflow/state/loaded_body.hpp"
 #include "granflow/state/particles.hpp"
 #include "granflow/state/thread_scratch.hpp"
 #include "granflow/state/wall.hpp"
@@ -27,6 +28,7 @@ struct World {
   Domain domain;
   Particles particles;
   std::vector<PlaneWall> walls;
+  std::vector<LoadedBody> bodies;  // rigid bodies of glued grains free along one axis (shear-cell top)
   Vec3 gravity{0.0, 0.0, -1.0};  // g
   ContactModel contact;
 
