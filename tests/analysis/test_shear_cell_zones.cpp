@@ -34,6 +34,18 @@ TEST(ShearCellZones, FindsTheBreakBetweenTwoExponentials) {
   EXPECT_GE(ok, 47);
 }
 
+// The bins of the moving bumpy wall (z < 1, moving at V) are skipped, not fitted as E.
+TEST(ShearCellZones, TheMovingWallIsNotPartOfTheShearBand) {
+  const auto f = [](double z) { return z < 1.0 ? 1.0 : 0.9 * bottom_localised(z - 1.0); };
+  const auto v = test::noisy(test::bin_centres(41.0, kH), f, 0.01, 0.0, 3);
+  const ShearCellZones z = detect_shear_cell_zones({v.x, v.y, v.sigma});
+  ASSERT_EQ(z.regime, ShearRegime::bottom_localised);
+  ASSERT_TRUE(z.e_fit.ok());
+  EXPECT_NEAR(z.e_fit.length(), -2.0, 3.0 * z.e_fit.length_err());
+  EXPECT_NEAR(z.ef_break.value, 9.0, 2 * kH);
+  EXPECT_NEAR(z.e.value, 8.0, 2 * kH);
+}
+
 // Plug at V = 1 up to z = 32, then a band where the deficit grows as 0.01 exp((z-32)/2).
 TEST(ShearCellZones, TopLocalisedBandLength) {
   const auto f = [](double z) { return z < 32.0 ? 1.0 : 1.0 - 0.01 * std::exp((z - 32.0) / 2.0); };

@@ -20,6 +20,7 @@
 
 #include "granflow/core/error.hpp"
 #include "granflow/core/rng.hpp"
+#include "granflow/scene/shear_cell.hpp"
 #include "granflow/solver/soft_sphere/step.hpp"
 #include "granflow/solver/soft_sphere/time_step.hpp"
 
@@ -203,6 +204,98 @@ TEST_F(CheckpointTest, RestartIsBitIdentical) {
   EXPECT_EQ(history_difference(a, c.world), "");
   EXPECT_EQ(c.world.stats.contacts, a.stats.contacts);
   EXPECT_TRUE(same_bits(c.world.stats.max_overlap, a.stats.max_overlap));
+}
+
+// A small shear cell (bottom moving at V, loaded top body) warmed up for a while.
+World warmed_shear_cell() {
+  SimulationSpec s;
+  s.run.scene = SceneKind::shear_cell;
+  s.contact.kn = 1.0e4;
+  s.neighbor.sort_every = 2;
+  ShearCellSpec& c = s.shear_cell;
+  c.n_grains = 60;
+  c.lx = 6.0;
+  c.width = 4.0;
+  c.top_mass = 0.5;
+  c.initial_speed = 2.0;
+  c.top_gap = 0.0;
+  c.walls.pour_layers = 1.5;
+  c.walls.pour_time = 2.0;
+  World w = build_shear_cell(s);
+  prepare(w);
+  run(w, 6000);
+  return w;
+}
+
+bool same_body(const LoadedBody& a, const LoadedBody& b) {
+  return a.name == b.name && same_bits(a.axis, b.axis) && same_bits(a.mass, b.mass) &&
+         same_bits(a.applied_force, b.applied_force) && same_bits(a.velocity, b.velocity) &&
+         same_bits(a.displacement, b.displacement) && same_bits(a.contact_force, b.contact_force);
+}
+
+// World-level run(2T) against run(T) + checkpoint + run(T) for the shear cell: the top
+// body's state, its wall and the drifting, wrapping bottom come back bit for bit.
+TEST_F(CheckpointTest, ShearCellRestartIsBitIdentical) {
+  World a = warmed_shear_cell();
+  ASSERT_EQ(a.bodies.size(), 1u);
+  World b = a;
+  const std::uint64_t rebuilds_at_start = a.rebuilds;
+  run(a, 2 * kHalf);
+  bool top_touched = false;  // the body's motion before the checkpoint involves contacts
+  for (int s = 0; s < kHalf; ++s) {
+    step(b, SafetyLimits{});
+    top_touched = top_touched || b.bodies[0].contact_force != 0.0;
+  }
+  ASSERT_GT(b.rebuilds, rebuilds_at_start);
+  ASSERT_GT(a.rebuilds, b.rebuilds);
+  ASSERT_TRUE(top_touched) << "the top rests on the grains around the checkpoint";
+
+  const fs::path file = dir_ / "shear.gfckpt";
+  write_checkpoint(file, b, "");
+  LoadedCheckpoint c = read_checkpoint(file);
+  ASSERT_EQ(c.world.bodies.size(), 1u);
+  EXPECT_TRUE(same_body(c.world.bodies[0], b.bodies[0]));
+  EXPECT_EQ(c.world.particles.glued, b.particles.glued);
+
+  run(c.world, kHalf);
+  EXPECT_EQ(c.world.step, a.step);
+  EXPECT_EQ(grain_difference(a, c.world), "");
+  EXPECT_EQ(layout_difference(a, c.world), "");
+  EXPECT_EQ(history_difference(a, c.world), "");
+  EXPECT_TRUE(same_body(c.world.bodies[0], a.bodies[0]))
+      << "velocity " << c.world.bodies[0].velocity << " vs " << a.bodies[0].velocity;
+  ASSERT_EQ(c.world.walls.size(), a.walls.size());
+  for (std::size_t q = 0; q < a.walls.size(); ++q) {
+    EXPECT_TRUE(same_bits(c.world.walls[q].offset, a.walls[q].offset)) << a.walls[q].name;
+    EXPECT_TRUE(same_bits(c.world.walls[q].velocity, a.walls[q].velocity)) << a.walls[q].name;
+  }
+}
+
+TEST_F(CheckpointTest, GluedFlagsMustNameAnExistingBody) {
+  const fs::path file = dir_ / "flags.gfckpt";
+  World w = warmed_world();
+  std::size_t member = 0;
+  while (w.particles.glued[member] != kGluedGrain) ++member;
+  w.particles.glued[member] = body_flag(0);
+  write_checkpoint(file, w, "");
+  expect_rejected(file, "glued flag 2, but the checkpoint has 0 bodies");
+
+  LoadedBody body;
+  body.mass = 3.0;
+  body.applied_force = -3.0;
+  body.velocity = -0.125;
+  body.displacement = -1.5;
+  body.contact_force = 2.75;
+  w.bodies.push_back(body);
+  write_checkpoint(file, w, "");
+  const World r = read_checkpoint(file).world;
+  ASSERT_EQ(r.bodies.size(), 1u);
+  EXPECT_TRUE(same_body(r.bodies[0], body));
+  EXPECT_EQ(r.particles.glued, w.particles.glued);
+
+  w.bodies[0].mass = 0.0;
+  write_checkpoint(file, w, "");
+  expect_rejected(file, "body 'top' has mass 0");
 }
 
 TEST_F(CheckpointTest, SettingsAndWallsRoundTrip) {

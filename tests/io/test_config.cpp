@@ -49,6 +49,24 @@ void expect_same(const SimulationSpec& a, const SimulationSpec& b) {
   EXPECT_EQ(a.output.progress, b.output.progress);
   EXPECT_EQ(a.safety.max_overlap_fraction, b.safety.max_overlap_fraction);
   EXPECT_EQ(a.safety.max_speed, b.safety.max_speed);
+  EXPECT_EQ(a.run.scene, b.run.scene);
+  EXPECT_EQ(a.run.method, b.run.method);
+  const ShearCellSpec &c = a.shear_cell, &d = b.shear_cell;
+  EXPECT_EQ(c.n_grains, d.n_grains);
+  EXPECT_EQ(c.lx, d.lx);
+  EXPECT_EQ(c.width, d.width);
+  EXPECT_EQ(c.d_min, d.d_min);
+  EXPECT_EQ(c.d_max, d.d_max);
+  EXPECT_EQ(c.en, d.en);
+  EXPECT_EQ(c.wall_velocity, d.wall_velocity);
+  EXPECT_EQ(c.top_mass, d.top_mass);
+  EXPECT_EQ(c.initial_speed, d.initial_speed);
+  EXPECT_EQ(c.top_gap, d.top_gap);
+  EXPECT_EQ(c.walls.pour_layers, d.walls.pour_layers);
+  EXPECT_EQ(c.walls.pour_kn, d.walls.pour_kn);
+  EXPECT_EQ(c.walls.pour_en, d.walls.pour_en);
+  EXPECT_EQ(c.walls.pour_time, d.walls.pour_time);
+  EXPECT_EQ(c.walls.glue_gap, d.walls.glue_gap);
 }
 
 // A valid spec with every field away from its default, and doubles that need all 17
@@ -85,6 +103,22 @@ SimulationSpec unusual_spec() {
   s.output.progress = ProgressMode::lines;
   s.safety.max_overlap_fraction = 1.0;
   s.safety.max_speed = 123.456;
+  s.run.scene = SceneKind::shear_cell;
+  s.shear_cell.n_grains = 4321;
+  s.shear_cell.lx = 12.0 + 1.0 / 3.0;
+  s.shear_cell.width = 7.5;
+  s.shear_cell.d_min = 0.95;
+  s.shear_cell.d_max = 1.05;
+  s.shear_cell.en = 0.1 + 0.2;
+  s.shear_cell.wall_velocity = -0.7;
+  s.shear_cell.top_mass = 0.2;
+  s.shear_cell.initial_speed = 3.25;
+  s.shear_cell.top_gap = 0.0;
+  s.shear_cell.walls.pour_layers = 2.25;
+  s.shear_cell.walls.pour_kn = 3e4;
+  s.shear_cell.walls.pour_en = 0.45;
+  s.shear_cell.walls.pour_time = 6.5;
+  s.shear_cell.walls.glue_gap = 0.07;
   return s;
 }
 
@@ -124,6 +158,32 @@ max_overlap = 0.05
   EXPECT_EQ(s.chute.lx, ChuteSpec{}.lx);  // untouched keys keep their defaults
 }
 
+TEST(Config, SceneMethodAndShearCellAreRead) {
+  const SimulationSpec s = parse_config(R"(
+[run]
+scene = "shear_cell"
+method = "soft_sphere"
+[shear_cell]
+n_grains = 800
+wall_velocity = 2
+top_mass = 0.2
+walls = { pour_time = 3.0 }
+)",
+                                        "shear.toml");
+  EXPECT_EQ(s.run.scene, SceneKind::shear_cell);
+  EXPECT_EQ(s.run.method, Method::soft_sphere);
+  EXPECT_EQ(s.shear_cell.n_grains, 800u);
+  EXPECT_EQ(s.shear_cell.wall_velocity, 2.0);
+  EXPECT_EQ(s.shear_cell.top_mass, 0.2);
+  EXPECT_EQ(s.shear_cell.walls.pour_time, 3.0);
+  EXPECT_EQ(s.shear_cell.lx, 20.0);  // the paper's defaults
+  EXPECT_EQ(s.shear_cell.width, 10.0);
+  EXPECT_EQ(s.shear_cell.d_min, 0.9);
+  EXPECT_EQ(s.shear_cell.d_max, 1.1);
+  EXPECT_EQ(parse_config("", "empty.toml").run.scene, SceneKind::chute);
+  EXPECT_EQ(parse_config("", "empty.toml").run.method, Method::soft_sphere);
+}
+
 TEST(Config, EveryProgressModeIsRead) {
   EXPECT_EQ(parse_config("output.progress = \"auto\"", "p").output.progress, ProgressMode::automatic);
   EXPECT_EQ(parse_config("output.progress = \"bar\"", "p").output.progress, ProgressMode::bar);
@@ -143,7 +203,8 @@ TEST(Config, FullConfigRoundTripsExactly) {
 
 TEST(Config, DefaultsRoundTripAndEveryTableIsWritten) {
   const std::string text = to_toml(SimulationSpec{});
-  for (const char* table : {"[run]", "[contact]", "[neighbor]", "[chute]", "[chute.base]", "[output]", "[safety]"}) {
+  for (const char* table : {"[run]", "[contact]", "[neighbor]", "[chute]", "[chute.base]", "[shear_cell]",
+                            "[shear_cell.walls]", "[output]", "[safety]"}) {
     EXPECT_NE(text.find(table), std::string::npos) << table;
   }
   // An integral double stays a TOML float; 17 digits are written.
@@ -338,6 +399,22 @@ const BadCase bad_cases[] = {
     {"ZeroPourRestitution", "[chute.base]\npour_en = 0\n", "chute.base.pour_en", "(0, 1]"},
     {"ZeroPourTime", "[chute.base]\npour_time = 0.0\n", "chute.base.pour_time", "> 0"},
     {"NegativeGlueGap", "[chute.base]\nglue_gap = -0.01\n", "chute.base.glue_gap", "> 0"},
+    // [run] scene and method, [shear_cell].
+    {"UnknownScene", "[run]\nscene = \"silo\"\n", "run.scene", "\"chute\", \"shear_cell\""},
+    {"UnknownMethod", "[run]\nmethod = \"dem\"\n", "run.method", "\"soft_sphere\", \"contact_dynamics\""},
+    {"ContactDynamicsNotWired", "[run]\nmethod = \"contact_dynamics\"\n", "run.method", "not wired yet"},
+    {"ShearCellFromLammpsData", "[run]\nscene = \"shear_cell\"\n[input]\nlammps_data = \"a.data\"\n",
+     "input.lammps_data", "shear_cell"},
+    {"ShearCellNoGrains", "[shear_cell]\nn_grains = 0\n", "shear_cell.n_grains", "[1, 50000000]"},
+    {"ShearCellDminAboveDmax", "[shear_cell]\nd_min = 1.2\n", "shear_cell.d_min", "shear_cell.d_max = 1.1"},
+    {"ShearCellNarrow", "[shear_cell]\nwidth = 1.0\n", "shear_cell.width", "sidewalls"},
+    {"ShearCellShort", "[shear_cell]\nlx = 3.0\n", "shear_cell.lx", "periodic"},
+    {"ShearCellZeroRestitution", "[shear_cell]\nen = 0\n", "shear_cell.en", "(0, 1]"},
+    {"ShearCellInfVelocity", "[shear_cell]\nwall_velocity = inf\n", "shear_cell.wall_velocity", "finite"},
+    {"ShearCellMasslessTop", "[shear_cell]\ntop_mass = 0.0\n", "shear_cell.top_mass", "> 0"},
+    {"ShearCellNegativeGap", "[shear_cell]\ntop_gap = -1\n", "shear_cell.top_gap", ">= 0"},
+    {"ShearCellZeroPourTime", "[shear_cell.walls]\npour_time = 0\n", "shear_cell.walls.pour_time", "> 0"},
+    {"ShearCellUnknownKey", "[shear_cell]\nM_tilde = 2\n", "shear_cell.M_tilde", "unknown key"},
     // [output] and [safety].
     {"EmptyOutputDir", "[output]\ndir = \"\"\n", "output.dir", "non-empty"},
     {"ZeroThermoInterval", "[output]\nthermo_interval = 0\n", "output.thermo_interval", "> 0"},

@@ -114,8 +114,15 @@ BreakScan scan_breaks(std::span<const double> z, std::span<const double> v, std:
 }
 
 // Rule 3.
-void two_exponentials(const ShearCellProfileView& p, const ShearCellRules& r, ShearCellZones& out) {
-  const std::vector<std::size_t> idx = significant_positive(p.vx, p.vx_err, r.min_signal);
+// The lowest bins, inside and at the moving bumpy wall, move with it (u within plug_eps of
+// 1): they are the wall, not the shear band, and are left out of both fits.
+void two_exponentials(const ShearCellProfileView& p, std::span<const double> u, const ShearCellRules& r,
+                      ShearCellZones& out) {
+  std::size_t first = 0;
+  while (first < u.size() && u[first] > 1.0 - r.plug_eps) ++first;
+  std::vector<std::size_t> idx;
+  for (std::size_t i : significant_positive(p.vx, p.vx_err, r.min_signal))
+    if (i >= first) idx.push_back(i);
   if (idx.size() < 2 * r.min_segment) return;
   const std::vector<double> z = gather(p.z, idx), v = gather(p.vx, idx), s = gather(p.vx_err, idx);
   const BreakScan scan = scan_breaks(z, v, s, r.min_segment);
@@ -132,7 +139,7 @@ void two_exponentials(const ShearCellProfileView& p, const ShearCellRules& r, Sh
     zhi = std::max(zhi, 0.5 * (z[k - 1] + z[k]));
   }
   out.ef_break = {0.5 * (z[j - 1] + z[j]), std::max(0.5 * out.bin_width, 0.5 * (zhi - zlo))};
-  out.e = thickness(out.bottom, out.ef_break);
+  out.e = thickness({z.front() - 0.5 * out.bin_width, 0.0}, out.ef_break);
   out.f = thickness(out.ef_break, out.top);
 }
 
@@ -182,7 +189,7 @@ ShearCellZones detect_shear_cell_zones(const ShearCellProfileView& p, const Shea
     central(p, *plug, out);
   } else if (out.z_half < 0.5 * (out.bottom.value + out.top.value)) {
     out.regime = ShearRegime::bottom_localised;
-    two_exponentials(p, rules, out);
+    two_exponentials(p, u, rules, out);
   } else {
     out.regime = ShearRegime::top_localised;
     top_band(p, u, rules, out);

@@ -11,7 +11,8 @@
 //     the lower half of the cell → bottom localisation, upper half → top localisation
 //     (the largest velocity drop, hence the largest shear rate, sits near that wall).
 //  3. Bottom localisation: E (shear band) and F (creep) are two exponentials of ln v_x on
-//     the bins with v_x > min_signal sigma. Every break j (each side >= min_segment bins)
+//     the bins with v_x > min_signal sigma above the moving wall (the lowest bins with
+//     u > 1 - plug_eps move with it and are skipped; E's thickness starts above them). Every break j (each side >= min_segment bins)
 //     is tried with independent line fits on both sides; the break minimises the total
 //     chi2. It lies midway between the last E bin and the first F bin; its error is half
 //     the z-range of breaks with chi2(j) - chi2_min <= max(1, chi2_min/dof) (the Delta

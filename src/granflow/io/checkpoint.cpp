@@ -25,7 +25,7 @@ namespace granflow {
 namespace {
 
 constexpr std::string_view kMagic = "GFCKPT";
-constexpr std::uint32_t kVersion = 2;
+constexpr std::uint32_t kVersion = 3;
 constexpr std::size_t kSizeOffset = 6 + 4;                // the u64 total size follows magic and version
 constexpr std::size_t kHeaderSize = kSizeOffset + 8;
 constexpr std::size_t kChecksumSize = 8;
@@ -33,10 +33,11 @@ constexpr std::size_t kVec3Size = 3 * 8;
 constexpr std::size_t kSettingsSize = 8 + kVec3Size + 6 * 8 + 3 * 8 + 3 * 8 + 8 + 8 + 4;
 constexpr std::size_t kCountSize = 8;
 constexpr std::size_t kMinWallSize = kCountSize + kVec3Size + 8 + 8 + kVec3Size + kVec3Size;
+constexpr std::size_t kMinBodySize = kCountSize + kVec3Size + 5 * 8;
 constexpr std::size_t kRecordSize = 8 + kVec3Size;
-// An empty world: header, settings, six zero counts (walls, grains, ref_pos, wall_shear,
-// history, blob length) and the checksum.
-constexpr std::size_t kMinFileSize = kHeaderSize + kSettingsSize + 6 * kCountSize + kChecksumSize;
+// An empty world: header, settings, seven zero counts (walls, bodies, grains, ref_pos,
+// wall_shear, history, blob length) and the checksum.
+constexpr std::size_t kMinFileSize = kHeaderSize + kSettingsSize + 7 * kCountSize + kChecksumSize;
 
 
 std::uint64_t load_le(std::string_view bytes) {
@@ -184,6 +185,19 @@ void write_walls(ByteWriter& out, const World& w) {
   }
 }
 
+void write_bodies(ByteWriter& out, const World& w) {
+  out.put(static_cast<std::uint64_t>(w.bodies.size()));
+  for (const LoadedBody& b : w.bodies) {
+    out.put_string(b.name);
+    out.put(b.axis);
+    out.put(b.mass);
+    out.put(b.applied_force);
+    out.put(b.velocity);
+    out.put(b.displacement);
+    out.put(b.contact_force);
+  }
+}
+
 void write_grains(ByteWriter& out, const Particles& p) {
   const std::size_t n = p.n_real;
   out.put(static_cast<std::uint64_t>(n));
@@ -296,7 +310,30 @@ void read_walls(ByteReader& in, World& w) {
   }
 }
 
-void check_grains(const Particles& p, ByteReader& in) {
+// Glued flags 2 + b name body b (state/loaded_body.hpp): at most 255 - 2 bodies.
+void read_bodies(ByteReader& in, World& w) {
+  const std::uint64_t n = in.read_count(kMinBodySize, "bodies");
+  if (n > 253) in.fail(fmt::format("{} bodies, at most 253 fit the glued flags", n));
+  w.bodies.resize(n);
+  for (std::size_t b = 0; b < n; ++b) {
+    LoadedBody& body = w.bodies[b];
+    body.name = in.read_string("body name");
+    body.axis = in.read<Vec3>("body axis");
+    body.mass = in.read<double>("body mass");
+    body.applied_force = in.read<double>("body applied force");
+    body.velocity = in.read<double>("body velocity");
+    body.displacement = in.read<double>("body displacement");
+    body.contact_force = in.read<double>("body contact force");
+    if (!positive_finite(body.mass)) in.fail(fmt::format("body '{}' has mass {}, expected positive and finite", body.name, body.mass));
+    if (!is_finite(body.axis) || std::abs(norm2(body.axis) - 1.0) > 1e-12)
+      in.fail(fmt::format("body '{}' has axis ({}, {}, {}), expected a finite unit vector", body.name, body.axis.x,
+                          body.axis.y, body.axis.z));
+    for (const double v : {body.applied_force, body.velocity, body.displacement, body.contact_force})
+      if (!std::isfinite(v)) in.fail(fmt::format("body '{}' has a non-finite force, velocity or displacement", body.name));
+  }
+}
+
+void check_grains(const Particles& p, std::size_t bodies, ByteReader& in) {
   for (std::size_t i = 0; i < p.n_real; ++i) {
     const auto bad = [&](std::string_view what, double v) {
       in.fail(fmt::format("grain id {} (index {}) has {} {}, expected positive and finite", p.id[i], i, what, v));
@@ -305,7 +342,10 @@ void check_grains(const Particles& p, ByteReader& in) {
     if (!positive_finite(p.mass[i])) bad("mass", p.mass[i]);
     if (!std::isfinite(p.inv_mass[i]) || p.inv_mass[i] < 0.0) bad("inverse mass", p.inv_mass[i]);
     if (!std::isfinite(p.inv_inertia[i]) || p.inv_inertia[i] < 0.0) bad("inverse inertia", p.inv_inertia[i]);
-    if (p.glued[i] > 1) in.fail(fmt::format("grain id {} (index {}) has glued flag {}", p.id[i], i, p.glued[i]));
+    if (p.glued[i] > body_flag(bodies) - 1)
+      in.fail(fmt::format("grain id {} (index {}) has glued flag {}, but the checkpoint has {} bodies (flags 0, 1, "
+                          "2 + body index)",
+                          p.id[i], i, p.glued[i], bodies));
   }
   std::vector<std::uint32_t> ids(p.id);
   std::sort(ids.begin(), ids.end());
@@ -313,7 +353,7 @@ void check_grains(const Particles& p, ByteReader& in) {
   if (dup != ids.end()) in.fail(fmt::format("duplicate grain id {}", *dup));
 }
 
-void read_grains(ByteReader& in, Particles& p) {
+void read_grains(ByteReader& in, Particles& p, std::size_t bodies) {
   const auto n = in.read<std::uint64_t>("grain count");
   // List indices are 32-bit (verlet_list.hpp).
   if (n > std::numeric_limits<std::uint32_t>::max()) in.fail(fmt::format("grain count {} exceeds 2^32 - 1", n));
@@ -330,7 +370,7 @@ void read_grains(ByteReader& in, Particles& p) {
   p.glued = read_array<std::uint8_t>(in, n, "grain glued flags");
   p.ghost_owner.clear();
   p.n_real = n;
-  check_grains(p, in);
+  check_grains(p, bodies, in);
 }
 
 // An array whose length is fixed by what was read before it.
@@ -364,6 +404,7 @@ void write_checkpoint(const std::filesystem::path& path, const World& w, std::st
   out.put(std::uint64_t{0});  // total size, patched below
   write_settings(out, w);
   write_walls(out, w);
+  write_bodies(out, w);
   write_grains(out, w.particles);
   write_history_and_blob(out, w, run_blob);
   out.patch(kSizeOffset, out.size() + kChecksumSize);
@@ -380,7 +421,8 @@ LoadedCheckpoint read_checkpoint(const std::filesystem::path& path) {
   World& w = out.world;
   read_settings(in, w);
   read_walls(in, w);
-  read_grains(in, w.particles);
+  read_bodies(in, w);
+  read_grains(in, w.particles, w.bodies.size());
   const std::size_t n = w.particles.n_real;
   w.ref_pos = read_sized_vec3s(in, n, "reference positions");
   w.wall_shear = read_sized_vec3s(in, n * w.walls.size(), "wall shear");

@@ -2,7 +2,7 @@
 // Binary checkpoints: everything a World needs to continue bit for bit, plus an opaque
 // blob the run loop fills with its own bookkeeping.
 //
-// Layout (format version 2, all integers and doubles little-endian, doubles as their
+// Layout (format version 3, all integers and doubles little-endian, doubles as their
 // IEEE-754 bit pattern, so a file is portable across hosts):
 //
 //   header    "GFCKPT" (6 bytes), u32 version, u64 total file size in bytes
@@ -12,9 +12,12 @@
 //             u64 stats.contacts, f64 stats.max_overlap, u32 stats.max_overlap_grain
 //   walls     u64 count, then per wall: u64 name length + name bytes, 3 f64 normal,
 //             f64 offset, f64 mu, 3 f64 velocity, 3 f64 wall_force
+//   bodies    u64 count, then per LoadedBody: u64 name length + name bytes, 3 f64 axis,
+//             f64 mass, applied_force, velocity, displacement, contact_force
 //   grains    u64 n_real, then one array after another, n_real entries each:
 //             pos, vel, omega, force, torque (3 f64 each), radius, mass, inv_mass,
-//             inv_inertia (f64), id (u32), glued (u8)
+//             inv_inertia (f64), id (u32), glued (u8: 0, 1, or 2 + the index of
+//             an existing body)
 //   ref_pos   u64 count (= n_real), 3 f64 each
 //   wall_shear u64 count (= n_real * walls), 3 f64 each
 //   history   u64 count, then per record u64 pair key, 3 f64 xi (HistoryRecord: xi of

@@ -193,6 +193,11 @@ constexpr std::pair<DumpFormat, std::string_view> dump_format_names[] = {
 constexpr std::pair<DumpColumns, std::string_view> dump_columns_names[] = {{DumpColumns::state, "state"},
                                                                            {DumpColumns::forces, "forces"}};
 
+constexpr std::pair<SceneKind, std::string_view> scene_names[] = {{SceneKind::chute, "chute"},
+                                                                  {SceneKind::shear_cell, "shear_cell"}};
+constexpr std::pair<Method, std::string_view> method_names[] = {{Method::soft_sphere, "soft_sphere"},
+                                                                {Method::contact_dynamics, "contact_dynamics"}};
+
 template <class Enum, std::size_t N>
 void read_enum(const toml::node& n, const std::string& path, Enum& out, const std::pair<Enum, std::string_view> (&names)[N]) {
   const auto* s = n.as_string();
@@ -225,6 +230,10 @@ void read_value(const toml::node& n, const std::string& path, DumpFormat& out) {
 void read_value(const toml::node& n, const std::string& path, DumpColumns& out) {
   read_enum(n, path, out, dump_columns_names);
 }
+void read_value(const toml::node& n, const std::string& path, SceneKind& out) { read_enum(n, path, out, scene_names); }
+void read_value(const toml::node& n, const std::string& path, Method& out) { read_enum(n, path, out, method_names); }
+std::string toml_value(SceneKind v) { return write_enum(v, scene_names); }
+std::string toml_value(Method v) { return write_enum(v, method_names); }
 std::string toml_value(LeverArm v) { return write_enum(v, lever_arm_names); }
 std::string toml_value(DumpFormat v) { return write_enum(v, dump_format_names); }
 std::string toml_value(DumpColumns v) { return write_enum(v, dump_columns_names); }
@@ -257,7 +266,11 @@ Field field(std::string_view key, std::string_view note, Access access) {
 const std::vector<Section>& schema() {
   static const std::vector<Section> sections = {
       {"run",
-       {field("seed", "seeds every random choice", [](auto& s) -> auto& { return s.run.seed; }),
+       {field("scene", "geometry: \"chute\" ([chute]) or \"shear_cell\" ([shear_cell])",
+              [](auto& s) -> auto& { return s.run.scene; }),
+        field("method", "solver: \"soft_sphere\" (\"contact_dynamics\" is not wired yet)",
+              [](auto& s) -> auto& { return s.run.method; }),
+        field("seed", "seeds every random choice", [](auto& s) -> auto& { return s.run.seed; }),
         field("duration", "simulated time, sqrt(<d>/g)", [](auto& s) -> auto& { return s.run.duration; }),
         field("dt_divisor", "dt = t_c / dt_divisor", [](auto& s) -> auto& { return s.run.dt_divisor; }),
         field("guard_interval", "last-good-state copy interval, sqrt(<d>/g)",
@@ -290,6 +303,32 @@ const std::vector<Section>& schema() {
         field("pour_time", "duration of the pour, sqrt(<d>/g)", [](auto& s) -> auto& { return s.chute.base.pour_time; }),
         field("glue_gap", "glue grains closer than this to z = 0, <d>",
               [](auto& s) -> auto& { return s.chute.base.glue_gap; })}},
+      {"shear_cell",
+       {field("n_grains", "flowing grains N", [](auto& s) -> auto& { return s.shear_cell.n_grains; }),
+        field("lx", "periodic length along x, <d>", [](auto& s) -> auto& { return s.shear_cell.lx; }),
+        field("width", "gap between the sidewalls, <d>", [](auto& s) -> auto& { return s.shear_cell.width; }),
+        field("d_min", "smallest diameter, <d>", [](auto& s) -> auto& { return s.shear_cell.d_min; }),
+        field("d_max", "largest diameter, <d>", [](auto& s) -> auto& { return s.shear_cell.d_max; }),
+        field("en", "normal restitution of every contact (replaces contact.en)",
+              [](auto& s) -> auto& { return s.shear_cell.en; }),
+        field("wall_velocity", "V~ = V / sqrt(g<d>), bottom wall velocity along x",
+              [](auto& s) -> auto& { return s.shear_cell.wall_velocity; }),
+        field("top_mass", "M~ = M / (N m), top wall mass over the flowing grains' mass",
+              [](auto& s) -> auto& { return s.shear_cell.top_mass; }),
+        field("initial_speed", "rms initial speed, sqrt(g<d>)",
+              [](auto& s) -> auto& { return s.shear_cell.initial_speed; }),
+        field("top_gap", "clearance between the insertion lattice and the top wall, <d>",
+              [](auto& s) -> auto& { return s.shear_cell.top_gap; })}},
+      {"shear_cell.walls",
+       {field("pour_layers", "grains poured per bumpy wall = pour_layers * lx * width",
+              [](auto& s) -> auto& { return s.shear_cell.walls.pour_layers; }),
+        field("pour_kn", "stiffness during the pours, m g/<d>",
+              [](auto& s) -> auto& { return s.shear_cell.walls.pour_kn; }),
+        field("pour_en", "restitution during the pours", [](auto& s) -> auto& { return s.shear_cell.walls.pour_en; }),
+        field("pour_time", "duration of each pour, sqrt(<d>/g)",
+              [](auto& s) -> auto& { return s.shear_cell.walls.pour_time; }),
+        field("glue_gap", "glue grains closer than this to their plane, <d>",
+              [](auto& s) -> auto& { return s.shear_cell.walls.glue_gap; })}},
       {"output",
        {field("dir", "all outputs go here", [](auto& s) -> auto& { return s.output.dir; }),
         field("thermo_interval", "thermo row interval, sqrt(<d>/g)",

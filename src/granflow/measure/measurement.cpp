@@ -9,7 +9,6 @@
 #include "granflow/core/error.hpp"
 #include "granflow/measure/profile_z.hpp"
 #include "granflow/measure/thermo.hpp"
-#include "granflow/scene/chute_walls.hpp"
 
 namespace granflow {
 namespace {
@@ -24,6 +23,19 @@ std::vector<double> signature(const MeasureSpec& s) {
 
 std::string json_number(double x) { return std::isfinite(x) ? fmt::format("{:.10g}", x) : "null"; }
 
+std::vector<std::string> sfd_signals(const MeasureContext& c) {
+  std::vector<std::string> names{"kinetic_translational", "flow_rate"};
+  if (c.geometry == "shear_cell") names.emplace_back("top_height");
+  return names;
+}
+
+// The sidewalls are found by name, so any scene's wall list is measured alike.
+std::size_t wall_named(const World& w, std::string_view name) {
+  for (std::size_t q = 0; q < w.walls.size(); ++q)
+    if (w.walls[q].name == name) return q;
+  return w.walls.size();
+}
+
 }  // namespace
 
 Measurement::Measurement(const MeasureSpec& spec, const MeasureContext& context, double dt)
@@ -31,7 +43,7 @@ Measurement::Measurement(const MeasureSpec& spec, const MeasureContext& context,
       context_(context),
       dt_(dt),
       trigger_(PeriodicTrigger::from_interval(spec.sample_interval, dt)),
-      detector_({"kinetic_translational", "flow_rate"},
+      detector_(sfd_signals(context),
                 SteadyStateSpec{spec.sfd_window, spec.sfd_tolerance, spec.sfd_sigmas}),
       z_grid_{spec.bin_width},
       wall_grid_{spec.wall_bin_height},
@@ -47,7 +59,8 @@ void Measurement::observe(const World& w, std::ostream& log) {
     return;
   }
   const ThermoRow t = sample_thermo(w);
-  const std::array<double, 2> signals{t.kinetic_translational, t.flow_rate};
+  std::vector<double> signals{t.kinetic_translational, t.flow_rate};
+  if (with_top()) signals.push_back(t.top_height);
   if (!detector_.add(w.time, signals)) return;
   sfd_step_ = w.step;
   end_step_ = w.step + static_cast<std::uint64_t>(std::llround(spec_.averaging_duration / dt_));
@@ -62,7 +75,9 @@ void Measurement::average(const World& w) {
   const YzSample yz = sample_profile_yz(w, yz_grid_);
   yz_.add(yz.bins);
   yz_rows_.add(yz.rows);
-  if (w.walls.size() > sidewall_high) {
+  const std::size_t sidewall_low = wall_named(w, "sidewall_low");
+  const std::size_t sidewall_high = wall_named(w, "sidewall_high");
+  if (sidewall_low < w.walls.size() && sidewall_high < w.walls.size()) {
     const BinnedSample low = sample_wall(w, sidewall_low, wall_grid_);
     const BinnedSample high = sample_wall(w, sidewall_high, wall_grid_);
     walls_.low.add(low);
@@ -87,16 +102,29 @@ std::string Measurement::comments(const char* what, double bin) const {
 std::string Measurement::json() const {
   const bool ok = sfd_reached() && samples() > 0;
   const auto value = [ok](double x) { return ok ? json_number(x) : std::string("null"); };
+  using F = ForceBalance;
+  std::string scene;
+  std::string top;
+  if (with_top()) {
+    scene = fmt::format("\"wall_velocity\":{},\"M_tilde\":{},", json_number(context_.wall_velocity),
+                        json_number(context_.top_mass));
+    top = fmt::format(
+        ",\"top_x\":{},\"top_x_err\":{},\"top_contact_z\":{},\"top_contact_z_err\":{},\"top_load\":{}",
+        value(forces_.mean(F::top)), value(forces_.error(F::top)), value(forces_.mean(F::top_contact)),
+        value(forces_.error(F::top_contact)), json_number(context_.top_load));
+  } else {
+    scene = fmt::format("\"theta_deg\":{},", json_number(context_.theta_deg));
+  }
   return fmt::format(
-      "{{\"geometry\":\"chute\",\"theta_deg\":{},\"mu_pw\":{},\"mu_pp\":{},\"lx\":{},\"width\":{},\"n_grains\":{},"
+      "{{\"geometry\":\"{}\",{}\"mu_pw\":{},\"mu_pp\":{},\"lx\":{},\"width\":{},\"n_grains\":{},"
       "\"sfd_reached\":{},\"sfd_time\":{},\"averaging_start\":{},\"averaging_end\":{},\"samples\":{},"
       "\"bin_width\":{},\"kernel\":\"{}\",\"forces\":{{\"base_x\":{},\"base_x_err\":{},\"sidewalls_x\":{},"
-      "\"sidewalls_x_err\":{},\"gravity_x\":{}}}}}\n",
-      json_number(context_.theta_deg), json_number(context_.mu_pw), json_number(context_.mu_pp),
-      json_number(context_.lx), json_number(context_.width), context_.n_grains, sfd_reached() ? "true" : "false",
+      "\"sidewalls_x_err\":{},\"gravity_x\":{}{}}}}}\n",
+      context_.geometry, scene, json_number(context_.mu_pw), json_number(context_.mu_pp), json_number(context_.lx),
+      json_number(context_.width), context_.n_grains, sfd_reached() ? "true" : "false",
       sfd_reached() ? json_number(sfd_time()) : "null", value(sfd_time()), value(last_sample_time_), samples(),
-      json_number(spec_.bin_width), kernel_name, value(forces_.mean(0)), value(forces_.error(0)),
-      value(forces_.mean(1)), value(forces_.error(1)), value(forces_.mean(2)));
+      json_number(spec_.bin_width), kernel_name, value(forces_.mean(F::base)), value(forces_.error(F::base)),
+      value(forces_.mean(F::sidewalls)), value(forces_.error(F::sidewalls)), value(forces_.mean(F::gravity)), top);
 }
 
 void Measurement::write(const std::filesystem::path& dir) const {

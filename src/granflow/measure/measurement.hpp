@@ -4,7 +4,7 @@
 //   profile_z.csv   profile_z.hpp      profile_yz.csv   profile_yz.hpp
 //   wall_z.csv      wall_stress.hpp    measure.json     geometry, SFD time, window, forces
 // Every sample_interval: before the SFD time the global signals (translational kinetic
-// energy and flow rate of thermo.hpp) go to the detector (steady_state.hpp); after it,
+// energy and flow rate of thermo.hpp, and in a shear cell the top wall's height) go to the detector (steady_state.hpp); after it,
 // every observer samples. The run ends at t_SFD + averaging_duration (finished()), or at
 // run.duration, whichever comes first. The whole state (detector and accumulators) is
 // saved in the checkpoint's run record, so a restarted run gives the same profiles.
@@ -27,7 +27,10 @@ namespace granflow {
 
 // What measure.json records about the run besides the measurement.
 struct MeasureContext {
+  std::string geometry = "chute";  // "chute" or "shear_cell" (a top wall: its height is an SFD signal)
   double theta_deg = 0, mu_pw = 0, mu_pp = 0;
+  double wall_velocity = 0, top_mass = 0;  // shear cell: V~ and M~
+  double top_load = 0;                     // shear cell: the top wall's weight M g, m g
   double lx = 0, width = 0;  // <d>
   std::size_t n_grains = 0;  // mobile grains
 };
@@ -51,6 +54,7 @@ class Measurement {
 
  private:
   void average(const World& w);
+  bool with_top() const { return context_.geometry == "shear_cell"; }
   std::string comments(const char* what, double bin) const;
   std::string json() const;
 

@@ -6,6 +6,7 @@
 
 #include "granflow/measure/measure_spec.hpp"
 #include "granflow/scene/chute_spec.hpp"
+#include "granflow/scene/shear_cell_spec.hpp"
 #include "granflow/solver/soft_sphere/blowup_guard.hpp"
 
 namespace granflow {
@@ -42,7 +43,15 @@ struct InputSpec {
 // mid-overlap (r - delta/2, conserves angular momentum) or the full radius r.
 enum class LeverArm { mid_overlap, full_radius };
 
+// The geometry a run builds: the gravity-driven chute (SPEC.md §1, [chute]) or the
+// shear cell (SPEC.md §2, [shear_cell]).
+enum class SceneKind { chute, shear_cell };
+// The solver: soft-sphere MD (SPEC.md §3) or contact dynamics (SPEC.md §4, not wired yet).
+enum class Method { soft_sphere, contact_dynamics };
+
 struct RunSpec {
+  SceneKind scene = SceneKind::chute;
+  Method method = Method::soft_sphere;
   std::uint64_t seed = 1;       // seeds every random choice (sizes, positions, velocities)
   double duration = 10.0;       // simulated time of the run, sqrt(<d>/g)
   int dt_divisor = 50;          // dt = t_c / dt_divisor
@@ -55,6 +64,7 @@ struct SimulationSpec {
   ContactSpec contact;
   NeighborSpec neighbor;
   ChuteSpec chute;
+  ShearCellSpec shear_cell;
   OutputSpec output;
   SafetyLimits safety;
   InputSpec input;

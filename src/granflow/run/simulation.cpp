@@ -21,6 +21,7 @@
 #include "granflow/run/run_record.hpp"
 #include "granflow/scene/chute.hpp"
 #include "granflow/scene/from_lammps_data.hpp"
+#include "granflow/scene/shear_cell.hpp"
 #include "granflow/solver/soft_sphere/step.hpp"
 #include "granflow/solver/soft_sphere/time_step.hpp"
 
@@ -29,6 +30,26 @@ namespace granflow {
 namespace {
 
 namespace fs = std::filesystem;
+
+// What measure.json says about the run: the geometry and its control parameters.
+MeasureContext measure_context(const SimulationSpec& spec, std::size_t mobile) {
+  MeasureContext c;
+  c.mu_pw = spec.contact.mu_pw;
+  c.mu_pp = spec.contact.mu_pp;
+  c.n_grains = mobile;
+  if (spec.run.scene == SceneKind::shear_cell) {
+    c.geometry = "shear_cell";
+    c.lx = spec.shear_cell.lx;
+    c.width = spec.shear_cell.width;
+    c.wall_velocity = spec.shear_cell.wall_velocity;
+    c.top_mass = spec.shear_cell.top_mass;
+    return c;
+  }
+  c.theta_deg = spec.chute.theta_deg;
+  c.lx = spec.chute.lx;
+  c.width = spec.chute.width;
+  return c;
+}
 
 // The observers of a run and where they write. Each is scheduled by its trigger.
 class RunOutputs {
@@ -41,6 +62,7 @@ class RunOutputs {
         record_(std::move(record)),
         dump_format_(spec.output.dump_format),
         dump_forces_(spec.output.dump_columns == DumpColumns::forces),
+        with_top_(!w.bodies.empty()),
         log_(log) {
     if (spec.measure.enabled) start_measurement(spec, w);
   }
@@ -94,7 +116,7 @@ class RunOutputs {
     }
   }
   void flush_thermo() {
-    write_file_atomic(dir_ / "thermo.csv", thermo_csv_header() + record_.thermo_rows);
+    write_file_atomic(dir_ / "thermo.csv", thermo_csv_header(with_top_) + record_.thermo_rows);
     rows_since_flush_ = 0;
   }
   const RunRecord& record() const { return record_; }
@@ -108,6 +130,7 @@ class RunOutputs {
   int rows_since_flush_ = 0;
   DumpFormat dump_format_;
   bool dump_forces_;
+  bool with_top_;  // thermo.csv has the top wall's columns (a shear cell)
   std::ostream& log_;
   std::optional<Measurement> measure_;
 
@@ -116,8 +139,8 @@ class RunOutputs {
   void start_measurement(const SimulationSpec& spec, const World& w) {
     std::size_t mobile = 0;
     for (std::size_t i = 0; i < w.particles.n_real; ++i) mobile += w.particles.glued[i] ? 0 : 1;
-    const MeasureContext context{spec.chute.theta_deg, spec.contact.mu_pw, spec.contact.mu_pp, w.domain.lx,
-                                 spec.chute.width, mobile};
+    MeasureContext context = measure_context(spec, mobile);
+    if (!w.bodies.empty()) context.top_load = -w.bodies[0].applied_force;
     measure_.emplace(spec.measure, context, w.dt);
     if (!record_.measure_state.empty()) {
       measure_->load(record_.measure_state, "checkpoint run record");
@@ -150,6 +173,15 @@ Start start_world(const SimulationSpec& spec, const std::optional<fs::path>& res
     prepare(s.world);
     return s;
   }
+  if (spec.run.scene == SceneKind::shear_cell) {
+    const ShearCellSpec& c = spec.shear_cell;
+    log << fmt::format("building shear cell: {} flowing grains, V~ = {}, M~ = {}, mu_pw = {}, L_x = {}, W = {} (seed {})\n",
+                       c.n_grains, c.wall_velocity, c.top_mass, spec.contact.mu_pw, c.lx, c.width, spec.run.seed);
+    Start s{build_shear_cell(spec), {}, true};
+    s.world.contact.lever_overlap_fraction = lever_overlap_fraction(spec.lever_arm);
+    prepare(s.world);
+    return s;
+  }
   log << fmt::format("building chute: {} flowing grains, theta = {} deg, L_x = {}, W = {} (seed {})\n",
                      spec.chute.n_grains, spec.chute.theta_deg, spec.chute.lx, spec.chute.width, spec.run.seed);
   Start s{build_chute(spec), {}, true};
@@ -159,11 +191,17 @@ Start start_world(const SimulationSpec& spec, const std::optional<fs::path>& res
 }
 
 void describe(const World& w, std::uint64_t end_step, std::ostream& log) {
-  std::size_t glued = 0;
-  for (std::size_t i = 0; i < w.particles.n_real; ++i) glued += w.particles.glued[i];
+  std::size_t glued = 0, members = 0;
+  for (std::size_t i = 0; i < w.particles.n_real; ++i) {
+    glued += w.particles.glued[i] == kGluedGrain ? 1 : 0;
+    members += body_of_flag(w.particles.glued[i]) >= 0 ? 1 : 0;
+  }
   const double tc = shortest_collision_time(w);
   log << fmt::format("grains: {} ({} glued in the bumpy base, {} flowing)\n", w.particles.n_real, glued,
-                     w.particles.n_real - glued);
+                     w.particles.n_real - glued - members);
+  for (const LoadedBody& b : w.bodies)
+    log << fmt::format("loaded body '{}': {} member grains, mass {:.6g} m, applied force {:.6g} m g\n", b.name,
+                       members, b.mass, b.applied_force);
   log << fmt::format("collision time t_c = {:.6g}, dt = {:.6g} (t_c/{:.4g}), {} steps to t = {:.6g}\n", tc, w.dt,
                      tc / w.dt, end_step, static_cast<double>(end_step) * w.dt);
 }

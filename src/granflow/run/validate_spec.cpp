@@ -54,6 +54,15 @@ void check_neighbor(const NeighborSpec& n) {
   check_integer("neighbor.sort_every", n.sort_every, n.sort_every >= 0, ">= 0");
 }
 
+void check_bumpy_walls(const BumpyBaseSpec& b, const char* table) {
+  const auto key = [table](const char* name) { return fmt::format("{}.{}", table, name); };
+  check_real(key("pour_layers").c_str(), b.pour_layers, b.pour_layers > 0, "> 0 (layers of grains)");
+  check_real(key("pour_kn").c_str(), b.pour_kn, b.pour_kn > 0, "> 0 (stiffness, m g/<d>)");
+  check_real(key("pour_en").c_str(), b.pour_en, b.pour_en > 0 && b.pour_en <= 1, "in (0, 1]");
+  check_real(key("pour_time").c_str(), b.pour_time, b.pour_time > 0, "> 0 (time, sqrt(<d>/g))");
+  check_real(key("glue_gap").c_str(), b.glue_gap, b.glue_gap > 0, "> 0 (length, <d>)");
+}
+
 void check_chute(const ChuteSpec& c, const NeighborSpec& n) {
   check_integer("chute.n_grains", c.n_grains, c.n_grains >= 1 && c.n_grains <= 50'000'000, "in [1, 50000000]");
   check_real("chute.theta_deg", c.theta_deg, c.theta_deg >= 0 && c.theta_deg < 90, "in [0, 90) (degrees)");
@@ -72,12 +81,47 @@ void check_chute(const ChuteSpec& c, const NeighborSpec& n) {
                          min_lx));
   check_real("chute.initial_speed", c.initial_speed, c.initial_speed >= 0, ">= 0 (velocity, sqrt(g<d>))");
 
-  const BumpyBaseSpec& b = c.base;
-  check_real("chute.base.pour_layers", b.pour_layers, b.pour_layers > 0, "> 0 (layers of grains)");
-  check_real("chute.base.pour_kn", b.pour_kn, b.pour_kn > 0, "> 0 (stiffness, m g/<d>)");
-  check_real("chute.base.pour_en", b.pour_en, b.pour_en > 0 && b.pour_en <= 1, "in (0, 1]");
-  check_real("chute.base.pour_time", b.pour_time, b.pour_time > 0, "> 0 (time, sqrt(<d>/g))");
-  check_real("chute.base.glue_gap", b.glue_gap, b.glue_gap > 0, "> 0 (length, <d>)");
+  check_bumpy_walls(c.base, "chute.base");
+}
+
+void check_shear_cell(const ShearCellSpec& c, const NeighborSpec& n) {
+  check_integer("shear_cell.n_grains", c.n_grains, c.n_grains >= 1 && c.n_grains <= 50'000'000, "in [1, 50000000]");
+  check_real("shear_cell.d_max", c.d_max, c.d_max > 0, "> 0 (length, <d>)");
+  check_real("shear_cell.d_min", c.d_min, c.d_min > 0 && c.d_min <= c.d_max,
+             fmt::format("in (0, shear_cell.d_max = {}] (length, <d>)", c.d_max));
+  check_real("shear_cell.width", c.width, c.width > c.d_max,
+             fmt::format("> shear_cell.d_max = {} so that a grain fits between the sidewalls (length, <d>)", c.d_max));
+  const double min_lx = 3 * (c.d_max + n.skin);
+  check_real("shear_cell.lx", c.lx, c.lx > min_lx,
+             fmt::format("> 3 * (shear_cell.d_max + neighbor.skin) = {} so that no grain sees its own periodic "
+                         "image (length, <d>)",
+                         min_lx));
+  check_real("shear_cell.en", c.en, c.en > 0 && c.en <= 1, "in (0, 1]");
+  check_real("shear_cell.wall_velocity", c.wall_velocity, true, "finite (velocity, sqrt(g<d>))");
+  check_real("shear_cell.top_mass", c.top_mass, c.top_mass > 0, "> 0 (M / (N m))");
+  check_real("shear_cell.initial_speed", c.initial_speed, c.initial_speed >= 0, ">= 0 (velocity, sqrt(g<d>))");
+  check_real("shear_cell.top_gap", c.top_gap, c.top_gap >= 0, ">= 0 (length, <d>)");
+  check_bumpy_walls(c.walls, "shear_cell.walls");
+}
+
+// The scene and solver choice. Contact dynamics is being written (SPEC.md §4); the key is
+// stored so that configs can name it, and refused until the solver is wired in.
+void check_scene_and_method(const SimulationSpec& spec) {
+  if (spec.run.scene != SceneKind::chute && spec.run.scene != SceneKind::shear_cell) {
+    throw InputError("run.scene", fmt::format("must be \"chute\" or \"shear_cell\", got enum value {}",
+                                              static_cast<int>(spec.run.scene)));
+  }
+  if (spec.run.method == Method::contact_dynamics) {
+    throw InputError("run.method", "\"contact_dynamics\" is not wired yet: use \"soft_sphere\"");
+  }
+  if (spec.run.method != Method::soft_sphere) {
+    throw InputError("run.method", fmt::format("must be \"soft_sphere\" or \"contact_dynamics\", got enum value {}",
+                                               static_cast<int>(spec.run.method)));
+  }
+  if (spec.run.scene == SceneKind::shear_cell && !spec.input.lammps_data.empty()) {
+    throw InputError("input.lammps_data", "must be \"\" with run.scene = \"shear_cell\": a LAMMPS data file "
+                                          "gives a chute's grains (docs/lammps.md)");
+  }
 }
 
 void check_output(const OutputSpec& o) {
@@ -156,7 +200,9 @@ void validate_spec(const SimulationSpec& spec) {
   check_run(spec.run);
   check_contact(spec.contact);
   check_neighbor(spec.neighbor);
+  check_scene_and_method(spec);
   check_chute(spec.chute, spec.neighbor);
+  check_shear_cell(spec.shear_cell, spec.neighbor);
   check_output(spec.output);
   check_safety(spec.safety);
   check_lammps_keys(spec);

@@ -6,6 +6,7 @@
 
 #include <omp.h>
 
+#include "granflow/solver/soft_sphere/loaded_body_motion.hpp"
 #include "granflow/solver/soft_sphere/threading.hpp"
 
 namespace granflow {
@@ -47,6 +48,7 @@ void merge(KinematicsCheck& into, const KinematicsCheck& c) {
 void half_kick_and_drift(World& w) {
   Particles& p = w.particles;
   const double h = 0.5 * w.dt;
+  kick_bodies(w, h);
   const auto n = static_cast<std::ptrdiff_t>(p.n_real);
 #pragma omp parallel for schedule(static) num_threads(stage_threads(p.n_real))
   for (std::ptrdiff_t i = 0; i < n; ++i) {
@@ -54,11 +56,13 @@ void half_kick_and_drift(World& w) {
     p.omega[i] += (h * p.inv_inertia[i]) * p.torque[i];
     p.pos[i] += w.dt * p.vel[i];
   }
+  drift_bodies(w);
 }
 
 KinematicsCheck half_kick(World& w) {
   Particles& p = w.particles;
   const double h = 0.5 * w.dt;
+  kick_bodies(w, h);
   const auto n = static_cast<std::ptrdiff_t>(p.n_real);
   const int threads = stage_threads(p.n_real);
   std::vector<KinematicsCheck> checks(static_cast<std::size_t>(threads));

@@ -10,6 +10,9 @@
 // (the chute's bumpy base) never moves, and one given a velocity is a velocity-driven
 // wall grain (a LAMMPS data file's frozen atoms keep theirs; the shear cell's bottom). The forces of the second half use the half-step
 // velocities (the dashpot and tangential spring see v(t+dt/2)).
+// The loaded bodies (World::bodies, the shear cell's top) take the same kicks and drift
+// along their axis, and give their member grains their velocity (loaded_body_motion.hpp);
+// their force F(t+dt) must be summed (sum_body_forces) before the second half-kick.
 #include <cstdint>
 
 #include "granflow/state/world.hpp"

@@ -3,6 +3,7 @@
 #include "granflow/core/error.hpp"
 #include "granflow/solver/soft_sphere/force_stage.hpp"
 #include "granflow/solver/soft_sphere/integrator.hpp"
+#include "granflow/solver/soft_sphere/loaded_body_motion.hpp"
 #include "granflow/solver/soft_sphere/neighbor_update.hpp"
 
 namespace granflow {
@@ -16,6 +17,7 @@ void prepare(World& w) {
   const double dt = w.dt;
   w.dt = 0.0;
   compute_forces(w);
+  sum_body_forces(w);
   w.dt = dt;
 }
 
@@ -23,6 +25,7 @@ void step(World& w, const SafetyLimits& limits) {
   half_kick_and_drift(w);
   update_neighbors(w);
   compute_forces(w);
+  sum_body_forces(w);
   const KinematicsCheck kin = half_kick(w);
   ++w.step;
   w.time += w.dt;

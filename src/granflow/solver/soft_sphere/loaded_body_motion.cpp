@@ -1,0 +1,69 @@
+#include "granflow/solver/soft_sphere/loaded_body_motion.hpp"
+
+#include <cassert>
+#include <vector>
+
+namespace granflow {
+
+namespace {
+// Members and the body's wall move at V a: the contact law sees their true velocity.
+void impose_member_velocities(World& w) {
+  for (std::size_t b = 0; b < w.bodies.size(); ++b) {
+    const std::size_t q = body_wall(w, b);
+    if (q < w.walls.size()) w.walls[q].velocity = w.bodies[b].velocity * w.bodies[b].axis;
+  }
+  Particles& p = w.particles;
+  for (std::size_t i = 0; i < p.n_real; ++i) {
+    const int b = body_of_flag(p.glued[i]);
+    if (b >= 0) {
+      assert(static_cast<std::size_t>(b) < w.bodies.size());
+      const LoadedBody& body = w.bodies[static_cast<std::size_t>(b)];
+      p.vel[i] = body.velocity * body.axis;
+      p.omega[i] = {};
+    }
+  }
+}
+}  // namespace
+
+std::size_t body_wall(const World& w, std::size_t b) {
+  for (std::size_t q = 0; q < w.walls.size(); ++q)
+    if (w.walls[q].name == w.bodies[b].name) return q;
+  return w.walls.size();
+}
+
+void sum_body_forces(World& w) {
+  if (w.bodies.empty()) return;
+  const Particles& p = w.particles;
+  std::vector<double> sums(w.bodies.size(), 0.0);
+  for (std::size_t i = 0; i < p.n_real; ++i) {
+    const int b = body_of_flag(p.glued[i]);
+    if (b < 0) continue;
+    const auto k = static_cast<std::size_t>(b);
+    assert(k < w.bodies.size());
+    sums[k] += dot(w.bodies[k].axis, p.force[i] - p.mass[i] * w.gravity);
+  }
+  for (std::size_t b = 0; b < w.bodies.size(); ++b) {
+    const std::size_t q = body_wall(w, b);
+    if (q < w.wall_force.size()) sums[b] += dot(w.bodies[b].axis, w.wall_force[q]);
+    w.bodies[b].contact_force = sums[b];
+  }
+}
+
+void kick_bodies(World& w, double h) {
+  if (w.bodies.empty()) return;
+  for (LoadedBody& body : w.bodies) body.velocity += h * (body.applied_force + body.contact_force) / body.mass;
+  impose_member_velocities(w);
+}
+
+void drift_bodies(World& w) {
+  for (std::size_t b = 0; b < w.bodies.size(); ++b) {
+    LoadedBody& body = w.bodies[b];
+    const double dz = w.dt * body.velocity;
+    body.displacement += dz;
+    // The plane n.x = offset moved by dz a: offset' = offset + dz (n . a).
+    const std::size_t q = body_wall(w, b);
+    if (q < w.walls.size()) w.walls[q].offset += dz * dot(w.walls[q].normal, body.axis);
+  }
+}
+
+}  // namespace granflow
