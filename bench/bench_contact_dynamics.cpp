@@ -1,0 +1,139 @@
+// Micro-benchmarks of the contact dynamics step (solver/contact_dynamics/) on a dense
+// sheared packing: ~1 900 grains U[0.9, 1.1] in a cell periodic in x (L_x = 10), between
+// flat frictional sidewalls (W = 10), a glued bottom layer moving at v_x = 1 and a
+// LoadedBody top layer (M = 0.1 N m) pressing with its weight; μ = 0.5, θ = 0.5, dt = 1e-3,
+// tolerance 1.666e-4 (Quad). Reported: contact updates per second (local solves), sweeps
+// and contacts per step, ns per contact update, and the effect of warm start, random order
+// and relaxation (docs/contact_dynamics.md, "Performance").
+//   build/release/bench/bench_contact_dynamics [--benchmark_filter=Cd]
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+
+#include "granflow/core/rng.hpp"
+#include "granflow/solver/contact_dynamics/cd_step.hpp"
+
+namespace granflow {
+namespace {
+
+constexpr int kNx = 10, kNy = 10, kLayers = 19;
+
+World sheared_packing() {
+  World w;
+  w.contact = ContactModel::make(1.0e4, 0.5, 2.0 / 7.0, 0.5);  // only mu_pp is used by CD
+  w.domain.lx = kNx;
+  w.skin = 0.2;
+  w.walls = {PlaneWall{"sidewall_low", {0, 1, 0}, -0.5 * kNy, 0.5, {}},
+             PlaneWall{"sidewall_high", {0, -1, 0}, -0.5 * kNy, 0.5, {}}};
+  Rng rng(17);
+  std::uint32_t id = 0;
+  const auto y_of = [](int b) { return -0.5 * kNy + 0.5 + b; };
+  for (int a = 0; a < kNx; ++a)
+    for (int b = 0; b < kNy; ++b) {  // bumpy bottom: glued, driven at v_x = 1
+      w.particles.add(id++, {a + 0.5, y_of(b), 0.5}, 0.5 * rng.uniform(0.9, 1.1), reduced_density(), true);
+      w.particles.vel.back() = {1.0, 0.0, 0.0};
+    }
+  for (int k = 0; k < kLayers; ++k)
+    for (int a = 0; a < kNx; ++a)
+      for (int b = 0; b < kNy; ++b) {
+        const double r = 0.5 * rng.uniform(0.9, 1.1);
+        w.particles.add(id++, {a + 0.5, y_of(b), 1.6 + 1.12 * k}, r, reduced_density(), false);
+        w.particles.vel.back() = {0.3 * rng.normal(), 0.3 * rng.normal(), 0.3 * rng.normal()};
+      }
+  const std::size_t n_free = static_cast<std::size_t>(kNx * kNy * kLayers);
+  LoadedBody top;
+  top.mass = 0.1 * static_cast<double>(n_free);
+  top.applied_force = -top.mass;
+  w.bodies.push_back(top);
+  for (int a = 0; a < kNx; ++a)
+    for (int b = 0; b < kNy; ++b) {
+      w.particles.add(id++, {a + 0.5, y_of(b), 1.6 + 1.12 * kLayers + 0.2}, 0.5, reduced_density(), true);
+      w.particles.glued.back() = body_flag(0);
+    }
+  return w;
+}
+
+struct Case {
+  World world;
+  ContactDynamicsState state;
+};
+
+ContactDynamicsSettings base_settings() {
+  ContactDynamicsSettings s;
+  s.threads = 1;
+  s.max_iterations = 1000;
+  return s;
+}
+
+// Built once: compaction under the top's weight and shear for 3 time units.
+const Case& sheared_case() {
+  static const Case c = [] {
+    Case out{sheared_packing(), {}};
+    cd_prepare(out.world, out.state);
+    const ContactDynamicsSettings s = base_settings();
+    for (int k = 0; k < 3000; ++k) cd_step(out.world, out.state, s);
+    return out;
+  }();
+  return c;
+}
+
+void print_histogram(const char* name, const CdRunCounters& c) {
+  std::fprintf(stderr, "%s: sweeps per step histogram (bit_width bins):", name);
+  for (std::size_t b = 0; b < c.iteration_histogram.size(); ++b)
+    if (c.iteration_histogram[b] > 0) std::fprintf(stderr, " [%llu,%llu):%llu", b ? 1ULL << (b - 1) : 0ULL, 1ULL << b,
+                                                   static_cast<unsigned long long>(c.iteration_histogram[b]));
+  std::fprintf(stderr, "  capped %llu of %llu\n", static_cast<unsigned long long>(c.capped_steps),
+               static_cast<unsigned long long>(c.steps));
+}
+
+void run_case(benchmark::State& state, const ContactDynamicsSettings& s, bool warm_start, const char* name) {
+  Case c = sheared_case();
+  c.state.counters = {};
+  double updates = 0.0, contacts = 0.0, sweeps = 0.0;
+  std::int64_t steps = 0;
+  for (auto _ : state) {
+    if (!warm_start) {
+      c.state.pair_impulses.clear();
+      c.state.wall_impulses.clear();
+    }
+    const CdStepReport r = cd_step(c.world, c.state, s);
+    updates += static_cast<double>(r.contacts) * r.iterations;
+    contacts += static_cast<double>(r.contacts);
+    sweeps += r.iterations;
+    ++steps;
+  }
+  const auto n = static_cast<double>(steps);
+  state.counters["contacts"] = contacts / n;
+  state.counters["sweeps"] = sweeps / n;
+  state.counters["updates/s"] = benchmark::Counter(updates, benchmark::Counter::kIsRate);
+  state.counters["ns/update"] = benchmark::Counter(updates, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["top_z"] = c.world.bodies[0].displacement;
+  print_histogram(name, c.state.counters);
+}
+
+void BM_CdStep(benchmark::State& state) {
+  ContactDynamicsSettings s = base_settings();
+  s.threads = static_cast<int>(state.range(0));
+  run_case(state, s, true, "default");
+}
+void BM_CdStepNoWarmStart(benchmark::State& state) { run_case(state, base_settings(), false, "no warm start"); }
+void BM_CdStepFixedOrder(benchmark::State& state) {
+  ContactDynamicsSettings s = base_settings();
+  s.random_order = false;
+  run_case(state, s, true, "fixed order");
+}
+void BM_CdStepRelaxed(benchmark::State& state) {
+  ContactDynamicsSettings s = base_settings();
+  s.relaxation = 0.8;
+  run_case(state, s, true, "relaxation 0.8");
+}
+
+BENCHMARK(BM_CdStep)->Arg(1)->Arg(2)->Iterations(150)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CdStepNoWarmStart)->Iterations(100)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CdStepFixedOrder)->Iterations(100)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CdStepRelaxed)->Iterations(100)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace granflow
+
+BENCHMARK_MAIN();

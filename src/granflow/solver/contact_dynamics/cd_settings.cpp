@@ -1,0 +1,30 @@
+#include "granflow/solver/contact_dynamics/cd_settings.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "granflow/core/error.hpp"
+
+namespace granflow {
+
+namespace {
+void require(bool ok, const char* field, const std::string& what) {
+  if (!ok) throw InputError(std::string("contact_dynamics.") + field, what);
+}
+}  // namespace
+
+void validate(const ContactDynamicsSettings& s) {
+  require(std::isfinite(s.theta) && s.theta > 0.0 && s.theta <= 1.0, "theta", "must be in (0, 1]");
+  require(std::isfinite(s.dt) && s.dt > 0.0, "dt", "must be a positive time step");
+  require(std::isfinite(s.tolerance) && s.tolerance > 0.0 && s.tolerance < 1.0, "tolerance", "must be in (0, 1)");
+  require(s.check_every >= 1, "check_every", "must be at least 1 sweep");
+  require(s.max_iterations >= 1, "max_iterations", "must be at least 1 sweep");
+  require(s.check_every <= s.max_iterations, "check_every", "must not exceed max_iterations");
+  require(std::isfinite(s.relaxation) && s.relaxation > 0.0 && s.relaxation <= 1.0, "relaxation",
+          "must be in (0, 1] (over-relaxation would leave the Coulomb cone)");
+  require(std::isfinite(s.alert_distance) && s.alert_distance >= 0.0, "alert_distance", "must be >= 0");
+  require(std::isfinite(s.max_penetration) && s.max_penetration > 0.0, "max_penetration", "must be positive");
+  require(s.threads >= 0, "threads", "must be >= 0 (0: all OpenMP threads)");
+}
+
+}  // namespace granflow

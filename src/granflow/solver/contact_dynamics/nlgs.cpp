@@ -1,0 +1,134 @@
+#include "granflow/solver/contact_dynamics/nlgs.hpp"
+
+#include <numeric>
+#include <vector>
+
+#include <omp.h>
+
+#include "granflow/core/rng.hpp"
+#include "granflow/solver/contact_dynamics/local_solve.hpp"
+
+namespace granflow {
+
+namespace {
+
+constexpr std::uint32_t kChunk = 64;              // contacts per work item of a colour
+constexpr std::size_t kMinContactsForThreads = 1024;  // below: fork/join costs more than it saves
+
+struct Chunk {
+  std::uint32_t begin, end;
+};
+
+// Chunks of every colour group but the serial one (the last); chunk_start[g] = first chunk of g.
+void make_chunks(const ContactSet& set, std::vector<Chunk>& chunks, std::vector<std::uint32_t>& chunk_start) {
+  chunks.clear();
+  chunk_start.assign(set.groups() + 1, 0);
+  for (std::size_t g = 0; g + 1 < set.groups(); ++g) {
+    chunk_start[g] = static_cast<std::uint32_t>(chunks.size());
+    for (std::uint32_t b = set.group_start[g]; b < set.group_start[g + 1]; b += kChunk)
+      chunks.push_back({b, std::min(b + kChunk, set.group_start[g + 1])});
+  }
+  if (set.groups() > 0) chunk_start[set.groups() - 1] = static_cast<std::uint32_t>(chunks.size());
+  chunk_start[set.groups()] = static_cast<std::uint32_t>(chunks.size());
+}
+
+template <bool kCheck>
+void sweep_range(ContactSet& set, SolverVelocities& vel, std::uint32_t begin, std::uint32_t end, double relax,
+                 CheckSums& sums) {
+  for (std::uint32_t k = begin; k < end; ++k) solve_contact<kCheck>(set.hot[k], vel, relax, sums);
+}
+
+void sweep_range(ContactSet& set, SolverVelocities& vel, std::uint32_t begin, std::uint32_t end, double relax,
+                 bool check, CheckSums& sums) {
+  if (check) sweep_range<true>(set, vel, begin, end, relax, sums);
+  else sweep_range<false>(set, vel, begin, end, relax, sums);
+}
+
+// The order in which the groups are swept in a given sweep (the same on every thread).
+void group_sequence(std::vector<std::uint32_t>& seq, bool random, std::uint64_t step_seed, int sweep) {
+  std::iota(seq.begin(), seq.end(), 0u);
+  if (!random || seq.size() < 2) return;
+  Rng rng(step_seed ^ (0x9e3779b97f4a7c15ULL * static_cast<std::uint64_t>(sweep)));
+  for (std::size_t k = seq.size(); k > 1; --k) std::swap(seq[k - 1], seq[static_cast<std::size_t>(rng.next_u64() % k)]);
+}
+
+}  // namespace
+
+void apply_impulses(const ContactSet& set, SolverVelocities& vel) {
+  for (const CdContact& c : set.hot) {
+    const Vec3 r = c.rn * c.n + c.rt;
+    if (r == Vec3{}) continue;
+    const Vec3 n_x_r = cross(c.n, r);
+    SolverGrain& gi = vel.g[c.i];
+    SolverGrain& gj = vel.g[c.j];
+    gi.v += gi.im * r;
+    gi.w -= (c.arm_i * gi.ii) * n_x_r;
+    if (c.body >= 0) {
+      const auto b = static_cast<std::size_t>(c.body);
+      vel.body_v[b] -= vel.body_im[b] * dot(vel.body_axis[b], r);
+    } else {
+      gj.v -= gj.im * r;
+      gj.w -= (c.arm_j * gj.ii) * n_x_r;
+    }
+  }
+}
+
+NlgsResult run_nlgs(ContactSet& set, SolverVelocities& vel, const ContactDynamicsSettings& s, std::uint64_t step_seed) {
+  NlgsResult result;
+  if (set.size() == 0) {
+    result.converged = true;
+    return result;
+  }
+  std::vector<Chunk> chunks;
+  std::vector<std::uint32_t> chunk_start;
+  make_chunks(set, chunks, chunk_start);
+  std::vector<CheckSums> chunk_sums(chunks.size());
+  CheckSums serial_sums;
+  const std::uint32_t groups = static_cast<std::uint32_t>(set.groups());
+  const std::uint32_t serial = groups - 1;
+  const int wanted = s.threads > 0 ? s.threads : omp_get_max_threads();
+  const int threads = set.size() < kMinContactsForThreads ? 1 : wanted;
+  bool stop = false;
+#pragma omp parallel num_threads(threads)
+  {
+    std::vector<std::uint32_t> seq(groups);
+    for (int sweep = 1; sweep <= s.max_iterations; ++sweep) {
+      const bool check = sweep % s.check_every == 0 || sweep == s.max_iterations;
+      group_sequence(seq, s.random_order, step_seed, sweep);
+      for (const std::uint32_t g : seq) {
+        if (g == serial) {
+#pragma omp single
+          {
+            serial_sums = {};
+            sweep_range(set, vel, set.group_start[g], set.group_start[g + 1], s.relaxation, check, serial_sums);
+          }
+          continue;
+        }
+        const auto first = static_cast<std::ptrdiff_t>(chunk_start[g]);
+        const auto last = static_cast<std::ptrdiff_t>(chunk_start[g + 1]);
+#pragma omp for schedule(static)
+        for (std::ptrdiff_t ch = first; ch < last; ++ch) {
+          CheckSums local;
+          const Chunk& c = chunks[static_cast<std::size_t>(ch)];
+          sweep_range(set, vel, c.begin, c.end, s.relaxation, check, local);
+          chunk_sums[static_cast<std::size_t>(ch)] = local;
+        }
+      }
+      if (!check) continue;
+#pragma omp single
+      {
+        CheckSums all;
+        for (const CheckSums& c : chunk_sums) merge(all, c);
+        merge(all, serial_sums);
+        result.norms = evaluate(all, s);
+        result.iterations = sweep;
+        result.converged = result.norms.converged;
+        stop = result.converged;
+      }
+      if (stop) break;
+    }
+  }
+  return result;
+}
+
+}  // namespace granflow

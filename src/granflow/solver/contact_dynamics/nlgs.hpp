@@ -1,0 +1,30 @@
+#pragma once
+// The nonlinear Gauss–Seidel loop over the contacts (Jean 1999; LMGC90 nlgs): warm start,
+// sweeps of exact local solves (local_solve.hpp) colour by colour, a convergence check
+// every check_every sweeps with LMGC90's norms (convergence_norms.hpp), and a sweep cap.
+//
+// Threads: the colours of colouring.hpp are swept one after the other; inside a colour the
+// contacts are split into fixed chunks of 64 shared out among the threads, the serial group
+// runs on one thread. Check sums are kept per chunk and added in chunk order, so the
+// iterates, the norms and the sweep count are the same bit for bit on any thread count.
+// Random order: the colour sequence is reshuffled every sweep from (seed, step, sweep).
+#include <cstdint>
+
+#include "granflow/solver/contact_dynamics/cd_settings.hpp"
+#include "granflow/solver/contact_dynamics/contact_set.hpp"
+#include "granflow/solver/contact_dynamics/convergence_norms.hpp"
+
+namespace granflow {
+
+struct NlgsResult {
+  int iterations = 0;      // sweeps done
+  bool converged = false;  // false: the cap was hit
+  CheckNorms norms;        // of the last check
+};
+
+// Adds M^-1 H r of the contacts' (warm-start) impulses to the velocities.
+void apply_impulses(const ContactSet& set, SolverVelocities& vel);
+// Solves the contact problem; set and vel hold the impulses and velocities v^{n+1} after.
+NlgsResult run_nlgs(ContactSet& set, SolverVelocities& vel, const ContactDynamicsSettings& s, std::uint64_t step_seed);
+
+}  // namespace granflow

@@ -1,0 +1,75 @@
+// A LoadedBody (glued grains moving together along z, mass M, applied force -M g) resting
+// on grains: the grains' force on it balances its weight. Its contacts are coupled through
+// 1/M (one shared velocity), which the Gauss–Seidel loop must converge.
+#include <gtest/gtest.h>
+
+#include "cd_scenes.hpp"
+
+namespace granflow::test {
+namespace {
+
+LoadedBody make_body(double mass) {
+  LoadedBody b;
+  b.mass = mass;
+  b.axis = {0, 0, 1};
+  b.applied_force = -mass;  // weight, g = 1
+  return b;
+}
+
+TEST(CdLoadedBody, OnOneGrainOnAWallExactBalance) {
+  World w = cd_world(0.5);
+  add_wall(w, "floor", {0, 0, 1}, 0.0, 0.5);
+  add_grain(w, 0.5, {1.0, 1.0, 0.5});
+  const std::uint32_t top = add_grain(w, 0.5, {1.0, 1.0, 1.5}, {}, {}, true);
+  const double M = 5.0;
+  w.bodies.push_back(make_body(M));
+  make_member(w, top, 0);
+  ContactDynamicsState st;
+  cd_prepare(w, st);
+  ContactDynamicsSettings s;
+  s.tolerance = 1e-10;
+  for (int k = 0; k < 100; ++k) {
+    const CdStepReport r = cd_step(w, st, s);
+    ASSERT_TRUE(r.converged);
+    EXPECT_NEAR(w.bodies[0].contact_force, M, 1e-8);            // grain pushes up with M g
+    EXPECT_NEAR(w.wall_force[0].z, -(M + 1.0), 1e-8);           // floor carries body + grain
+  }
+  EXPECT_LT(std::abs(w.bodies[0].velocity), 1e-10);
+  EXPECT_LT(std::abs(w.bodies[0].displacement), 1e-10);
+}
+
+// The body: the four top grains of a 4-layer pyramid (layers 5x5, 4x4, 3x3 free; 2x2 the
+// body), M = 20; it falls from 0.05 above its seat, lands, and its contact force then
+// averages M g.
+TEST(CdLoadedBody, RestingOnAPileTimeAveragedForceIsItsWeight) {
+  World w = cd_world(0.5);
+  const std::size_t n = add_pyramid(w, 5, 4, 0.5, 0.0);
+  ASSERT_EQ(n, 25u + 16u + 9u + 4u);
+  const double M = 20.0;
+  w.bodies.push_back(make_body(M));
+  for (std::uint32_t id = 50; id < 54; ++id) {
+    make_member(w, id, 0);
+    w.particles.pos[index_of(w.particles, id)].z += 0.05;
+  }
+  ContactDynamicsState st;
+  cd_prepare(w, st);
+  ContactDynamicsSettings s;
+  s.max_iterations = 50000;  // the landing step needs ~1e4 sweeps (an impact on a hyperstatic stack)
+  double force_sum = 0.0;
+  int averaged = 0;
+  for (int k = 0; k < 800; ++k) {
+    const CdStepReport r = cd_step(w, st, s);
+    EXPECT_TRUE(r.converged) << "step " << k << ": " << r.iterations << " sweeps, error " << r.error;
+    if (k >= 400) {
+      force_sum += w.bodies[0].contact_force;
+      ++averaged;
+    }
+  }
+  EXPECT_NEAR(force_sum / averaged, M, 0.01 * M);
+  EXPECT_LT(std::abs(w.bodies[0].velocity), 1e-3);
+  EXPECT_NEAR(w.bodies[0].displacement, -0.05, 1e-3);  // sat down on the pile
+  EXPECT_EQ(st.counters.capped_steps, 0u);
+}
+
+}  // namespace
+}  // namespace granflow::test
