@@ -10,13 +10,9 @@
 #include <string>
 #include <vector>
 
-#include <spawn.h>
-#include <sys/wait.h>
-
 #include "commands.hpp"
 #include "granflow/core/error.hpp"
-
-extern char** environ;
+#include "granflow/reproduce/child_process.hpp"
 
 namespace granflow::cli {
 
@@ -28,19 +24,6 @@ struct PlotArgs {
   std::string script = std::string(GRANFLOW_SOURCE_DIR) + "/scripts/plot/plot_results.py";
   std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
 };
-
-// Runs argv without a shell (no quoting issues with paths); returns the exit status.
-int run_process(const std::vector<std::string>& argv) {
-  std::vector<char*> c_argv;
-  for (const auto& a : argv) c_argv.push_back(const_cast<char*>(a.c_str()));
-  c_argv.push_back(nullptr);
-  pid_t pid = 0;
-  if (posix_spawnp(&pid, c_argv[0], nullptr, nullptr, c_argv.data(), environ) != 0)
-    throw std::runtime_error("cannot start " + argv[0]);
-  int status = 0;
-  if (waitpid(pid, &status, 0) < 0) throw std::runtime_error("lost the plotting process");
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
-}
 
 }  // namespace
 
@@ -58,7 +41,7 @@ Command add_plot_command(CLI::App& app) {
     const std::string out = args->out.empty() ? (std::filesystem::path(args->dirs.front()) / "figures").string() : args->out;
     std::vector<std::string> argv{args->python, args->script, "-o", out};
     argv.insert(argv.end(), args->dirs.begin(), args->dirs.end());
-    const int rc = run_process(argv);
+    const int rc = wait_process(spawn_process(argv));
     if (rc != 0) std::cerr << "plot: " << args->script << " exited with status " << rc << "\n";
     return rc == 0 ? 0 : 1;
   };

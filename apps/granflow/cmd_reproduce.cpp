@@ -1,0 +1,170 @@
+// `granflow reproduce [--quick|--full]`: the paper's study in one command. Runs the sweep
+// of examples/paper/sweep.toml (several runs at once, resumable after a kill), analyses
+// each run, draws every figure and writes report.md with the table of the paper's claims
+// (docs/reproduce.md).
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "commands.hpp"
+#include "granflow/core/atomic_file.hpp"
+#include "granflow/core/error.hpp"
+#include "granflow/io/config.hpp"
+#include "granflow/io/config_overlay.hpp"
+#include "granflow/io/sweep_manifest.hpp"
+#include "granflow/reproduce/child_process.hpp"
+#include "granflow/reproduce/report_md.hpp"
+
+namespace granflow::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ReproduceArgs {
+  bool quick = false;
+  bool full = false;
+  bool dry_run = false;
+  bool report_only = false;
+  bool no_figures = false;
+  std::string sweep = std::string(GRANFLOW_SOURCE_DIR) + "/examples/paper/sweep.toml";
+  std::string out;
+  int jobs = 0;
+  int threads = 1;
+  std::vector<std::string> only;
+  std::string command;
+};
+
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string(), "cannot read");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M UTC", std::gmtime(&t));
+  return buf;
+}
+
+// The config each run executes: its paper-parameter file, under --quick with the overlay of
+// its geometry set over it; parsed here so a bad config stops the sweep before any run.
+std::vector<SweepJob> plan_jobs(const SweepSpec& sweep, const ReproduceArgs& a, const fs::path& out) {
+  std::vector<SweepJob> jobs;
+  for (const SweepRun& r : sweep.runs) {
+    if (!a.only.empty() && std::find(a.only.begin(), a.only.end(), r.name) == a.only.end()) continue;
+    std::string text = read_text(r.config);
+    if (a.quick) {
+      const fs::path& overlay = r.geometry == "chute" ? sweep.quick_chute : sweep.quick_shear_cell;
+      text = overlay_toml(text, r.config.string(), read_text(overlay), overlay.string());
+    }
+    parse_config(text, r.config.string() + (a.quick ? " (with the quick overlay)" : ""));
+    jobs.push_back({r.name, out / "runs" / r.name, text});
+  }
+  if (jobs.empty()) throw InputError("--only", "names no run of the sweep");
+  return jobs;
+}
+
+// One `granflow plot` per figure, over the figure's runs that have results.
+void draw_figures(const SweepSpec& sweep, const std::vector<RunResults>& results, const fs::path& out) {
+  fs::create_directories(out / "figures");
+  for (const SweepFigure& f : sweep.figures) {
+    std::vector<std::string> argv{self_executable().string(), "plot", "-o", (out / "figures" / f.name).string()};
+    for (const std::string& name : f.runs)
+      for (const RunResults& r : results)
+        if (r.name == name) argv.push_back(r.dir.string());
+    if (argv.size() == 4) continue;
+    const int rc = wait_process(spawn_process(argv, out / "figures" / (f.name + ".log")));
+    if (rc != 0) std::cerr << fmt::format("reproduce: figure {} failed (see figures/{}.log)\n", f.name, f.name);
+  }
+}
+
+std::vector<JobResult> skipped_results(const std::vector<SweepJob>& jobs) {
+  std::vector<JobResult> out;
+  for (const SweepJob& j : jobs) out.push_back({j.name, job_state(j), 0, 0.0});
+  return out;
+}
+
+int reproduce(const ReproduceArgs& a) {
+  if (a.quick == a.full) throw InputError("reproduce", "choose exactly one of --quick and --full");
+  const SweepSpec sweep = load_sweep_manifest(a.sweep);
+  const std::string mode = a.quick ? "quick" : "full";
+  const fs::path out = a.out.empty() ? fs::path("results") / ("paper-" + mode) : fs::path(a.out);
+  const std::vector<SweepJob> jobs = plan_jobs(sweep, a, out);
+  const int parallel = a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::cout << fmt::format("reproduce: {} sweep, {} runs, {} at a time with {} thread(s) each, into {}\n", mode,
+                           jobs.size(), parallel, a.threads, out.string());
+  if (a.dry_run) {
+    for (const SweepJob& j : jobs) {
+      const JobState s = job_state(j);
+      std::cout << fmt::format("  {:32} {}\n", j.name,
+                               s == JobState::finished ? "finished" : s == JobState::resumable ? "resumable" : "to run");
+    }
+    return 0;
+  }
+  fs::create_directories(out);
+  std::vector<JobResult> ran = a.report_only ? skipped_results(jobs) : run_sweep(jobs, parallel, a.threads, std::cout);
+
+  ReportInput in;
+  in.mode = mode;
+  in.command = a.command;
+  in.date = utc_now();
+  in.sweep = &sweep;
+  in.jobs = ran;
+  if (a.quick) {
+    in.quick_chute_overlay = read_text(sweep.quick_chute);
+    in.quick_shear_overlay = read_text(sweep.quick_shear_cell);
+  }
+  for (const SweepJob& j : jobs) {
+    std::string why;
+    if (auto r = load_run_results(j.name, j.dir, why)) {
+      in.results.push_back(std::move(*r));
+    } else {
+      in.missing.push_back(j.name + ": " + why);
+    }
+  }
+  if (!a.no_figures) draw_figures(sweep, in.results, out);
+  in.claims = evaluate_paper_claims(in.results);
+  in.figure_files = {"vx_z.png",      "vx_z_semilog.png", "vx_transverse.png", "T_z.png",     "T_transverse.png",
+                     "T_vs_gamma.png", "kappa_z.png",      "mu_tau_z.png",      "psi_vs_slip.png"};
+  write_file_atomic(out / "report.md", render_report(in, out));
+  std::cout << fmt::format("reproduce: report in {}\n", (out / "report.md").string());
+  int failed = 0;
+  for (const JobResult& r : ran) failed += r.status != 0;
+  return failed == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+Command add_reproduce_command(CLI::App& app) {
+  auto args = std::make_shared<ReproduceArgs>();
+  CLI::App* sub = app.add_subcommand("reproduce", "Run the paper's study: sweep, analysis, figures and report.md");
+  sub->add_flag("--quick", args->quick, "Reduced runs (examples/paper/quick_*.toml); under an hour on 2 cores");
+  sub->add_flag("--full", args->full, "The paper's parameters (expected wall time: docs/reproduce.md)");
+  sub->add_option("--sweep", args->sweep, "Sweep manifest")->capture_default_str();
+  sub->add_option("-o,--out", args->out, "Output directory (default results/paper-quick or results/paper-full)");
+  sub->add_option("--jobs", args->jobs, "Runs at once (default: one per core)");
+  sub->add_option("--threads", args->threads, "OpenMP threads per run")->capture_default_str();
+  sub->add_option("--only", args->only, "Run only these runs of the sweep (names)");
+  sub->add_flag("--dry-run", args->dry_run, "Check every config and print the plan; run nothing");
+  sub->add_flag("--report-only", args->report_only, "Redraw the figures and report from finished runs");
+  sub->add_flag("--no-figures", args->no_figures, "Write the report without (re)drawing the figures");
+  return [args]() {
+    args->command = fmt::format("granflow reproduce {}", args->quick ? "--quick" : "--full");
+    return reproduce(*args);
+  };
+}
+
+}  // namespace granflow::cli

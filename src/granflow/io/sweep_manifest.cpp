@@ -1,0 +1,126 @@
+#include "granflow/io/sweep_manifest.hpp"
+
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string_view>
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include "granflow/core/error.hpp"
+
+namespace granflow {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Rejects any key of `t` outside `allowed`, naming it as "<where>.<key>".
+void only_keys(const toml::table& t, const std::string& where, std::initializer_list<std::string_view> allowed) {
+  for (const auto& [key, value] : t) {
+    bool known = false;
+    for (std::string_view a : allowed) known = known || key.str() == a;
+    if (!known) throw InputError(where + "." + std::string(key.str()), "unknown key");
+  }
+}
+
+std::string required_string(const toml::table& t, const std::string& where, std::string_view key) {
+  const toml::node* n = t.get(key);
+  const std::string path = where + "." + std::string(key);
+  if (n == nullptr) throw InputError(path, "missing");
+  const auto* s = n->as_string();
+  if (s == nullptr || s->get().empty()) throw InputError(path, "must be a non-empty string");
+  return s->get();
+}
+
+fs::path existing_file(const fs::path& dir, const std::string& name, const std::string& where) {
+  const fs::path p = fs::absolute(dir / name).lexically_normal();
+  if (!fs::is_regular_file(p)) throw InputError(where, fmt::format("file not found: {}", p.string()));
+  return p;
+}
+
+const toml::array& array_of_tables(const toml::table& doc, std::string_view key, const std::string& file) {
+  const toml::array* a = doc.get_as<toml::array>(key);
+  if (a == nullptr || a->empty()) throw InputError(file + ": " + std::string(key), "needs at least one [[" + std::string(key) + "]]");
+  return *a;
+}
+
+SweepRun read_run(const toml::node& n, const std::string& where, const fs::path& dir) {
+  const toml::table* t = n.as_table();
+  if (t == nullptr) throw InputError(where, "must be a table");
+  only_keys(*t, where, {"name", "config", "geometry"});
+  SweepRun r;
+  r.name = required_string(*t, where, "name");
+  r.config = existing_file(dir, required_string(*t, where, "config"), where + ".config");
+  r.geometry = required_string(*t, where, "geometry");
+  if (r.geometry != "chute" && r.geometry != "shear_cell")
+    throw InputError(where + ".geometry", "must be \"chute\" or \"shear_cell\", got \"" + r.geometry + "\"");
+  return r;
+}
+
+SweepFigure read_figure(const toml::node& n, const std::string& where, const SweepSpec& spec) {
+  const toml::table* t = n.as_table();
+  if (t == nullptr) throw InputError(where, "must be a table");
+  only_keys(*t, where, {"name", "caption", "runs"});
+  SweepFigure f;
+  f.name = required_string(*t, where, "name");
+  f.caption = required_string(*t, where, "caption");
+  const toml::array* runs = t->get_as<toml::array>("runs");
+  if (runs == nullptr || runs->empty()) throw InputError(where + ".runs", "must be a non-empty array of run names");
+  for (const toml::node& r : *runs) {
+    const auto* s = r.as_string();
+    if (s == nullptr) throw InputError(where + ".runs", "must hold strings");
+    if (spec.find(s->get()) == nullptr) throw InputError(where + ".runs", "unknown run \"" + s->get() + "\"");
+    f.runs.push_back(s->get());
+  }
+  return f;
+}
+
+toml::table parse_file(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file.string(), "cannot read the sweep manifest");
+  std::ostringstream text;
+  text << in.rdbuf();
+  try {
+    return toml::parse(text.str(), file.string());
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("{}:{}:{}", file.string(), e.source().begin.line, e.source().begin.column),
+                     std::string(e.description()));
+  }
+}
+
+}  // namespace
+
+SweepSpec load_sweep_manifest(const fs::path& file) {
+  const toml::table doc = parse_file(file);
+  const std::string name = file.string();
+  only_keys(doc, name, {"quick", "run", "figure"});
+  const fs::path dir = fs::absolute(file).parent_path();
+  SweepSpec spec;
+  spec.source = fs::absolute(file);
+  const toml::table* quick = doc.get_as<toml::table>("quick");
+  if (quick == nullptr) throw InputError(name + ": quick", "missing [quick] table");
+  only_keys(*quick, "quick", {"chute", "shear_cell"});
+  spec.quick_chute = existing_file(dir, required_string(*quick, "quick", "chute"), "quick.chute");
+  spec.quick_shear_cell = existing_file(dir, required_string(*quick, "quick", "shear_cell"), "quick.shear_cell");
+
+  std::set<std::string> names;
+  const toml::array& runs = array_of_tables(doc, "run", name);
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    SweepRun r = read_run(runs[k], fmt::format("run[{}]", k), dir);
+    if (!names.insert(r.name).second) throw InputError(fmt::format("run[{}].name", k), "duplicate run \"" + r.name + "\"");
+    spec.runs.push_back(std::move(r));
+  }
+  const toml::array& figures = array_of_tables(doc, "figure", name);
+  std::set<std::string> figure_names;
+  for (std::size_t k = 0; k < figures.size(); ++k) {
+    SweepFigure f = read_figure(figures[k], fmt::format("figure[{}]", k), spec);
+    if (!figure_names.insert(f.name).second)
+      throw InputError(fmt::format("figure[{}].name", k), "duplicate figure \"" + f.name + "\"");
+    spec.figures.push_back(std::move(f));
+  }
+  return spec;
+}
+
+}  // namespace granflow

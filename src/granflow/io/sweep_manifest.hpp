@@ -1,0 +1,16 @@
+#pragma once
+// Reads a sweep manifest (examples/paper/sweep.toml; docs/reproduce.md has its keys):
+//   [quick] chute = "FILE", shear_cell = "FILE"       overlays of `reproduce --quick`
+//   [[run]] name, config, geometry                     one per run
+//   [[figure]] name, caption, runs = [names]           one per figure
+// Paths are relative to the manifest. Unknown keys, missing keys, duplicate names, a figure
+// naming an unknown run and missing files are InputErrors naming the key.
+#include <filesystem>
+
+#include "granflow/reproduce/sweep_spec.hpp"
+
+namespace granflow {
+
+SweepSpec load_sweep_manifest(const std::filesystem::path& file);
+
+}  // namespace granflow

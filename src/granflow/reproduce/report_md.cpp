@@ -1,0 +1,102 @@
+#include "granflow/reproduce/report_md.hpp"
+
+#include <fmt/format.h>
+
+namespace granflow {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string state_text(const JobResult& j) {
+  if (j.state_before == JobState::finished) return "finished earlier (skipped)";
+  if (j.status != 0) return fmt::format("FAILED (exit {})", j.status);
+  return j.state_before == JobState::resumable ? "resumed and finished" : "ran";
+}
+
+// Table cells must not break the row: '|' is escaped (GitHub Markdown), newlines become spaces.
+std::string cell(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    if (c == '|') out += '\\';
+    out += c == '\n' ? ' ' : c;
+  }
+  return out;
+}
+
+void header(std::string& out, const ReportInput& in) {
+  out += fmt::format("# granflow reproduce — {} sweep\n\n", in.mode);
+  out += fmt::format("Made by `{}` on {}. Paper: Richard, Artoni, Valance & Delannay, confined granular flows "
+                     "(shared/seed/); claims as restated in SPEC.md §6.\n\n",
+                     in.command, in.date);
+  if (in.mode == "quick") {
+    out += "Quick mode applies these reductions to the paper's parameters (every other key as in the paper's "
+           "config, examples/paper/):\n\nChute runs:\n```toml\n" +
+           in.quick_chute_overlay + "```\nShear-cell runs:\n```toml\n" + in.quick_shear_overlay + "```\n\n";
+  }
+}
+
+void runs_table(std::string& out, const ReportInput& in) {
+  out += "## Runs\n\n| run | parameters | state | wall time (s) | SFD at t | samples |\n|---|---|---|---|---|---|\n";
+  for (const JobResult& j : in.jobs) {
+    const RunResults* r = nullptr;
+    for (const RunResults& x : in.results)
+      if (x.name == j.name) r = &x;
+    std::string params = "—", sfd = "—", samples = "—";
+    if (r != nullptr) {
+      params = r->geometry == "chute" ? fmt::format("chute θ = {:g}°, μ_pw = {:g}", r->theta_deg, r->mu_pw)
+                                      : fmt::format("shear cell M̃ = {:g}, Ṽ = {:g}, μ_pw = {:g}", r->mass_tilde,
+                                                    r->velocity_tilde, r->mu_pw);
+      sfd = r->sfd_reached ? fmt::format("{:.4g}", r->sfd_time) : "not reached";
+      samples = fmt::format("{:g}", r->samples);
+    }
+    out += fmt::format("| {} | {} | {} | {:.0f} | {} | {} |\n", j.name, params, state_text(j), j.seconds, sfd, samples);
+  }
+  for (const std::string& m : in.missing) out += fmt::format("\nNo results: {}\n", m);
+  out += "\n";
+}
+
+void claims_table(std::string& out, const ReportInput& in) {
+  int agree = 0, disagree = 0, none = 0;
+  for (const Claim& c : in.claims) {
+    agree += c.verdict == Verdict::agree;
+    disagree += c.verdict == Verdict::disagree;
+    none += c.verdict == Verdict::not_measured;
+  }
+  out += fmt::format("## The paper's claims\n\n{} agree, {} disagree, {} not measured. The rule of each verdict was "
+                     "fixed before the runs (docs/reproduce.md); a disagreement is reported as measured, not tuned "
+                     "away.\n\n| geometry | the paper found | granflow measured | rule | verdict |\n|---|---|---|---|---|\n",
+                     agree, disagree, none);
+  for (const Claim& c : in.claims)
+    out += fmt::format("| {} | {} | {} | {} | **{}** |\n", c.geometry, cell(c.statement), cell(c.measured), cell(c.rule),
+                       to_string(c.verdict));
+  out += "\n";
+}
+
+void figures(std::string& out, const ReportInput& in, const fs::path& report_dir) {
+  out += "## Figures\n\n";
+  for (const SweepFigure& f : in.sweep->figures) {
+    out += fmt::format("### {}\n\n{} Runs: {}.\n\n", f.name, f.caption, fmt::join(f.runs, ", "));
+    const fs::path dir = report_dir / "figures" / f.name;
+    bool any = false;
+    for (const std::string& file : in.figure_files) {
+      if (!fs::exists(dir / file)) continue;
+      out += fmt::format("![{} {}](figures/{}/{})\n", f.name, file, f.name, file);
+      any = true;
+    }
+    out += any ? "\n" : "(no figure: its runs have no results)\n\n";
+  }
+}
+
+}  // namespace
+
+std::string render_report(const ReportInput& in, const fs::path& report_dir) {
+  std::string out;
+  header(out, in);
+  claims_table(out, in);
+  runs_table(out, in);
+  figures(out, in, report_dir);
+  return out;
+}
+
+}  // namespace granflow

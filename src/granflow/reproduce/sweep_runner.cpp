@@ -1,0 +1,109 @@
+#include "granflow/reproduce/sweep_runner.hpp"
+
+#include <chrono>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "granflow/core/atomic_file.hpp"
+#include "granflow/core/checksum.hpp"
+#include "granflow/reproduce/child_process.hpp"
+
+namespace granflow {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return {};
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string done_marker(const std::string& config_text) { return fmt::format("{:016x}\n", fnv1a64(config_text)); }
+
+std::vector<std::string> run_command(const SweepJob& job, JobState state, int threads) {
+  std::vector<std::string> argv{self_executable().string(), "run", (job.dir / "input.toml").string(), "-o",
+                                job.dir.string(), "--threads", std::to_string(threads)};
+  if (state == JobState::resumable) {
+    argv.push_back("--restart");
+    argv.push_back((job.dir / "checkpoint.gfc").string());
+  }
+  return argv;
+}
+
+struct Running {
+  std::size_t job = 0;
+  Clock::time_point start;
+};
+
+}  // namespace
+
+JobState job_state(const SweepJob& job) {
+  if (read_text(job.dir / "reproduce.done") == done_marker(job.config_text) && fs::exists(job.dir / "summary.json"))
+    return JobState::finished;
+  if (read_text(job.dir / "input.toml") == job.config_text && fs::exists(job.dir / "checkpoint.gfc"))
+    return JobState::resumable;
+  return JobState::fresh;
+}
+
+std::vector<JobResult> run_sweep(const std::vector<SweepJob>& jobs, int parallel, int threads, std::ostream& log) {
+  std::vector<JobResult> results(jobs.size());
+  std::map<pid_t, Running> running;
+  std::size_t next = 0;
+  const auto start_next = [&]() {
+    for (; next < jobs.size(); ++next) {
+      const SweepJob& job = jobs[next];
+      JobResult& r = results[next];
+      r.name = job.name;
+      r.state_before = job_state(job);
+      if (r.state_before == JobState::finished) {
+        log << fmt::format("reproduce: {} already finished, skipped\n", job.name);
+        continue;
+      }
+      fs::create_directories(job.dir);
+      fs::remove(job.dir / "reproduce.done");
+      if (r.state_before == JobState::fresh) write_file_atomic(job.dir / "input.toml", job.config_text);
+      pid_t pid = 0;
+      try {
+        pid = spawn_process(run_command(job, r.state_before, threads), job.dir / "run.log");
+      } catch (const std::runtime_error& e) {
+        r.status = 127;
+        log << fmt::format("reproduce: {} FAILED to start: {}\n", job.name, e.what());
+        continue;
+      }
+      log << fmt::format("reproduce: {} {} (log: {})\n", job.name,
+                         r.state_before == JobState::resumable ? "resumed from its checkpoint" : "started",
+                         (job.dir / "run.log").string());
+      log.flush();
+      running[pid] = {next++, Clock::now()};
+      return;
+    }
+  };
+  for (int k = 0; k < parallel; ++k) start_next();
+  while (!running.empty()) {
+    const auto [pid, status] = wait_any_process();
+    const auto it = running.find(pid);
+    if (it == running.end()) continue;
+    const SweepJob& job = jobs[it->second.job];
+    JobResult& r = results[it->second.job];
+    r.status = status;
+    r.seconds = std::chrono::duration<double>(Clock::now() - it->second.start).count();
+    running.erase(it);
+    if (status == 0) write_file_atomic(job.dir / "reproduce.done", done_marker(job.config_text));
+    log << fmt::format("reproduce: {} {} after {:.0f} s\n", job.name,
+                       status == 0 ? "finished" : fmt::format("FAILED (exit status {}, see run.log)", status), r.seconds);
+    log.flush();
+    start_next();
+  }
+  return results;
+}
+
+}  // namespace granflow

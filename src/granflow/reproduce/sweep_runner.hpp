@@ -1,0 +1,38 @@
+#pragma once
+// Runs a sweep's simulations as child `granflow run` processes, several at a time, and
+// makes the sweep resumable after a kill. Each run owns a directory:
+//   <dir>/input.toml          the exact config it runs (written before it starts)
+//   <dir>/run.log             its stdout and stderr
+//   <dir>/reproduce.done      written after a successful finish: the checksum of input.toml
+// A run is skipped when reproduce.done matches the config it would run; continued from
+// <dir>/checkpoint.gfc when input.toml matches and a checkpoint exists; else started anew.
+#include <filesystem>
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace granflow {
+
+struct SweepJob {
+  std::string name;
+  std::filesystem::path dir;
+  std::string config_text;  // the full config (paper parameters, with the overlay applied)
+};
+
+enum class JobState { finished, resumable, fresh };
+
+// What would happen to this job now (see the header comment).
+JobState job_state(const SweepJob& job);
+
+struct JobResult {
+  std::string name;
+  JobState state_before = JobState::fresh;
+  int status = 0;         // the child's exit status (0 for a skipped finished run)
+  double seconds = 0;     // wall time of this invocation (0 when skipped)
+};
+
+// Runs every job not finished, at most `parallel` at once, each with `threads` OpenMP
+// threads; prints a line when a run starts and ends. Returns one result per job, in order.
+std::vector<JobResult> run_sweep(const std::vector<SweepJob>& jobs, int parallel, int threads, std::ostream& log);
+
+}  // namespace granflow

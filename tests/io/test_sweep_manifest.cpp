@@ -1,0 +1,82 @@
+// The sweep manifest of `granflow reproduce`: the shipped one reads, and each malformed
+// manifest is rejected naming its key.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "granflow/core/error.hpp"
+#include "granflow/io/config.hpp"
+#include "granflow/io/sweep_manifest.hpp"
+
+namespace granflow {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kPaper = fs::path(GRANFLOW_TEST_DATA_DIR).parent_path().parent_path() / "examples" / "paper";
+
+TEST(SweepManifest, ThePaperSweepReadsAndEveryConfigParses) {
+  const SweepSpec s = load_sweep_manifest(kPaper / "sweep.toml");
+  EXPECT_GE(s.runs.size(), 6u);
+  EXPECT_GE(s.figures.size(), 3u);
+  for (const SweepRun& r : s.runs) EXPECT_NO_THROW(load_config(r.config)) << r.name;
+  for (const SweepFigure& f : s.figures)
+    for (const std::string& name : f.runs) EXPECT_NE(s.find(name), nullptr) << f.name;
+}
+
+// Writes a manifest next to a valid config and overlay; returns its path.
+fs::path manifest(const std::string& name, const std::string& body) {
+  const fs::path dir = fs::temp_directory_path() / "granflow_sweep_manifest";
+  fs::create_directories(dir);
+  std::ofstream(dir / "run.toml") << "[chute]\nn_grains = 10\n";
+  std::ofstream(dir / "quick.toml") << "[contact]\nkn = 1e4\n";
+  const fs::path file = dir / (name + ".toml");
+  std::ofstream(file) << body;
+  return file;
+}
+
+std::string where_of(const fs::path& file) {
+  try {
+    load_sweep_manifest(file);
+  } catch (const InputError& e) {
+    return e.where();
+  }
+  return "accepted";
+}
+
+constexpr const char* kQuick = "[quick]\nchute = \"quick.toml\"\nshear_cell = \"quick.toml\"\n";
+constexpr const char* kRun = "[[run]]\nname = \"a\"\nconfig = \"run.toml\"\ngeometry = \"chute\"\n";
+constexpr const char* kFigure = "[[figure]]\nname = \"f\"\ncaption = \"c\"\nruns = [\"a\"]\n";
+
+TEST(SweepManifest, AValidOneReads) {
+  const SweepSpec s = load_sweep_manifest(manifest("valid", std::string(kQuick) + kRun + kFigure));
+  ASSERT_EQ(s.runs.size(), 1u);
+  EXPECT_TRUE(s.runs[0].config.is_absolute());
+}
+
+TEST(SweepManifest, EachMalformedOneNamesItsKey) {
+  const std::string q = kQuick, r = kRun, f = kFigure;
+  const struct {
+    const char* name;
+    std::string body;
+    std::string where;
+  } cases[] = {
+      {"no_quick", r + f, "granflow_sweep_manifest"},
+      {"unknown_top", q + r + f + "[extra]\n", "extra"},
+      {"unknown_run_key", q + r + "seed = 3\n" + f, "run[0].seed"},
+      {"missing_config", q + "[[run]]\nname = \"a\"\ngeometry = \"chute\"\n" + f, "run[0].config"},
+      {"absent_file", q + "[[run]]\nname = \"a\"\nconfig = \"nope.toml\"\ngeometry = \"chute\"\n" + f, "run[0].config"},
+      {"bad_geometry", q + "[[run]]\nname = \"a\"\nconfig = \"run.toml\"\ngeometry = \"silo\"\n" + f, "run[0].geometry"},
+      {"duplicate", q + r + r + f, "run[1].name"},
+      {"unknown_figure_run", q + r + "[[figure]]\nname = \"f\"\ncaption = \"c\"\nruns = [\"b\"]\n", "figure[0].runs"},
+      {"no_figure", q + r, "figure"},
+  };
+  for (const auto& c : cases) {
+    const std::string got = where_of(manifest(c.name, c.body));
+    EXPECT_NE(got.find(c.where), std::string::npos) << c.name << ": " << got;
+  }
+}
+
+}  // namespace
+}  // namespace granflow

@@ -1,0 +1,99 @@
+// The verdicts of the paper's claims on synthetic runs whose answer is known: each rule
+// says agree on data made to satisfy it and disagree on data made to break it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "granflow/io/profile_csv.hpp"
+#include "granflow/reproduce/paper_claims.hpp"
+
+namespace granflow {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+json value(double v, double err) { return {{"value", v}, {"err", err}}; }
+json zone(double lo, double hi) { return {{"bottom", value(lo, 0.1)}, {"top", value(hi, 0.1)}, {"thickness", value(hi - lo, 0.2)}}; }
+
+// A chute flowing in its top (B: 20–30) over an exponential creep zone (D: 0.5–15).
+RunResults chute(double theta, double mu_pw, double thickness_b, double mu_dagger, double base_speed) {
+  RunResults r;
+  r.name = "t" + std::to_string(theta) + "_m" + std::to_string(mu_pw);
+  r.geometry = "chute";
+  r.theta_deg = theta;
+  r.mu_pw = mu_pw;
+  r.sfd_reached = true;
+  for (double z = 0.25; z < 30; z += 0.5) {
+    r.z.z.push_back(z);
+    r.z.phi.push_back(0.58);
+    r.z.phi_err.push_back(0.01);
+    r.z.vx.push_back(base_speed + 5.0 * std::exp((z - 30.0) / 2.0));
+    r.z.vx_err.push_back(1e-4);
+    r.z.t.push_back(0.01 * std::exp(z / 5.0));
+    r.z.t_err.push_back(1e-5);
+    r.wall.z.push_back(z);
+    r.wall.mu_tau.push_back(z > 25 ? 0.95 * mu_pw : mu_dagger);
+    r.wall.mu_tau_err.push_back(0.01);
+  }
+  r.summary["zones"] = {{"B", zone(30.0 - thickness_b, 30.0)}, {"D", zone(0.5, 15.0)}};
+  r.summary["zones"]["D"]["fit"] = {{"length", value(2.0, 0.1)}};
+  r.summary["kappa"] = {{"creep", {{"kappa", value(1.1, 0.1)}}}, {"flow", {{"kappa", value(1.9, 0.1)}}}};
+  r.summary["wall"] = {{"mu_dagger", value(mu_dagger, 0.01)}};
+  return r;
+}
+
+const Claim& find(const std::vector<Claim>& claims, const std::string& start) {
+  for (const Claim& c : claims)
+    if (c.statement.rfind(start, 0) == 0) return c;
+  throw std::runtime_error("no claim " + start);
+}
+
+TEST(PaperClaims, LocalisationAgreesForACreepingBaseAndNotForASlidingOne) {
+  EXPECT_EQ(find(evaluate_paper_claims({chute(40, 0.5, 10, 0.17, 1e-3)}), "Flow localised").verdict, Verdict::agree);
+  EXPECT_EQ(find(evaluate_paper_claims({chute(40, 0.5, 10, 0.17, 2.0)}), "Flow localised").verdict, Verdict::disagree);
+  EXPECT_EQ(find(evaluate_paper_claims({chute(40, 0.0, 10, 0.17, 2.0)}), "Whole-height").verdict, Verdict::agree);
+}
+
+TEST(PaperClaims, FlowThicknessTrendWithTheta) {
+  const auto rising = evaluate_paper_claims({chute(30, 0.5, 6, 0.17, 0), chute(40, 0.5, 9, 0.17, 0), chute(50, 0.5, 13, 0.17, 0)});
+  EXPECT_EQ(find(rising, "Flow-zone (B) thickness grows").verdict, Verdict::agree);
+  const auto falling = evaluate_paper_claims({chute(30, 0.5, 13, 0.17, 0), chute(40, 0.5, 9, 0.17, 0), chute(50, 0.5, 6, 0.17, 0)});
+  EXPECT_EQ(find(falling, "Flow-zone (B) thickness grows").verdict, Verdict::disagree);
+  // Within the errors: neither end apart by 2 sigma, so not a rise.
+  const auto flat = evaluate_paper_claims({chute(30, 0.5, 9, 0.17, 0), chute(50, 0.5, 9.2, 0.17, 0)});
+  EXPECT_EQ(find(flat, "Flow-zone (B) thickness grows").verdict, Verdict::disagree);
+}
+
+TEST(PaperClaims, MuDaggerNearPoint17) {
+  EXPECT_EQ(find(evaluate_paper_claims({chute(40, 0.5, 9, 0.18, 0)}), "μ_τ weakens").verdict, Verdict::agree);
+  EXPECT_EQ(find(evaluate_paper_claims({chute(40, 0.5, 9, 0.30, 0)}), "μ_τ weakens").verdict, Verdict::disagree);
+}
+
+TEST(PaperClaims, KappaAndSurfaceFriction) {
+  const auto c = evaluate_paper_claims({chute(40, 0.5, 9, 0.17, 0)});
+  EXPECT_EQ(find(c, "T ∝ γ̇^κ").verdict, Verdict::agree);
+  EXPECT_EQ(find(c, "μ_τ ≈ μ_pw near").verdict, Verdict::agree);
+  EXPECT_EQ(find(c, "T rises").verdict, Verdict::agree);
+}
+
+TEST(PaperClaims, NoRunsMeansNotMeasured) {
+  for (const Claim& c : evaluate_paper_claims({})) EXPECT_EQ(c.verdict, Verdict::not_measured) << c.statement;
+}
+
+TEST(PaperClaims, ShearRegimes) {
+  RunResults s;
+  s.name = "shear";
+  s.geometry = "shear_cell";
+  s.mass_tilde = 2;
+  s.mu_pw = 0.5;
+  s.summary["zones"] = {{"regime", "bottom_localised"}};
+  EXPECT_EQ(find(evaluate_paper_claims({s}), "Bottom localisation").verdict, Verdict::agree);
+  s.summary["zones"]["regime"] = "top_localised";
+  EXPECT_EQ(find(evaluate_paper_claims({s}), "Bottom localisation").verdict, Verdict::disagree);
+  EXPECT_EQ(find(evaluate_paper_claims({s}), "Top localisation").verdict, Verdict::not_measured);
+}
+
+}  // namespace
+}  // namespace granflow

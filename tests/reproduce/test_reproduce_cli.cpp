@@ -1,0 +1,106 @@
+// `granflow reproduce` end to end on a tiny two-run sweep: it runs both, writes the report
+// with its claims table, skips finished runs when started again, continues a run from its
+// checkpoint when only the finish marker is missing, and rejects a bad sweep before
+// running anything.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "../analysis/cli_support.hpp"
+
+namespace granflow {
+namespace {
+
+namespace fs = std::filesystem;
+using test::run_granflow;
+
+std::string read(const fs::path& f) {
+  std::ifstream in(f);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A chute small enough to reach SFD and average in about a second.
+std::string tiny_chute(double mu_pw) {
+  std::ostringstream s;
+  s << "[run]\nduration = 30.0\n[contact]\nkn = 1.0e4\nmu_pw = " << mu_pw
+    << "\n[chute]\nn_grains = 150\ntheta_deg = 38.0\nlx = 6.0\nwidth = 4.0\ninitial_speed = 0.0\n"
+       "[chute.base]\npour_layers = 1.5\npour_time = 4.0\n"
+       "[output]\nsnapshot_interval = 0.0\ncheckpoint_interval = 0.0\nprogress = \"none\"\n"
+       "[measure]\nenabled = true\nsfd_window = 3.0\naveraging_duration = 4.0\n";
+  return s.str();
+}
+
+fs::path make_sweep(const std::string& tag, bool bad_figure = false) {
+  const fs::path dir = fs::temp_directory_path() / ("granflow_reproduce_" + tag);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "a.toml") << tiny_chute(0.5);
+  std::ofstream(dir / "b.toml") << tiny_chute(0.3);
+  std::ofstream(dir / "quick.toml") << "[run]\nduration = 25.0\n";
+  std::ofstream(dir / "sweep.toml")
+      << "[quick]\nchute = \"quick.toml\"\nshear_cell = \"quick.toml\"\n"
+         "[[run]]\nname = \"a\"\nconfig = \"a.toml\"\ngeometry = \"chute\"\n"
+         "[[run]]\nname = \"b\"\nconfig = \"b.toml\"\ngeometry = \"chute\"\n"
+         "[[figure]]\nname = \"both\"\ncaption = \"Two tiny chutes.\"\nruns = [\"a\", \""
+      << (bad_figure ? "c" : "b") << "\"]\n";
+  return dir;
+}
+
+TEST(ReproduceCli, RunsReportsSkipsAndResumes) {
+  const fs::path dir = make_sweep("full");
+  const fs::path out = dir / "out";
+  const std::string cmd = "reproduce --quick --jobs 2 --sweep " + (dir / "sweep.toml").string() + " -o " + out.string();
+  const auto first = run_granflow(cmd, dir / "log1.txt");
+  ASSERT_EQ(first.code, 0) << first.output;
+  for (const char* run : {"a", "b"}) {
+    EXPECT_TRUE(fs::exists(out / "runs" / run / "summary.json")) << run;
+    EXPECT_TRUE(fs::exists(out / "runs" / run / "reproduce.done")) << run;
+    // The quick overlay reached the run: its resolved config has the overlay's duration.
+    EXPECT_NE(read(out / "runs" / run / "input.toml").find("duration = 25"), std::string::npos) << run;
+  }
+  const std::string report = read(out / "report.md");
+  EXPECT_NE(report.find("| chute | Flow localised near the free surface"), std::string::npos) << report;
+  EXPECT_NE(report.find("quick sweep"), std::string::npos);
+  EXPECT_FALSE(fs::exists(out / "report.md.tmp"));
+  EXPECT_TRUE(fs::exists(out / "figures" / "both" / "vx_z.png"));
+  EXPECT_NE(report.find("](figures/both/vx_z.png)"), std::string::npos);
+
+  const std::string again = cmd + " --no-figures";
+  const auto second = run_granflow(again, dir / "log2.txt");
+  ASSERT_EQ(second.code, 0) << second.output;
+  EXPECT_NE(second.output.find("a already finished, skipped"), std::string::npos) << second.output;
+  EXPECT_NE(second.output.find("b already finished, skipped"), std::string::npos) << second.output;
+
+  // A kill after the end-of-run checkpoint but before the marker: the run resumes from its
+  // checkpoint (which is at its end) and gives the same summary.
+  const std::string summary_b = read(out / "runs" / "b" / "summary.json");
+  fs::remove(out / "runs" / "b" / "reproduce.done");
+  const auto third = run_granflow(again, dir / "log3.txt");
+  ASSERT_EQ(third.code, 0) << third.output;
+  EXPECT_NE(third.output.find("b resumed from its checkpoint"), std::string::npos) << third.output;
+  EXPECT_EQ(read(out / "runs" / "b" / "summary.json"), summary_b);
+}
+
+TEST(ReproduceCli, ABadSweepIsRejectedBeforeAnyRun) {
+  const fs::path dir = make_sweep("bad", true);
+  const auto r = run_granflow("reproduce --quick --sweep " + (dir / "sweep.toml").string() + " -o " +
+                                  (dir / "out").string(),
+                              dir / "log.txt");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("figure[0].runs"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out" / "runs"));
+}
+
+TEST(ReproduceCli, QuickOrFullMustBeChosen) {
+  const fs::path dir = make_sweep("mode");
+  const auto r = run_granflow("reproduce --sweep " + (dir / "sweep.toml").string(), dir / "log.txt");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--quick"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace granflow
