@@ -10,6 +10,8 @@
 #include "commands.hpp"
 #include "granflow/io/checkpoint.hpp"
 #include "granflow/run/dense_chute_state.hpp"
+#include "granflow/core/error.hpp"
+#include "granflow/solver/soft_sphere/neighbor_update.hpp"
 #include "granflow/solver/soft_sphere/step.hpp"
 
 namespace granflow::cli {
@@ -20,6 +22,7 @@ struct BenchArgs {
   std::uint64_t steps = 2000;
   std::string state_file = "results/bench/dense_chute.gfc";
   int threads = 0;
+  double skin = 0;  // 0: the state's own
 };
 
 World load_or_make_state(const BenchArgs& a) {
@@ -41,19 +44,26 @@ Command add_bench_command(CLI::App& app) {
   sub->add_option("--steps", args->steps, "Steps timed")->capture_default_str();
   sub->add_option("--state", args->state_file, "Prepared state (made once, then reused)")->capture_default_str();
   sub->add_option("--threads", args->threads, "OpenMP threads (default: OMP_NUM_THREADS, else all cores)");
+  sub->add_option("--skin", args->skin, "Verlet skin, <d> (default: the state's; the list is rebuilt with it)");
   return [args]() {
     if (args->threads > 0) omp_set_num_threads(args->threads);
+    if (args->skin < 0.0) throw InputError("bench --skin", fmt::format("must be >= 0 (0: the state's own), got {}", args->skin));
     World w = load_or_make_state(*args);
+    if (args->skin > 0.0) {
+      w.skin = args->skin;
+      rebuild_neighbors(w);
+    }
     const std::size_t n = w.particles.n_real;
     const auto t0 = std::chrono::steady_clock::now();
     const std::uint64_t rebuilds0 = w.rebuilds;
+    const double skin = w.skin;
     for (std::uint64_t s = 0; s < args->steps; ++s) step(w, SafetyLimits{});
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double rate = static_cast<double>(n * args->steps) / secs;
     std::cout << fmt::format(
-        "bench: {} grains (glued included), {} threads, {} steps, {} contacts, {:.2f} list entries per grain, {} list "
-        "rebuilds, {:.3f} s: {:.4g} grain-steps/s\n",
-        n, omp_get_max_threads(), args->steps, w.stats.contacts,
+        "bench: {} grains (glued included), {} threads, {} steps, {} contacts, skin {}, {:.2f} list entries per grain, "
+        "{} list rebuilds, {:.3f} s: {:.4g} grain-steps/s\n",
+        n, omp_get_max_threads(), args->steps, w.stats.contacts, skin,
         static_cast<double>(w.list.num_entries()) / static_cast<double>(n), w.rebuilds - rebuilds0, secs, rate);
     return 0;
   };

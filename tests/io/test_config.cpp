@@ -402,7 +402,11 @@ const BadCase bad_cases[] = {
     // [run] scene and method, [shear_cell].
     {"UnknownScene", "[run]\nscene = \"silo\"\n", "run.scene", "\"chute\", \"shear_cell\""},
     {"UnknownMethod", "[run]\nmethod = \"dem\"\n", "run.method", "\"soft_sphere\", \"contact_dynamics\""},
-    {"ContactDynamicsNotWired", "[run]\nmethod = \"contact_dynamics\"\n", "run.method", "not wired yet"},
+    {"ContactDynamicsTheta", "[run]\nmethod = \"contact_dynamics\"\n[contact_dynamics]\ntheta = 0.0\n",
+     "contact_dynamics.theta", "(0, 1]"},
+    {"ContactDynamicsAlertBeyondSkin", "[run]\nmethod = \"contact_dynamics\"\n[contact_dynamics]\nalert_distance = 0.3\n",
+     "contact_dynamics.alert_distance", "neighbor.skin"},
+    {"ContactDynamicsNorm", "[contact_dynamics]\nnorm = \"L2\"\n", "contact_dynamics.norm", "\"Quad\", \"Maxm\""},
     {"ShearCellFromLammpsData", "[run]\nscene = \"shear_cell\"\n[input]\nlammps_data = \"a.data\"\n",
      "input.lammps_data", "shear_cell"},
     {"ShearCellNoGrains", "[shear_cell]\nn_grains = 0\n", "shear_cell.n_grains", "[1, 50000000]"},

@@ -232,6 +232,9 @@ void read_value(const toml::node& n, const std::string& path, DumpColumns& out) 
 }
 void read_value(const toml::node& n, const std::string& path, SceneKind& out) { read_enum(n, path, out, scene_names); }
 void read_value(const toml::node& n, const std::string& path, Method& out) { read_enum(n, path, out, method_names); }
+constexpr std::pair<CdNorm, std::string_view> cd_norm_names[] = {{CdNorm::Quad, "Quad"}, {CdNorm::Maxm, "Maxm"}};
+void read_value(const toml::node& n, const std::string& path, CdNorm& out) { read_enum(n, path, out, cd_norm_names); }
+std::string toml_value(CdNorm v) { return write_enum(v, cd_norm_names); }
 std::string toml_value(SceneKind v) { return write_enum(v, scene_names); }
 std::string toml_value(Method v) { return write_enum(v, method_names); }
 std::string toml_value(LeverArm v) { return write_enum(v, lever_arm_names); }
@@ -268,7 +271,7 @@ const std::vector<Section>& schema() {
       {"run",
        {field("scene", "geometry: \"chute\" ([chute]) or \"shear_cell\" ([shear_cell])",
               [](auto& s) -> auto& { return s.run.scene; }),
-        field("method", "solver: \"soft_sphere\" (\"contact_dynamics\" is not wired yet)",
+        field("method", "solver: \"soft_sphere\" or \"contact_dynamics\" ([contact_dynamics])",
               [](auto& s) -> auto& { return s.run.method; }),
         field("seed", "seeds every random choice", [](auto& s) -> auto& { return s.run.seed; }),
         field("duration", "simulated time, sqrt(<d>/g)", [](auto& s) -> auto& { return s.run.duration; }),
@@ -368,6 +371,22 @@ const std::vector<Section>& schema() {
        {field("max_overlap", "largest overlap, fraction of the smallest diameter",
               [](auto& s) -> auto& { return s.safety.max_overlap_fraction; }),
         field("max_speed", "largest grain speed, sqrt(g<d>)", [](auto& s) -> auto& { return s.safety.max_speed; })}},
+      {"contact_dynamics",
+       {field("theta", "theta of the Moreau-Jean scheme, (0, 1]", [](auto& s) -> auto& { return s.contact_dynamics.theta; }),
+        field("dt", "time step, sqrt(<d>/g)", [](auto& s) -> auto& { return s.contact_dynamics.dt; }),
+        field("tolerance", "NLGS convergence tolerance (LMGC90 norms)",
+              [](auto& s) -> auto& { return s.contact_dynamics.tolerance; }),
+        field("norm", "convergence norm: \"Quad\" or \"Maxm\"", [](auto& s) -> auto& { return s.contact_dynamics.norm; }),
+        field("check_every", "sweeps between convergence checks", [](auto& s) -> auto& { return s.contact_dynamics.check_every; }),
+        field("max_iterations", "sweep cap per step (a capped step is counted)",
+              [](auto& s) -> auto& { return s.contact_dynamics.max_iterations; }),
+        field("relaxation", "impulse relaxation omega, (0, 1]", [](auto& s) -> auto& { return s.contact_dynamics.relaxation; }),
+        field("random_order", "shuffle the contact order every sweep", [](auto& s) -> auto& { return s.contact_dynamics.random_order; }),
+        field("seed", "seed of that shuffle", [](auto& s) -> auto& { return s.contact_dynamics.seed; }),
+        field("alert_distance", "candidate contacts: gap below this, <d>",
+              [](auto& s) -> auto& { return s.contact_dynamics.alert_distance; }),
+        field("max_penetration", "blow-up guard on interpenetration, <d>",
+              [](auto& s) -> auto& { return s.contact_dynamics.max_penetration; })}},
   };
   return sections;
 }

@@ -74,7 +74,11 @@ void check_restart_matches(const SimulationSpec& spec, const World& w, const std
   require_same("contact.mu_pp", spec.contact.mu_pp, w.contact.mu_pp, checkpoint_name);
   require_same("contact.lever_arm (overlap fraction)", lever_overlap_fraction(spec.lever_arm),
                w.contact.lever_overlap_fraction, checkpoint_name);
-  require_same("run.dt_divisor (dt)", shortest_collision_time(w) / spec.run.dt_divisor, w.dt, checkpoint_name);
+  if (spec.run.method == Method::contact_dynamics) {
+    require_same("contact_dynamics.dt", spec.contact_dynamics.dt, w.dt, checkpoint_name);
+  } else {
+    require_same("run.dt_divisor (dt)", shortest_collision_time(w) / spec.run.dt_divisor, w.dt, checkpoint_name);
+  }
   require_same("neighbor.skin", spec.neighbor.skin, w.skin, checkpoint_name);
   require_same("neighbor.sort_every", spec.neighbor.sort_every, w.sort_every, checkpoint_name);
 }

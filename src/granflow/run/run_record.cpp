@@ -12,10 +12,25 @@ std::string RunRecord::serialize() const {
   std::string out = fmt::format("snapshots {}\n", snapshots.size());
   for (const auto& [t, file] : snapshots) out += fmt::format("{:.17g} {}\n", t, file);
   if (!measure_state.empty()) out += fmt::format("measure {}\n", measure_state.size()) + measure_state + "\n";
+  if (!solver_state.empty()) out += fmt::format("solver {}\n", solver_state.size()) + solver_state + "\n";
+  if (!solver_rows.empty()) out += fmt::format("solver_rows {}\n", solver_rows.size()) + solver_rows + "\n";
   out += "thermo\n";
   out += thermo_rows;
   return out;
 }
+
+namespace {
+// A length-prefixed block "<name> <bytes>\n<bytes>\n", then the next section's word.
+void read_block(std::istringstream& in, std::size_t limit, std::string& block, std::string& word,
+                const std::string& where, const char* name) {
+  std::size_t bytes = 0;
+  if (!(in >> bytes) || bytes > limit || in.get() != '\n')
+    throw InputError(where, fmt::format("run record: {} block unreadable", name));
+  block.resize(bytes);
+  if (!in.read(block.data(), static_cast<std::streamsize>(bytes)) || in.get() != '\n' || !(in >> word))
+    throw InputError(where, fmt::format("run record: {} block truncated", name));
+}
+}  // namespace
 
 RunRecord RunRecord::parse(std::string_view blob, const std::string& where) {
   RunRecord r;
@@ -30,14 +45,11 @@ RunRecord RunRecord::parse(std::string_view blob, const std::string& where) {
     r.snapshots.emplace_back(t, file);
   }
   if (!(in >> word)) throw InputError(where, "run record: missing thermo rows");
-  if (word == "measure") {
-    std::size_t bytes = 0;
-    if (!(in >> bytes) || bytes > blob.size() || in.get() != '\n') throw InputError(where, "run record: measurement state unreadable");
-    r.measure_state.resize(bytes);
-    if (!in.read(r.measure_state.data(), static_cast<std::streamsize>(bytes)) || in.get() != '\n' || !(in >> word)) {
-      throw InputError(where, "run record: measurement state truncated");
-    }
-  }
+  // The optional blocks, in the order serialize() writes them.
+  const std::pair<const char*, std::string*> blocks[] = {
+      {"measure", &r.measure_state}, {"solver", &r.solver_state}, {"solver_rows", &r.solver_rows}};
+  for (const auto& [name, block] : blocks)
+    if (word == name) read_block(in, blob.size(), *block, word, where, name);
   if (word != "thermo") throw InputError(where, "run record: missing thermo rows");
   in.get();
   r.thermo_rows.assign(std::istreambuf_iterator<char>(in), {});

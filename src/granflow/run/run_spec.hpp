@@ -7,6 +7,7 @@
 #include "granflow/measure/measure_spec.hpp"
 #include "granflow/scene/chute_spec.hpp"
 #include "granflow/scene/shear_cell_spec.hpp"
+#include "granflow/solver/contact_dynamics/cd_settings.hpp"
 #include "granflow/solver/soft_sphere/blowup_guard.hpp"
 
 namespace granflow {
@@ -46,7 +47,7 @@ enum class LeverArm { mid_overlap, full_radius };
 // The geometry a run builds: the gravity-driven chute (SPEC.md §1, [chute]) or the
 // shear cell (SPEC.md §2, [shear_cell]).
 enum class SceneKind { chute, shear_cell };
-// The solver: soft-sphere MD (SPEC.md §3) or contact dynamics (SPEC.md §4, not wired yet).
+// The solver: soft-sphere MD (SPEC.md §3) or contact dynamics (SPEC.md §4, [contact_dynamics]).
 enum class Method { soft_sphere, contact_dynamics };
 
 struct RunSpec {
@@ -70,6 +71,7 @@ struct SimulationSpec {
   InputSpec input;
   LeverArm lever_arm = LeverArm::mid_overlap;  // [contact] lever_arm
   MeasureSpec measure;                         // [measure]: profiles, wall stresses, SFD detection
+  ContactDynamicsSettings contact_dynamics;    // [contact_dynamics]: used when run.method = "contact_dynamics"
 };
 
 }  // namespace granflow

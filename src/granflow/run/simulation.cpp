@@ -19,6 +19,7 @@
 #include "granflow/run/progress.hpp"
 #include "granflow/run/restart_check.hpp"
 #include "granflow/run/run_record.hpp"
+#include "granflow/run/stepper.hpp"
 #include "granflow/scene/chute.hpp"
 #include "granflow/scene/from_lammps_data.hpp"
 #include "granflow/scene/shear_cell.hpp"
@@ -54,7 +55,7 @@ MeasureContext measure_context(const SimulationSpec& spec, std::size_t mobile) {
 // The observers of a run and where they write. Each is scheduled by its trigger.
 class RunOutputs {
  public:
-  RunOutputs(const SimulationSpec& spec, const World& w, RunRecord record, std::ostream& log)
+  RunOutputs(const SimulationSpec& spec, const World& w, RunRecord record, const Stepper& stepper, std::ostream& log)
       : dir_(spec.output.dir),
         thermo_(PeriodicTrigger::from_interval(spec.output.thermo_interval, w.dt)),
         snapshot_(PeriodicTrigger::from_interval(spec.output.snapshot_interval, w.dt)),
@@ -63,6 +64,7 @@ class RunOutputs {
         dump_format_(spec.output.dump_format),
         dump_forces_(spec.output.dump_columns == DumpColumns::forces),
         with_top_(!w.bodies.empty()),
+        stepper_(stepper),
         log_(log) {
     if (spec.measure.enabled) start_measurement(spec, w);
   }
@@ -92,14 +94,13 @@ class RunOutputs {
     record_.snapshots.emplace_back(w.time, file);
     if (dump_format_ != DumpFormat::lammps) write_pvd(dir_ / "grains.pvd", record_.snapshots);
   }
-  void write_state(const World& w, const char* name) const {
-    if (!measure_) {
-      write_checkpoint(dir_ / name, w, record_.serialize());
-      return;
-    }
-    RunRecord with_measure = record_;
-    with_measure.measure_state = measure_->save();
-    write_checkpoint(dir_ / name, w, with_measure.serialize());
+  void write_state(const World& w, const char* name) const { write_checkpoint(dir_ / name, w, full_record().serialize()); }
+  // The record with the measurement's and the solver's states: what a checkpoint holds.
+  RunRecord full_record() const {
+    RunRecord full = record_;
+    if (measure_) full.measure_state = measure_->save();
+    stepper_.save(full);
+    return full;
   }
   // [measure]: the run ends once the averaging after the SFD time is complete.
   bool measurement_finished(std::uint64_t step) const { return measure_ && measure_->finished(step); }
@@ -117,6 +118,7 @@ class RunOutputs {
   }
   void flush_thermo() {
     write_file_atomic(dir_ / "thermo.csv", thermo_csv_header(with_top_) + record_.thermo_rows);
+    stepper_.write_log(dir_.string());
     rows_since_flush_ = 0;
   }
   const RunRecord& record() const { return record_; }
@@ -131,6 +133,7 @@ class RunOutputs {
   DumpFormat dump_format_;
   bool dump_forces_;
   bool with_top_;  // thermo.csv has the top wall's columns (a shear cell)
+  const Stepper& stepper_;
   std::ostream& log_;
   std::optional<Measurement> measure_;
 
@@ -157,20 +160,22 @@ struct Start {
   bool fresh = true;
 };
 
-Start start_world(const SimulationSpec& spec, const std::optional<fs::path>& restart, std::ostream& log) {
+Start start_world(const SimulationSpec& spec, const std::optional<fs::path>& restart, Stepper& stepper,
+                  std::ostream& log) {
   if (restart) {
     LoadedCheckpoint ck = read_checkpoint(*restart);
-    check_restart_matches(spec, ck.world, restart->string());
-    log << fmt::format("restarting from {} at step {} (t = {:.6g})\n", restart->string(), ck.world.step,
-                       ck.world.time);
-    return {std::move(ck.world), RunRecord::parse(ck.run_blob, restart->string()), false};
+    Start s{std::move(ck.world), RunRecord::parse(ck.run_blob, restart->string()), false};
+    stepper.restore(s.record, restart->string());  // first: a different method explains every other mismatch
+    check_restart_matches(spec, s.world, restart->string());
+    log << fmt::format("restarting from {} at step {} (t = {:.6g})\n", restart->string(), s.world.step, s.world.time);
+    return s;
   }
   if (!spec.input.lammps_data.empty()) {
     const std::string& file = spec.input.lammps_data;
     Start s{build_from_lammps_data(spec, read_lammps_data(file), file), {}, true};
     log << fmt::format("read {} grains from the LAMMPS data file {}: L_x = {}, theta = {} deg, W = {}\n",
                        s.world.particles.n_real, file, s.world.domain.lx, spec.chute.theta_deg, spec.chute.width);
-    prepare(s.world);
+    stepper.prepare_fresh(s.world);
     return s;
   }
   if (spec.run.scene == SceneKind::shear_cell) {
@@ -179,22 +184,27 @@ Start start_world(const SimulationSpec& spec, const std::optional<fs::path>& res
                        c.n_grains, c.wall_velocity, c.top_mass, spec.contact.mu_pw, c.lx, c.width, spec.run.seed);
     Start s{build_shear_cell(spec), {}, true};
     s.world.contact.lever_overlap_fraction = lever_overlap_fraction(spec.lever_arm);
-    prepare(s.world);
+    stepper.prepare_fresh(s.world);
     return s;
   }
   log << fmt::format("building chute: {} flowing grains, theta = {} deg, L_x = {}, W = {} (seed {})\n",
                      spec.chute.n_grains, spec.chute.theta_deg, spec.chute.lx, spec.chute.width, spec.run.seed);
   Start s{build_chute(spec), {}, true};
   s.world.contact.lever_overlap_fraction = lever_overlap_fraction(spec.lever_arm);
-  prepare(s.world);
+  stepper.prepare_fresh(s.world);
   return s;
 }
 
-void describe(const World& w, std::uint64_t end_step, std::ostream& log) {
+void describe(const World& w, std::uint64_t end_step, const Stepper& stepper, std::ostream& log) {
   std::size_t glued = 0, members = 0;
   for (std::size_t i = 0; i < w.particles.n_real; ++i) {
     glued += w.particles.glued[i] == kGluedGrain ? 1 : 0;
     members += body_of_flag(w.particles.glued[i]) >= 0 ? 1 : 0;
+  }
+  if (stepper.contact_dynamics()) {
+    log << fmt::format("contact dynamics (rigid grains): dt = {:.6g}, {} steps to t = {:.6g}\n", w.dt, end_step,
+                       static_cast<double>(end_step) * w.dt);
+    return;
   }
   const double tc = shortest_collision_time(w);
   log << fmt::format("grains: {} ({} glued in the bumpy base, {} flowing)\n", w.particles.n_real, glued,
@@ -209,21 +219,22 @@ void describe(const World& w, std::uint64_t end_step, std::ostream& log) {
 }  // namespace
 
 RunOutcome run_simulation(const SimulationSpec& spec, const std::optional<fs::path>& restart, std::ostream& log) {
-  Start s = start_world(spec, restart, log);
+  Stepper stepper(spec);
+  Start s = start_world(spec, restart, stepper, log);
   World& w = s.world;
   const auto end_step = static_cast<std::uint64_t>(std::llround(spec.run.duration / w.dt));
-  describe(w, end_step, log);
+  describe(w, end_step, stepper, log);
 
   fs::create_directories(spec.output.dir);
   write_file_atomic(fs::path(spec.output.dir) / "config.toml", to_toml(spec));
-  RunOutputs out(spec, w, std::move(s.record), log);
+  RunOutputs out(spec, w, std::move(s.record), stepper, log);
   if (s.fresh) {
     out.add_thermo(w);
     if (out.snapshot_due(0)) out.write_snapshot(w);
   }
   const PeriodicTrigger guard = PeriodicTrigger::from_interval(spec.run.guard_interval, w.dt);
   World last_good = w;
-  RunRecord last_good_record = out.record();
+  RunRecord last_good_record = out.full_record();
 
   RunOutcome outcome;
   outcome.grains = w.particles.n_real;
@@ -232,7 +243,7 @@ RunOutcome run_simulation(const SimulationSpec& spec, const std::optional<fs::pa
   const std::uint64_t first_step = w.step;
   while (w.step < end_step && !out.measurement_finished(w.step)) {
     try {
-      step(w, spec.safety);
+      stepper.advance(w);
     } catch (const BlowUpError& e) {
       outcome.blew_up = true;
       outcome.message = e.what();
@@ -244,7 +255,7 @@ RunOutcome run_simulation(const SimulationSpec& spec, const std::optional<fs::pa
     out.observe(w);
     if (guard(w.step)) {
       last_good = w;
-      last_good_record = out.record();
+      last_good_record = out.full_record();
     }
     progress.update(w.step, w.time);
   }
@@ -256,6 +267,7 @@ RunOutcome run_simulation(const SimulationSpec& spec, const std::optional<fs::pa
     if (!out.checkpoint_due(w.step)) out.write_state(w, "checkpoint.gfc");
   }
   out.flush_thermo();
+  log << stepper.summary();
   if (!outcome.blew_up) out.write_measurement();
   return outcome;
 }

@@ -104,17 +104,22 @@ void check_shear_cell(const ShearCellSpec& c, const NeighborSpec& n) {
   check_bumpy_walls(c.walls, "shear_cell.walls");
 }
 
-// The scene and solver choice. Contact dynamics is being written (SPEC.md §4); the key is
-// stored so that configs can name it, and refused until the solver is wired in.
+// The scene and solver choice; contact dynamics checks its own settings and needs its
+// candidate distance inside the Verlet skin (every pair closer than it is in the list).
 void check_scene_and_method(const SimulationSpec& spec) {
   if (spec.run.scene != SceneKind::chute && spec.run.scene != SceneKind::shear_cell) {
     throw InputError("run.scene", fmt::format("must be \"chute\" or \"shear_cell\", got enum value {}",
                                               static_cast<int>(spec.run.scene)));
   }
   if (spec.run.method == Method::contact_dynamics) {
-    throw InputError("run.method", "\"contact_dynamics\" is not wired yet: use \"soft_sphere\"");
-  }
-  if (spec.run.method != Method::soft_sphere) {
+    validate(spec.contact_dynamics);
+    if (!(spec.contact_dynamics.alert_distance < spec.neighbor.skin))
+      throw InputError("contact_dynamics.alert_distance",
+                       fmt::format("must be below neighbor.skin ({}), got {}", spec.neighbor.skin,
+                                   spec.contact_dynamics.alert_distance));
+    if (!spec.input.lammps_data.empty())
+      throw InputError("input.lammps_data", "must be \"\" with run.method = \"contact_dynamics\"");
+  } else if (spec.run.method != Method::soft_sphere) {
     throw InputError("run.method", fmt::format("must be \"soft_sphere\" or \"contact_dynamics\", got enum value {}",
                                                static_cast<int>(spec.run.method)));
   }

@@ -1,21 +1,40 @@
 #pragma once
-// Per-thread accumulation buffers of the force stage. With a half neighbour list a
-// contact adds to two grains that may belong to different threads, so each thread sums
-// into its own force/torque arrays, reduced afterwards in a fixed thread order: results
-// are bit-identical run to run at a fixed thread count (and equal up to round-off across
-// thread counts) without atomics. One thread writes straight into the particle arrays.
+// Scratch of the force stage (not part of the state: rebuilt from the list when missing).
+//
+// Threads: with a half neighbour list a contact adds to two grains that may belong to
+// different threads. Thread range t owns list rows [row_split[t], row_split[t+1]) and
+// writes the forces of those grains straight into the particle arrays. What it adds to
+// grains beyond its rows (real j up to spill_end[t], and every ghost) goes to its small
+// spill buffers, which are added to the particle arrays after all threads are done, in
+// thread order: results are bit-identical run to run at a fixed thread count (and equal
+// up to round-off across thread counts) without atomics, and no buffer of the size of the
+// whole system is zeroed and summed each step.
 #include <cstdint>
 #include <vector>
 
 #include "granflow/core/vec3.hpp"
+#include "granflow/neighbor/wall_candidates.hpp"
 
 namespace granflow {
 
+struct ContactStats;  // state/world.hpp; complete wherever the scratch is used (std::vector allows this)
+
+// One thread range's additions to grains outside its rows.
+struct ThreadSpill {
+  std::vector<Vec3> force;   // [real j - row_end, then ghost j - n_real + window]
+  std::vector<Vec3> torque;  // same layout
+};
+
 struct ThreadScratch {
-  std::vector<std::vector<Vec3>> force;   // [thread][real grain]
-  std::vector<std::vector<Vec3>> torque;  // [thread][real grain]
-  std::vector<std::uint32_t> row_split;   // thread t takes list rows [row_split[t], row_split[t+1])
+  std::vector<ThreadSpill> spill;        // [thread range]
+  std::vector<std::uint32_t> row_split;  // thread range t takes list rows [row_split[t], row_split[t+1])
+  std::vector<std::uint32_t> spill_end;  // 1 + the largest real grain index range t adds to (>= its row end)
   std::uint64_t split_rebuild = ~std::uint64_t{0};  // World::rebuilds the split was made for
+  std::size_t split_ghosts = 0;                     // ghosts when the split was made
+  WallCandidates wall;                              // grains near a wall (neighbor/wall_candidates.hpp)
+  std::vector<Vec3> wall_partial;                   // [thread][wall] force of the grains on the walls
+  std::vector<ContactStats> pair_stats;             // [thread range]
+  std::vector<ContactStats> wall_stats;             // [thread]
 };
 
 }  // namespace granflow

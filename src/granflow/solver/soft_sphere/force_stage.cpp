@@ -28,43 +28,86 @@ void merge(ContactStats& into, const ContactStats& s) {
   }
 }
 
-// Grain–grain contacts of list rows [row_begin, row_end), summed into force/torque.
+// One thread range of list rows and where its reactions on other grains go.
+struct RowRange {
+  std::uint32_t begin;   // first row
+  std::uint32_t end;     // one past the last row: grains [begin, end) are written directly
+  std::uint32_t window;  // spill slots of real grains [end, end + window); ghosts follow
+};
+
+// Gravity on the grains of a range (the first force the stage writes on them).
+void apply_gravity(World& w, const RowRange& r) {
+  Particles& p = w.particles;
+  for (std::uint32_t i = r.begin; i < r.end; ++i) {
+    p.force[i] = p.mass[i] * w.gravity;
+    p.torque[i] = {};
+  }
+}
+
+// Grain–grain contacts of the rows of range r: forces on grains [r.begin, r.end) summed
+// straight into the particle arrays, on other real grains and on ghosts into the spill.
 // n points from j to i. The contact point sits at lever arms a_i = r_i - f delta and
 // a_j = r_j - f delta from the centres (f = 1/2 by default: mid-overlap, a_i + a_j =
 // |x_i - x_j|, so the torques conserve angular momentum exactly; f = 0 is LAMMPS's full
 // radius). The contact points move at v_i - a_i (omega_i x n) and v_j + a_j (omega_j x n).
-void pair_rows(World& w, std::uint32_t row_begin, std::uint32_t row_end, Vec3* force, Vec3* torque,
-               ContactStats& stats_out) {
-  // Statistics gather on the stack: per-thread slots side by side would share a cache
-  // line and every contact would bounce it between the cores.
-  ContactStats stats;
+//
+// The hot loop (66 % of a step before tuning) works on raw pointers, with grain i's data in
+// locals: every store through a Vec3* could alias the particle arrays, and the compiler
+// would otherwise reload them for every entry. (Measured with callgrind: summing row i's
+// force in locals and storing it once, or splitting each row into owned / spilled / ghost
+// runs, both cost more instructions than this.)
+void pair_rows(World& w, const RowRange& r, ThreadSpill& spill, ContactStats& stats_out) {
+  ContactStats stats;  // on the stack: adjacent per-thread slots would share a cache line
   Particles& p = w.particles;
   const ContactModel& law = w.contact;
-  VerletList& list = w.list;
-  for (std::uint32_t i = row_begin; i < row_end; ++i) {
-    for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
-      const std::uint32_t j = list.neighbor[k];
-      const Vec3 d = p.pos[i] - p.pos[j];
-      const double rsum = p.radius[i] + p.radius[j];
+  const Vec3* pos = p.pos.data();
+  const Vec3* vel = p.vel.data();
+  const Vec3* omega = p.omega.data();
+  const double* radius = p.radius.data();
+  const double* inv_mass = p.inv_mass.data();
+  Vec3* force = p.force.data();
+  Vec3* torque = p.torque.data();
+  Vec3* spill_force = spill.force.data();
+  Vec3* spill_torque = spill.torque.data();
+  const std::uint32_t* row_start = w.list.row_start.data();
+  const std::uint32_t* neighbor = w.list.neighbor.data();
+  Vec3* shear = w.list.shear.data();
+  const auto n_real = static_cast<std::uint32_t>(p.n_real);
+  const double lever = law.lever_overlap_fraction;
+  const double dt = w.dt;
+  for (std::uint32_t i = r.begin; i < r.end; ++i) {
+    const Vec3 x_i = pos[i];
+    const Vec3 v_i = vel[i];
+    const Vec3 w_i = omega[i];
+    const double r_i = radius[i];
+    const double im_i = inv_mass[i];
+    for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) {
+      const std::uint32_t j = neighbor[k];
+      const Vec3 d = x_i - pos[j];
+      const double rsum = r_i + radius[j];
       const double dist2 = norm2(d);
       if (dist2 >= rsum * rsum) {
-        list.shear[k] = {};
+        shear[k] = {};
         continue;
       }
       const double dist = std::sqrt(dist2);
       const Vec3 n = d * (1.0 / dist);
       const double delta = rsum - dist;
-      const double arm_i = p.radius[i] - law.lever_overlap_fraction * delta;
-      const double arm_j = p.radius[j] - law.lever_overlap_fraction * delta;
-      const Vec3 v_rel = p.vel[i] - p.vel[j] - cross(arm_i * p.omega[i] + arm_j * p.omega[j], n);
-      const double m_eff = 1.0 / (p.inv_mass[i] + p.inv_mass[j]);
-      const ContactForce f = contact_force(law, n, delta, v_rel, m_eff, law.mu_pp, w.dt, list.shear[k]);
-      const std::uint32_t owner_j = j < p.n_real ? j : p.ghost_owner[j - p.n_real];
+      const double arm_i = r_i - lever * delta;
+      const double arm_j = radius[j] - lever * delta;
+      const Vec3 v_rel = v_i - vel[j] - cross(arm_i * w_i + arm_j * omega[j], n);
+      const double m_eff = 1.0 / (im_i + inv_mass[j]);
+      const ContactForce f = contact_force(law, n, delta, v_rel, m_eff, law.mu_pp, dt, shear[k]);
       const Vec3 n_x_ft = cross(n, f.tangential);  // torque_i = (-a_i n) x F_t, torque_j = (a_j n) x (-F_t)
       force[i] += f.total;
-      force[owner_j] -= f.total;
       torque[i] -= arm_i * n_x_ft;
-      torque[owner_j] -= arm_j * n_x_ft;
+      // Reaction on j: its own slot when range r owns j, else its spill slot.
+      const bool direct = j < r.end;
+      const std::uint32_t slot = direct ? j : (j < n_real ? j - r.end : j - n_real + r.window);
+      Vec3* fj = direct ? force : spill_force;
+      Vec3* tj = direct ? torque : spill_torque;
+      fj[slot] -= f.total;
+      tj[slot] -= arm_j * n_x_ft;
       note_overlap(stats, delta, p.id[i]);
     }
   }
@@ -77,79 +120,71 @@ void pair_rows(World& w, std::uint32_t row_begin, std::uint32_t row_end, Vec3* f
 // cell, z slowest, so the dense bottom and the dilute top would otherwise land on
 // different threads.) Contact is judged at the reference positions of the build, so a
 // restarted run, which rebuilds the same list from them, makes the same split: the split
-// fixes how forces are grouped into the thread buffers, hence their rounding.
-void split_rows(World& w, int threads) {
+// fixes how forces are grouped into the spill buffers, hence their rounding.
+void split_rows(World& w, std::size_t ranges) {
   ThreadScratch& s = w.scratch;
-  const auto nt = static_cast<std::size_t>(threads);
-  if (s.split_rebuild == w.rebuilds && s.row_split.size() == nt + 1) return;
   const Particles& p = w.particles;
+  if (s.split_rebuild == w.rebuilds && s.row_split.size() == ranges + 1 && s.split_ghosts == p.size() - p.n_real)
+    return;
   const VerletList& list = w.list;
   const Vec3 period{w.domain.lx, 0.0, 0.0};
   const auto ref_of = [&](std::uint32_t j) {
     return j < p.n_real ? w.ref_pos[j] : w.ref_pos[p.ghost_owner[j - p.n_real]] - period;
   };
-  const std::size_t rows = list.row_start.size() - 1;
+  const auto rows = static_cast<std::uint32_t>(p.n_real);
   std::vector<double> cost(rows + 1, 0.0);  // cumulative cost before each row
-  for (std::uint32_t r = 0; r < rows; ++r) {
+  for (std::uint32_t i = 0; ranges > 1 && i < rows; ++i) {
     double c = 0.0;
-    for (std::uint32_t k = list.row_start[r]; k < list.row_start[r + 1]; ++k) {
+    for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
       const std::uint32_t j = list.neighbor[k];
-      const double rsum = p.radius[r] + p.radius[j];
-      c += norm2(w.ref_pos[r] - ref_of(j)) < rsum * rsum ? 5.0 : 1.0;
+      const double rsum = p.radius[i] + p.radius[j];
+      c += norm2(w.ref_pos[i] - ref_of(j)) < rsum * rsum ? 5.0 : 1.0;
     }
-    cost[r + 1] = cost[r] + c;
+    cost[i + 1] = cost[i] + c;
   }
-  s.row_split.assign(nt + 1, static_cast<std::uint32_t>(rows));
+  s.row_split.assign(ranges + 1, rows);
   s.row_split[0] = 0;
-  std::size_t row = 0;
-  for (std::size_t t = 1; t < nt; ++t) {
-    const double target = cost[rows] * static_cast<double>(t) / static_cast<double>(nt);
+  std::uint32_t row = 0;
+  for (std::size_t t = 1; t < ranges; ++t) {
+    const double target = cost[rows] * static_cast<double>(t) / static_cast<double>(ranges);
     while (row < rows && cost[row] < target) ++row;
-    s.row_split[t] = static_cast<std::uint32_t>(row);
+    s.row_split[t] = row;
+  }
+  // The real grains each range reaches beyond its rows: the width of its spill window.
+  s.spill_end.assign(ranges, 0);
+  for (std::size_t t = 0; t < ranges; ++t) {
+    std::uint32_t end = s.row_split[t + 1];
+    for (std::uint32_t k = list.row_start[s.row_split[t]]; k < list.row_start[s.row_split[t + 1]]; ++k)
+      if (list.neighbor[k] < rows) end = std::max(end, list.neighbor[k] + 1);
+    s.spill_end[t] = end;
   }
   s.split_rebuild = w.rebuilds;
+  s.split_ghosts = p.size() - p.n_real;
 }
 
-// Threaded pair contacts: each thread sums its rows into its own buffers, then the
-// buffers are added to the particle arrays grain by grain, in thread order.
-void pair_contacts_threaded(World& w, int threads) {
+RowRange range_of(const ThreadScratch& s, std::size_t t) {
+  return {s.row_split[t], s.row_split[t + 1], s.spill_end[t] - s.row_split[t + 1]};
+}
+
+// Adds the spill buffers to the particle arrays, range by range in order (fixed rounding).
+// Ghost g's slot goes to its owner.
+void fold_spills(World& w) {
   Particles& p = w.particles;
   ThreadScratch& s = w.scratch;
-  const std::size_t n = p.n_real;
-  s.force.resize(static_cast<std::size_t>(threads));
-  s.torque.resize(static_cast<std::size_t>(threads));
-  split_rows(w, threads);
-  std::vector<ContactStats> stats(static_cast<std::size_t>(threads));
-#pragma omp parallel num_threads(threads)
-  {
-    // Row range t is done by thread t mod team size: OpenMP may grant a smaller team
-    // (OMP_THREAD_LIMIT, OMP_DYNAMIC), and every range must still be computed.
-    const auto team = static_cast<std::size_t>(omp_get_num_threads());
-    for (auto t = static_cast<std::size_t>(omp_get_thread_num()); t < s.force.size(); t += team) {
-      s.force[t].assign(n, Vec3{});
-      s.torque[t].assign(n, Vec3{});
-      pair_rows(w, s.row_split[t], s.row_split[t + 1], s.force[t].data(), s.torque[t].data(), stats[t]);
+  const std::size_t ghosts = p.size() - p.n_real;
+  for (std::size_t t = 0; t < s.spill.size(); ++t) {
+    const RowRange r = range_of(s, t);
+    const ThreadSpill& sp = s.spill[t];
+    for (std::uint32_t k = 0; k < r.window; ++k) {
+      p.force[r.end + k] += sp.force[k];
+      p.torque[r.end + k] += sp.torque[k];
     }
-#pragma omp barrier
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      for (std::size_t q = 0; q < s.force.size(); ++q) {
-        p.force[i] += s.force[q][i];
-        p.torque[i] += s.torque[q][i];
-      }
+    for (std::size_t g = 0; g < ghosts; ++g) {
+      const std::uint32_t o = p.ghost_owner[g];
+      p.force[o] += sp.force[r.window + g];
+      p.torque[o] += sp.torque[r.window + g];
     }
   }
-  for (const ContactStats& st : stats) merge(w.stats, st);
-}
-
-void pair_contacts(World& w) {
-  const int threads = stage_threads(w.particles.n_real);
-  if (threads <= 1) {
-    const auto rows = static_cast<std::uint32_t>(w.particles.n_real);
-    pair_rows(w, 0, rows, w.particles.force.data(), w.particles.torque.data(), w.stats);
-    return;
-  }
-  pair_contacts_threaded(w, threads);
 }
 
 // Grain–wall contacts of one grain: each wall is a grain of infinite mass and radius
@@ -163,7 +198,7 @@ void wall_contacts_of(World& w, std::uint32_t i, Vec3* wall_force, ContactStats&
     Vec3& xi = w.wall_shear[i * nw + q];
     Vec3& on_grain = w.wall_contact_force[i * nw + q];
     const double delta = p.radius[i] - wall.gap(p.pos[i]);
-    if (delta <= 0.0 || p.glued[i]) {
+    if (delta <= 0.0) {
       xi = {};
       on_grain = {};
       continue;
@@ -180,49 +215,83 @@ void wall_contacts_of(World& w, std::uint32_t i, Vec3* wall_force, ContactStats&
   }
 }
 
-// All grain–wall contacts; per-thread wall totals and statistics merged in thread order.
-void wall_contacts(World& w) {
+// Chooses the wall candidates again when the list or a wall moved; the grains left out
+// have no wall contact until then, so their wall history and wall force are zero.
+void refresh_wall_candidates(World& w) {
+  const Particles& p = w.particles;
   const std::size_t nw = w.walls.size();
-  const auto n = static_cast<std::uint32_t>(w.particles.n_real);
-  w.wall_contact_force.resize(w.particles.n_real * nw);
-  const int threads = stage_threads(w.particles.n_real);
-  std::vector<Vec3> partial(static_cast<std::size_t>(threads) * nw);
-  std::vector<ContactStats> stats(static_cast<std::size_t>(threads));
-#pragma omp parallel num_threads(threads)
-  {
-    // Thread-local sums, stored once at the end (no cache line shared while summing).
-    std::vector<Vec3> local(nw);
-    ContactStats local_stats;
-#pragma omp for schedule(static)
-    for (std::uint32_t i = 0; i < n; ++i) wall_contacts_of(w, i, local.data(), local_stats);
-    const auto t = static_cast<std::size_t>(omp_get_thread_num());
-    std::copy(local.begin(), local.end(), partial.begin() + static_cast<std::ptrdiff_t>(t * nw));
-    stats[t] = local_stats;
-  }
-  w.wall_force.assign(nw, Vec3{});
-  for (std::size_t t = 0; t < stats.size(); ++t) {
-    for (std::size_t q = 0; q < nw; ++q) w.wall_force[q] += partial[t * nw + q];
-    merge(w.stats, stats[t]);
+  WallCandidates& c = w.scratch.wall;
+  if (c.valid(w.rebuilds, p.n_real, w.walls, w.skin) && w.wall_contact_force.size() == p.n_real * nw) return;
+  c.choose(p, w.ref_pos.size() == p.n_real ? w.ref_pos : p.pos, w.walls, w.skin, w.rebuilds);
+  w.wall_shear.resize(p.n_real * nw);
+  w.wall_contact_force.assign(p.n_real * nw, Vec3{});
+  std::size_t next = 0;  // index into the ascending candidate list
+  for (std::uint32_t i = 0; i < p.n_real; ++i) {
+    if (next < c.grain.size() && c.grain[next] == i) {
+      ++next;
+      continue;
+    }
+    std::fill_n(w.wall_shear.begin() + static_cast<std::ptrdiff_t>(i * nw), nw, Vec3{});
   }
 }
 
-void apply_gravity(World& w) {
-  Particles& p = w.particles;
-  const auto n = static_cast<std::ptrdiff_t>(p.n_real);
-#pragma omp parallel for schedule(static) num_threads(stage_threads(p.n_real))
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    p.force[i] = p.mass[i] * w.gravity;
-    p.torque[i] = {};
+// Per-thread wall totals sit this many Vec3 apart: more than a cache line between the
+// blocks of two threads, so summing them shares no line.
+std::size_t wall_stride(std::size_t walls) { return walls + 4; }
+
+// The whole stage in one parallel region (one fork/join per step): each range its gravity
+// and pair rows, then the spills in order, then the wall candidates split statically.
+void forces_parallel(World& w, int threads) {
+  ThreadScratch& s = w.scratch;
+  const Particles& p = w.particles;
+  const auto ranges = static_cast<std::size_t>(threads);
+  const std::size_t nw = w.walls.size();
+  split_rows(w, ranges);
+  refresh_wall_candidates(w);
+  s.spill.resize(ranges);
+  s.pair_stats.assign(ranges, ContactStats{});
+  s.wall_stats.assign(ranges, ContactStats{});
+  s.wall_partial.assign(ranges * wall_stride(nw), Vec3{});
+  const std::size_t ghosts = p.size() - p.n_real;
+  const auto candidates = static_cast<std::ptrdiff_t>(s.wall.grain.size());
+#pragma omp parallel num_threads(threads)
+  {
+    // Range t is done by thread t mod team size: OpenMP may grant a smaller team
+    // (OMP_THREAD_LIMIT, OMP_DYNAMIC), and every range must still be computed.
+    const auto team = static_cast<std::size_t>(omp_get_num_threads());
+    const auto me = static_cast<std::size_t>(omp_get_thread_num());
+    for (std::size_t t = me; t < ranges; t += team) {
+      const RowRange r = range_of(s, t);
+      s.spill[t].force.assign(r.window + ghosts, Vec3{});
+      s.spill[t].torque.assign(r.window + ghosts, Vec3{});
+      apply_gravity(w, r);
+      pair_rows(w, r, s.spill[t], s.pair_stats[t]);
+    }
+#pragma omp barrier
+#pragma omp single
+    fold_spills(w);
+    ContactStats wall_stats;
+    Vec3* wall_force = s.wall_partial.data() + me * wall_stride(nw);
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t c = 0; c < candidates; ++c) wall_contacts_of(w, s.wall.grain[c], wall_force, wall_stats);
+    s.wall_stats[me] = wall_stats;
   }
 }
 
 }  // namespace
 
 void compute_forces(World& w) {
+  const int threads = stage_threads(w.particles.n_real);
+  forces_parallel(w, threads);
+  const ThreadScratch& s = w.scratch;
+  const std::size_t nw = w.walls.size();
   w.stats = {};
-  apply_gravity(w);
-  pair_contacts(w);
-  wall_contacts(w);
+  for (const ContactStats& st : s.pair_stats) merge(w.stats, st);
+  w.wall_force.assign(nw, Vec3{});
+  for (std::size_t t = 0; t < s.wall_stats.size(); ++t) {
+    for (std::size_t q = 0; q < nw; ++q) w.wall_force[q] += s.wall_partial[t * wall_stride(nw) + q];
+    merge(w.stats, s.wall_stats[t]);
+  }
 }
 
 }  // namespace granflow

@@ -1,0 +1,104 @@
+#include "granflow/run/stepper.hpp"
+
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "granflow/core/atomic_file.hpp"
+#include "granflow/core/error.hpp"
+#include "granflow/io/cd_records_io.hpp"
+#include "granflow/solver/contact_dynamics/cd_step.hpp"
+#include "granflow/solver/soft_sphere/loaded_body_motion.hpp"
+#include "granflow/solver/soft_sphere/step.hpp"
+
+namespace granflow {
+
+namespace {
+
+constexpr const char* kSolverHeader =
+    "# contact dynamics, one row per step: NLGS sweeps, the deciding LMGC90 norm over the tolerance at the\n"
+    "# last check, converged (0: the step hit max_iterations), candidate and active contacts, colours,\n"
+    "# contacts in the serial group, largest interpenetration after the step (<d>)\n"
+    "step,time,iterations,error,converged,contacts,active,colours,serial,max_penetration\n";
+
+// The flat plane of a loaded body (the shear cell's top) follows the body's displacement,
+// as the soft-sphere drift does: offset' = offset + dz (n . a), and moves at V a.
+void move_body_walls(World& w, const std::vector<double>& displacement_before) {
+  for (std::size_t b = 0; b < w.bodies.size(); ++b) {
+    const std::size_t q = body_wall(w, b);
+    if (q >= w.walls.size()) continue;
+    const LoadedBody& body = w.bodies[b];
+    PlaneWall& wall = w.walls[q];
+    wall.offset += (body.displacement - displacement_before[b]) * dot(wall.normal, body.axis);
+    wall.velocity = body.velocity * body.axis;
+  }
+}
+
+}  // namespace
+
+Stepper::Stepper(const SimulationSpec& spec)
+    : method_(spec.run.method), limits_(spec.safety), cd_(spec.contact_dynamics) {}
+
+void Stepper::prepare_fresh(World& w) {
+  if (!contact_dynamics()) {
+    prepare(w);
+    return;
+  }
+  w.dt = cd_.dt;
+  cd_prepare(w, cd_state_);
+}
+
+// A checkpoint of a contact-dynamics run always holds the solver's records, and one of a
+// soft-sphere run never does: a restart continues the same method.
+void Stepper::restore(const RunRecord& record, const std::string& where) {
+  if (contact_dynamics() == record.solver_state.empty())
+    throw InputError("run.method", fmt::format("is \"{}\" in the config but checkpoint {} was written by the other "
+                                               "solver; a restart continues the same method",
+                                               contact_dynamics() ? "contact_dynamics" : "soft_sphere", where));
+  if (!contact_dynamics()) return;
+  rows_ = record.solver_rows;
+  cd_state_ = cd_state_from_records(decode_cd_records(record.solver_state, where));
+}
+
+void Stepper::advance(World& w) {
+  if (!contact_dynamics()) {
+    step(w, limits_);
+    return;
+  }
+  std::vector<double> before(w.bodies.size());
+  for (std::size_t b = 0; b < w.bodies.size(); ++b) before[b] = w.bodies[b].displacement;
+  const CdStepReport r = cd_step(w, cd_state_, cd_);
+  move_body_walls(w, before);
+  rows_ += fmt::format("{},{:.10g},{},{:.6g},{},{},{},{},{},{:.6g}\n", w.step, w.time, r.iterations, r.error,
+                       r.converged ? 1 : 0, r.contacts, r.active, r.colours, r.serial, r.max_penetration);
+}
+
+void Stepper::save(RunRecord& record) const {
+  if (!contact_dynamics()) return;
+  record.solver_state = encode_cd_records(cd_to_records(cd_state_));
+  record.solver_rows = rows_;
+}
+
+void Stepper::write_log(const std::string& dir) const {
+  if (contact_dynamics()) write_file_atomic(std::filesystem::path(dir) / "solver.csv", kSolverHeader + rows_);
+}
+
+std::string Stepper::summary() const {
+  if (!contact_dynamics()) return {};
+  const CdRunCounters& c = cd_state_.counters;
+  std::string hist;
+  for (std::size_t b = 0; b < c.iteration_histogram.size(); ++b) {
+    if (c.iteration_histogram[b] == 0) continue;
+    const std::uint64_t lo = b == 0 ? 0 : (1ULL << (b - 1)), hi = b == 0 ? 0 : (1ULL << b) - 1;
+    hist += fmt::format(" [{}-{}]:{}", lo, hi, c.iteration_histogram[b]);
+  }
+  const double mean = c.steps > 0 ? static_cast<double>(c.total_iterations) / static_cast<double>(c.steps) : 0.0;
+  return fmt::format(
+      "contact dynamics: {} steps, {:.1f} NLGS sweeps per step on average, {} steps hit max_iterations = {}{}\n"
+      "contact dynamics: sweeps per step (histogram){}\n"
+      "contact dynamics: largest interpenetration over the run {:.3g} <d>\n",
+      c.steps, mean, c.capped_steps, cd_.max_iterations, c.capped_steps > 0 ? " (NOT converged; see solver.csv)" : "",
+      hist, c.max_penetration);
+}
+
+}  // namespace granflow

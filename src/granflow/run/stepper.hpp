@@ -1,0 +1,43 @@
+#pragma once
+// The solver of a run (run.method): soft-sphere MD (SPEC.md §3) or contact dynamics
+// (SPEC.md §4), behind the few calls the run loop makes, so the loop, the scenes and the
+// observers are the same for both. Contact dynamics keeps its warm start and counters here
+// and logs every step (iterations, final error, contacts, penetration) to solver.csv.
+#include <ostream>
+#include <string>
+
+#include "granflow/run/run_record.hpp"
+#include "granflow/run/run_spec.hpp"
+#include "granflow/solver/contact_dynamics/cd_state.hpp"
+#include "granflow/state/world.hpp"
+
+namespace granflow {
+
+class Stepper {
+ public:
+  explicit Stepper(const SimulationSpec& spec);
+
+  bool contact_dynamics() const { return method_ == Method::contact_dynamics; }
+  // A freshly built world: its time step and the solver's first evaluation.
+  void prepare_fresh(World& w);
+  // A restart: the solver's state from the checkpoint's run record.
+  void restore(const RunRecord& record, const std::string& where);
+  // One step; throws BlowUpError as the solver's guard finds one.
+  void advance(World& w);
+  // The solver's state and step log into a record that goes into a checkpoint.
+  void save(RunRecord& record) const;
+  // solver.csv (contact dynamics only), written atomically.
+  void write_log(const std::string& dir) const;
+  // End-of-run lines: steps that hit the iteration cap, the iteration histogram, the
+  // largest interpenetration ("" for soft-sphere runs).
+  std::string summary() const;
+
+ private:
+  Method method_;
+  SafetyLimits limits_;
+  ContactDynamicsSettings cd_;
+  ContactDynamicsState cd_state_;
+  std::string rows_;  // solver.csv rows so far
+};
+
+}  // namespace granflow
