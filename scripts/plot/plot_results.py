@@ -78,6 +78,10 @@ def run_label(m, root):
     for key in ("M_tilde", "m_tilde"):
         if key in m:
             parts.append(r"$\tilde{M}=%g$" % m[key])
+    if m.get("method") == "contact_dynamics":
+        parts.append("CD")
+    elif m.get("method") == "soft_sphere" and m.get("geometry") == "shear_cell":
+        parts.append("MD")
     return ", ".join(parts) if parts else os.path.basename(os.path.normpath(root))
 
 

@@ -116,11 +116,11 @@ std::string Measurement::json() const {
     scene = fmt::format("\"theta_deg\":{},", json_number(context_.theta_deg));
   }
   return fmt::format(
-      "{{\"geometry\":\"{}\",{}\"mu_pw\":{},\"mu_pp\":{},\"lx\":{},\"width\":{},\"n_grains\":{},"
+      "{{\"geometry\":\"{}\",\"method\":\"{}\",{}\"mu_pw\":{},\"mu_pp\":{},\"lx\":{},\"width\":{},\"n_grains\":{},"
       "\"sfd_reached\":{},\"sfd_time\":{},\"averaging_start\":{},\"averaging_end\":{},\"samples\":{},"
       "\"bin_width\":{},\"kernel\":\"{}\",\"forces\":{{\"base_x\":{},\"base_x_err\":{},\"sidewalls_x\":{},"
       "\"sidewalls_x_err\":{},\"gravity_x\":{}{}}}}}\n",
-      context_.geometry, scene, json_number(context_.mu_pw), json_number(context_.mu_pp), json_number(context_.lx),
+      context_.geometry, context_.method, scene, json_number(context_.mu_pw), json_number(context_.mu_pp), json_number(context_.lx),
       json_number(context_.width), context_.n_grains, sfd_reached() ? "true" : "false",
       sfd_reached() ? json_number(sfd_time()) : "null", value(sfd_time()), value(last_sample_time_), samples(),
       json_number(spec_.bin_width), kernel_name, value(forces_.mean(F::base)), value(forces_.error(F::base)),

@@ -28,6 +28,7 @@ namespace granflow {
 // What measure.json records about the run besides the measurement.
 struct MeasureContext {
   std::string geometry = "chute";  // "chute" or "shear_cell" (a top wall: its height is an SFD signal)
+  std::string method = "soft_sphere";  // the solver: "soft_sphere" or "contact_dynamics"
   double theta_deg = 0, mu_pw = 0, mu_pp = 0;
   double wall_velocity = 0, top_mass = 0;  // shear cell: V~ and M~
   double top_load = 0;                     // shear cell: the top wall's weight M g, m g

@@ -38,6 +38,7 @@ MeasureContext measure_context(const SimulationSpec& spec, std::size_t mobile) {
   c.mu_pw = spec.contact.mu_pw;
   c.mu_pp = spec.contact.mu_pp;
   c.n_grains = mobile;
+  c.method = spec.run.method == Method::contact_dynamics ? "contact_dynamics" : "soft_sphere";
   if (spec.run.scene == SceneKind::shear_cell) {
     c.geometry = "shear_cell";
     c.lx = spec.shear_cell.lx;
