@@ -50,9 +50,8 @@ Runs select(const std::vector<RunResults>& all, const std::string& geometry,
 }
 
 Value summary_value(const RunResults& r, std::initializer_list<const char*> keys) {
-  std::vector<const char*> k(keys);
   const nlohmann::json* at = &r.summary;
-  for (const char* key : k) {
+  for (const char* key : keys) {
     if (!at->is_object() || !at->contains(key)) return {};
     at = &(*at)[key];
   }

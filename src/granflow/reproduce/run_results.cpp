@@ -16,18 +16,6 @@ double number_or(const nlohmann::json& j, const char* key, double fallback) {
 
 }  // namespace
 
-std::optional<double> summary_number(const nlohmann::json& j, std::initializer_list<const char*> keys) {
-  const nlohmann::json* at = &j;
-  for (const char* k : keys) {
-    if (!at->is_object()) return std::nullopt;
-    const auto it = at->find(k);
-    if (it == at->end()) return std::nullopt;
-    at = &*it;
-  }
-  if (!at->is_number()) return std::nullopt;
-  return at->get<double>();
-}
-
 std::optional<RunResults> load_run_results(const std::string& name, const fs::path& dir, std::string& why) {
   const fs::path prof = dir / "profiles";
   for (const char* f : {"measure.json", "profile_z.csv", "profile_yz.csv", "wall_z.csv"}) {

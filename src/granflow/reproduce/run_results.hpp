@@ -33,7 +33,4 @@ struct RunResults {
 // wall_z.csv}; nullopt (with the reason in `why`) when the run left no complete results.
 std::optional<RunResults> load_run_results(const std::string& name, const std::filesystem::path& dir, std::string& why);
 
-// A number of summary.json at a path of keys ("zones", "D", "fit", "length", "value"), or nullopt.
-std::optional<double> summary_number(const nlohmann::json& j, std::initializer_list<const char*> keys);
-
 }  // namespace granflow
