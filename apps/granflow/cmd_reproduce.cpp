@@ -91,12 +91,6 @@ void draw_figures(const SweepSpec& sweep, const std::vector<RunResults>& results
   }
 }
 
-std::vector<JobResult> skipped_results(const std::vector<SweepJob>& jobs) {
-  std::vector<JobResult> out;
-  for (const SweepJob& j : jobs) out.push_back({j.name, job_state(j), 0, 0.0});
-  return out;
-}
-
 int reproduce(const ReproduceArgs& a) {
   if (a.quick == a.full) throw InputError("reproduce", "choose exactly one of --quick and --full");
   const SweepSpec sweep = load_sweep_manifest(a.sweep);
@@ -115,7 +109,11 @@ int reproduce(const ReproduceArgs& a) {
     return 0;
   }
   fs::create_directories(out);
-  std::vector<JobResult> ran = a.report_only ? skipped_results(jobs) : run_sweep(jobs, parallel, a.threads, std::cout);
+  const auto started = std::chrono::steady_clock::now();
+  std::vector<JobResult> ran =
+      a.report_only ? job_results_without_running(jobs) : run_sweep(jobs, parallel, a.threads, std::cout);
+  const double sweep_seconds =
+      a.report_only ? 0.0 : std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 
   ReportInput in;
   in.mode = mode;
@@ -123,6 +121,7 @@ int reproduce(const ReproduceArgs& a) {
   in.date = utc_now();
   in.sweep = &sweep;
   in.jobs = ran;
+  in.sweep_seconds = sweep_seconds;
   if (a.quick) {
     in.quick_chute_overlay = read_text(sweep.quick_chute);
     in.quick_shear_overlay = read_text(sweep.quick_shear_cell);

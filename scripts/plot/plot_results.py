@@ -82,6 +82,8 @@ def run_label(m, root):
         parts.append("CD")
     elif m.get("method") == "soft_sphere" and m.get("geometry") == "shear_cell":
         parts.append("MD")
+    if m.get("unsteady"):
+        parts.append("unsteady")
     return ", ".join(parts) if parts else os.path.basename(os.path.normpath(root))
 
 

@@ -37,7 +37,7 @@ struct HeadOn {
 };
 
 // Two grains on the x axis approaching at kApproachSpeed, well inside a long period.
-HeadOn head_on(double en, double r1, double r2) {
+HeadOn head_on(double en, double r1, double r2, int steps_per_contact = kStepsPerContact) {
   World w = test::make_world(kKn, en, 0.5);
   w.gravity = {};
   w.domain.lx = 1000.0;
@@ -51,7 +51,7 @@ HeadOn head_on(double en, double r1, double r2) {
   const double m2 = p.mass[b];
   HeadOn out;
   out.collision_time = w.contact.normal.collision_time(m1 * m2 / (m1 + m2));
-  out.dt = out.collision_time / kStepsPerContact;
+  out.dt = out.collision_time / steps_per_contact;
   w.dt = out.dt;
   prepare(w);
 
@@ -63,7 +63,7 @@ HeadOn head_on(double en, double r1, double r2) {
 
   bool touched = false;
   int steps_in_contact = 0;
-  const int max_steps = static_cast<int>(gap / u0 / out.dt) + 3 * kStepsPerContact;
+  const int max_steps = static_cast<int>(gap / u0 / out.dt) + 3 * steps_per_contact;
   for (int s = 0; s < max_steps; ++s) {
     step(w, SafetyLimits{});
     const double dist = p.pos[test::index_of(p, b)].x - p.pos[test::index_of(p, a)].x;
@@ -110,6 +110,26 @@ INSTANTIATE_TEST_SUITE_P(EqualAndUnequalSizes, HeadOnCollision,
                          ::testing::Values(Case{0.3, 0.5, 0.5}, Case{0.5, 0.5, 0.5}, Case{0.88, 0.5, 0.5},
                                            Case{1.0, 0.5, 0.5}, Case{0.3, 0.4, 0.6}, Case{0.5, 0.4, 0.6},
                                            Case{0.88, 0.4, 0.6}, Case{1.0, 0.4, 0.6}));
+
+// The run's own time steps: dt = t_c / 50 (run.dt_divisor's default) and t_c / 25 (the
+// quick reproduce runs, examples/paper/quick_*.toml). The first-order error in dt / t_c of
+// the comment above shifts e_n by (measured, equal grains) at 50 and 25 steps per contact:
+//   e_n = 0.88: -5.6e-4 and -9.2e-4;   e_n = 0.1: -4.2e-3 and -2.6e-2 (e = 0.074).
+// So the quick runs' chute keeps e_n = 0.88 to 0.1 %, and the shear cell's "small" e_n = 0.1
+// becomes 0.074. The bounds hold those numbers with a margin of about 1.5, so a change of
+// the integrator that makes coarse steps worse fails here.
+TEST(HeadOnCollision, CoarseRunTimeStepsKeepTheRestitutionNearItsValue) {
+  for (const double en : {0.88, 0.1}) {
+    for (const int steps : {50, 25}) {
+      const HeadOn h = head_on(en, 0.5, 0.5, steps);
+      std::cout << std::setprecision(6) << "e_n " << en << " at t_c/" << steps << ": e measured " << h.restitution
+                << " (" << h.restitution - en << ")\n";
+      const double bound = en > 0.5 ? 1.5e-3 : (steps == 50 ? 6.5e-3 : 4.0e-2);
+      EXPECT_NEAR(h.restitution, en, bound) << "t_c/" << steps;
+      EXPECT_LT(h.restitution, en) << "the discrete dashpot dissipates more than the continuous one";
+    }
+  }
+}
 
 // A grain moving at kApproachSpeed (no gravity) onto an immobile flat wall: the oscillator
 // has m_eff = m, so the same e_n and t_c = collision_time(m).

@@ -105,6 +105,30 @@ TEST(MeasureRun, NeverSteadyReportsIt) {
   fs::remove_all(root);
 }
 
+// A flow that never settles can still be averaged when asked: from unsteady_averaging_start
+// for averaging_duration, with every output saying it was not steady.
+TEST(MeasureRun, UnsteadyAveragingWhenAskedAndLabelled) {
+  const fs::path root = fs::temp_directory_path() / "granflow_test_measure_unsteady";
+  fs::remove_all(root);
+  std::string c = config(root, 10.0);
+  const std::size_t w = c.find("sfd_window = 1.0");
+  c.replace(w, 16, "sfd_window = 20.0");  // longer than the run: the SFD state never comes
+  c += "unsteady_averaging_start = 0.5\n";
+  std::ostringstream log;
+  const RunOutcome out = run_simulation(parse_config(c, "unsteady"), std::nullopt, log);
+  ASSERT_FALSE(out.blew_up) << out.message;
+  const std::string json = slurp(root / "profiles" / "measure.json");
+  EXPECT_NE(json.find("\"sfd_reached\":false"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"unsteady\":true"), std::string::npos) << json;
+  // one sample every 63 steps of 0.000319796 (0.02 rounded to whole steps) over 1.0: 49
+  EXPECT_NE(json.find("\"samples\":49,"), std::string::npos) << json;
+  EXPECT_NE(log.str().find("labelled unsteady"), std::string::npos) << log.str();
+  EXPECT_NE(slurp(root / "profiles" / "profile_z.csv").find("UNSTEADY"), std::string::npos);
+  // it ends after the averaging (t = 0.5 + 1.0), not at run.duration = 10
+  EXPECT_NEAR(static_cast<double>(out.steps_taken) * 0.000319796, 1.5, 0.03);
+  fs::remove_all(root);
+}
+
 TEST(MeasureConfig, KeysAreValidatedByName) {
   try {
     parse_config("[measure]\nenabled = true\nbin_width = -0.1\n", "bad.toml");
@@ -123,6 +147,12 @@ TEST(MeasureConfig, KeysAreValidatedByName) {
     FAIL() << "accepted a window of 10 samples";
   } catch (const InputError& e) {
     EXPECT_EQ(e.where(), "measure.sfd_window");
+  }
+  try {
+    parse_config("[measure]\nunsteady_averaging_start = -1.0\n", "bad.toml");
+    FAIL() << "accepted a negative start";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "measure.unsteady_averaging_start");
   }
   const SimulationSpec s = parse_config("[measure]\nenabled = true\nbin_width = 0.5\n", "ok.toml");
   EXPECT_TRUE(s.measure.enabled);

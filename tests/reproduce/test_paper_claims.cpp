@@ -56,6 +56,21 @@ TEST(PaperClaims, LocalisationAgreesForACreepingBaseAndNotForASlidingOne) {
   EXPECT_EQ(find(evaluate_paper_claims({chute(40, 0.0, 10, 0.17, 2.0)}), "Whole-height").verdict, Verdict::agree);
 }
 
+// Claims about steady flows leave an unsteady run out; whole-height flow at mu_pw = 0 (a
+// chute that never settles) takes it, and says it was unsteady.
+TEST(PaperClaims, UnsteadyRunsOnlyCountForWholeHeightFlow) {
+  RunResults sliding = chute(40, 0.5, 10, 0.17, 2.0);
+  sliding.unsteady = true;
+  sliding.sfd_reached = false;
+  EXPECT_EQ(find(evaluate_paper_claims({sliding}), "Flow localised").verdict, Verdict::not_measured);
+  RunResults frictionless = chute(40, 0.0, 10, 0.17, 2.0);
+  frictionless.unsteady = true;
+  frictionless.sfd_reached = false;
+  const Claim whole = find(evaluate_paper_claims({frictionless}), "Whole-height");  // a copy: the vector is a temporary
+  EXPECT_EQ(whole.verdict, Verdict::agree);
+  EXPECT_NE(whole.measured.find("unsteady"), std::string::npos) << whole.measured;
+}
+
 TEST(PaperClaims, FlowThicknessTrendWithTheta) {
   const auto rising = evaluate_paper_claims({chute(30, 0.5, 6, 0.17, 0), chute(40, 0.5, 9, 0.17, 0), chute(50, 0.5, 13, 0.17, 0)});
   EXPECT_EQ(find(rising, "Flow-zone (B) thickness grows").verdict, Verdict::agree);

@@ -1,6 +1,7 @@
 // `granflow reproduce` end to end on a tiny two-run sweep: it runs both, writes the report
 // with its claims table, skips finished runs when started again, continues a run from its
-// checkpoint when only the finish marker is missing, and rejects a bad sweep before
+// checkpoint when only the finish marker is missing, labels runs as they stand with
+// --report-only, and rejects a bad sweep before
 // running anything.
 #include <gtest/gtest.h>
 
@@ -79,6 +80,21 @@ TEST(ReproduceCli, RunsReportsSkipsAndResumes) {
   // checkpoint (which is at its end) and gives the same summary.
   const std::string summary_b = read(out / "runs" / "b" / "summary.json");
   fs::remove(out / "runs" / "b" / "reproduce.done");
+
+  // --report-only runs nothing and labels each run as it stands: a finished run with the wall
+  // time it recorded, a run without its marker as unfinished.
+  const auto report_only = run_granflow(again + " --report-only", dir / "log_report.txt");
+  ASSERT_EQ(report_only.code, 0) << report_only.output;
+  const std::string labelled = read(out / "report.md");
+  EXPECT_NE(labelled.find("| a | chute θ = 38°, μ_pw = 0.5 | finished earlier (skipped) |"), std::string::npos)
+      << labelled;
+  EXPECT_EQ(labelled.find("| a | chute θ = 38°, μ_pw = 0.5 | finished earlier (skipped) | 0 |"), std::string::npos)
+      << "the recorded wall time is lost:\n" << labelled;
+  EXPECT_NE(labelled.find("| b | chute θ = 38°, μ_pw = 0.3 | unfinished (a checkpoint; not run now) |"),
+            std::string::npos)
+      << labelled;
+  EXPECT_EQ(report_only.output.find("resumed"), std::string::npos) << report_only.output;
+
   const auto third = run_granflow(again, dir / "log3.txt");
   ASSERT_EQ(third.code, 0) << third.output;
   EXPECT_NE(third.output.find("b resumed from its checkpoint"), std::string::npos) << third.output;

@@ -14,6 +14,10 @@ struct MeasureSpec {
   double sfd_tolerance = 0.05;      // relative change of each signal allowed over the window
   double sfd_sigmas = 3.0;          // slope significance threshold, standard errors
   double averaging_duration = 50.0; // averaging time after the SFD time, sqrt(<d>/g)
+  // If the SFD state is not reached by this time, average from here anyway, labelled
+  // unsteady (a flow that never settles, e.g. a chute with frictionless sidewalls);
+  // 0: never. sqrt(<d>/g)
+  double unsteady_averaging_start = 0.0;
 };
 
 }  // namespace granflow

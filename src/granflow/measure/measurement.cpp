@@ -18,7 +18,7 @@ constexpr const char* kernel_name = "sphere slab volume in z (exact, mass-conser
 // The spec values that shape the accumulators; a restart must use the same.
 std::vector<double> signature(const MeasureSpec& s) {
   return {s.sample_interval, s.bin_width, s.yz_bin_height, static_cast<double>(s.yz_bins_y), s.wall_bin_height,
-          s.sfd_window,      s.sfd_tolerance, s.sfd_sigmas, s.averaging_duration};
+          s.sfd_window,      s.sfd_tolerance, s.sfd_sigmas, s.averaging_duration, s.unsteady_averaging_start};
 }
 
 std::string json_number(double x) { return std::isfinite(x) ? fmt::format("{:.10g}", x) : "null"; }
@@ -54,20 +54,32 @@ Measurement::Measurement(const MeasureSpec& spec, const MeasureContext& context,
 
 void Measurement::observe(const World& w, std::ostream& log) {
   if (!trigger_(w.step)) return;
-  if (sfd_reached()) {
+  if (averaging()) {
     if (w.step > sfd_step_ && w.step <= end_step_) average(w);
+    return;
+  }
+  if (spec_.unsteady_averaging_start > 0 && w.time >= spec_.unsteady_averaging_start) {
+    unsteady_ = true;
+    unsteady_start_time_ = w.time;
+    begin_averaging(w);
+    log << fmt::format("no steady state (SFD) by t = {:.6g}: averaging anyway, labelled unsteady, until t = {:.6g}\n",
+                       w.time, w.time + spec_.averaging_duration);
     return;
   }
   const ThermoRow t = sample_thermo(w);
   std::vector<double> signals{t.kinetic_translational, t.flow_rate};
   if (with_top()) signals.push_back(t.top_height);
   if (!detector_.add(w.time, signals)) return;
-  sfd_step_ = w.step;
-  end_step_ = w.step + static_cast<std::uint64_t>(std::llround(spec_.averaging_duration / dt_));
+  begin_averaging(w);
   log << fmt::format("steady state (SFD) reached at t = {:.6g}: no significant drift over the last {:.6g}\n", w.time,
                      spec_.sfd_window)
       << detector_.describe()
       << fmt::format("averaging until t = {:.6g}\n", w.time + spec_.averaging_duration);
+}
+
+void Measurement::begin_averaging(const World& w) {
+  sfd_step_ = w.step;
+  end_step_ = w.step + static_cast<std::uint64_t>(std::llround(spec_.averaging_duration / dt_));
 }
 
 void Measurement::average(const World& w) {
@@ -90,17 +102,18 @@ void Measurement::average(const World& w) {
 
 std::string Measurement::comments(const char* what, double bin) const {
   return fmt::format(
-      "# {}: granflow, averaged over time in the SFD state and along x\n"
+      "# {}: granflow, averaged over time {} and along x\n"
       "# units: lengths <d>; velocities sqrt(g<d>); temperatures g<d>; gamma_dot sqrt(g/<d>); stresses m g/<d>^2\n"
       "# kernel: {}; bin width {} <d>\n"
       "# averaging window: t = {:.10g} to {:.10g} sqrt(<d>/g), {} samples every {} sqrt(<d>/g)\n"
       "# errors: one standard error, blocking of the per-sample sums (Flyvbjerg-Petersen plateau) and the delta "
       "method\n",
-      what, kernel_name, bin, sfd_time(), last_sample_time_, samples(), spec_.sample_interval);
+      what, unsteady_ ? "in an UNSTEADY flow (no SFD state was reached)" : "in the SFD state", kernel_name, bin,
+      averaging_start(), last_sample_time_, samples(), spec_.sample_interval);
 }
 
 std::string Measurement::json() const {
-  const bool ok = sfd_reached() && samples() > 0;
+  const bool ok = averaging() && samples() > 0;
   const auto value = [ok](double x) { return ok ? json_number(x) : std::string("null"); };
   using F = ForceBalance;
   std::string scene;
@@ -117,12 +130,13 @@ std::string Measurement::json() const {
   }
   return fmt::format(
       "{{\"geometry\":\"{}\",\"method\":\"{}\",{}\"mu_pw\":{},\"mu_pp\":{},\"lx\":{},\"width\":{},\"n_grains\":{},"
-      "\"sfd_reached\":{},\"sfd_time\":{},\"averaging_start\":{},\"averaging_end\":{},\"samples\":{},"
+      "\"sfd_reached\":{},\"sfd_time\":{},\"unsteady\":{},\"averaging_start\":{},\"averaging_end\":{},\"samples\":{},"
       "\"bin_width\":{},\"kernel\":\"{}\",\"forces\":{{\"base_x\":{},\"base_x_err\":{},\"sidewalls_x\":{},"
       "\"sidewalls_x_err\":{},\"gravity_x\":{}{}}}}}\n",
       context_.geometry, context_.method, scene, json_number(context_.mu_pw), json_number(context_.mu_pp), json_number(context_.lx),
       json_number(context_.width), context_.n_grains, sfd_reached() ? "true" : "false",
-      sfd_reached() ? json_number(sfd_time()) : "null", value(sfd_time()), value(last_sample_time_), samples(),
+      sfd_reached() ? json_number(sfd_time()) : "null", unsteady_ ? "true" : "false", value(averaging_start()),
+      value(last_sample_time_), samples(),
       json_number(spec_.bin_width), kernel_name, value(forces_.mean(F::base)), value(forces_.error(F::base)),
       value(forces_.mean(F::sidewalls)), value(forces_.error(F::sidewalls)), value(forces_.mean(F::gravity)), top);
 }
@@ -131,7 +145,7 @@ void Measurement::write(const std::filesystem::path& dir) const {
   const std::filesystem::path out = dir / "profiles";
   std::filesystem::create_directories(out);
   write_file_atomic(out / "measure.json", json());
-  if (!sfd_reached() || samples() == 0) return;
+  if (!averaging() || samples() == 0) return;
   const ProfileGeometry g{context_.lx, context_.width};
   write_file_atomic(out / "profile_z.csv", comments("profile_z", spec_.bin_width) +
                                                fmt::format("# gamma_dot: central difference over +-{} <d>\n",
@@ -154,6 +168,8 @@ std::string Measurement::save() const {
   detector_.save(out);
   out.u64(sfd_step_);
   out.u64(end_step_);
+  out.u64(unsteady_ ? 1 : 0);
+  out.f64(unsteady_start_time_);
   out.f64(last_sample_time_);
   for (const BinnedSeries* s : {&z_, &yz_, &yz_rows_, &walls_.low, &walls_.high, &walls_.both}) s->save(out);
   forces_.save(out);
@@ -170,6 +186,8 @@ void Measurement::load(std::string_view bytes, const std::string& where) {
   detector_.load(in);
   sfd_step_ = in.u64();
   end_step_ = in.u64();
+  unsteady_ = in.u64() != 0;
+  unsteady_start_time_ = in.f64();
   last_sample_time_ = in.f64();
   for (BinnedSeries* s : {&z_, &yz_, &yz_rows_, &walls_.low, &walls_.high, &walls_.both}) s->load(in);
   forces_.load(in);

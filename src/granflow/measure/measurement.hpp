@@ -6,7 +6,8 @@
 // Every sample_interval: before the SFD time the global signals (translational kinetic
 // energy and flow rate of thermo.hpp, and in a shear cell the top wall's height) go to the detector (steady_state.hpp); after it,
 // every observer samples. The run ends at t_SFD + averaging_duration (finished()), or at
-// run.duration, whichever comes first. The whole state (detector and accumulators) is
+// run.duration, whichever comes first. If unsteady_averaging_start is set and the SFD state
+// has not come by then, the averaging starts there instead, and every output says unsteady. The whole state (detector and accumulators) is
 // saved in the checkpoint's run record, so a restarted run gives the same profiles.
 #include <filesystem>
 #include <optional>
@@ -41,13 +42,17 @@ class Measurement {
   Measurement(const MeasureSpec& spec, const MeasureContext& context, double dt);
 
   void observe(const World& w, std::ostream& log);
-  bool finished(std::uint64_t step) const { return sfd_reached() && step >= end_step_; }
+  bool finished(std::uint64_t step) const { return averaging() && step >= end_step_; }
   bool sfd_reached() const { return detector_.steady(); }
   double sfd_time() const { return detector_.steady_time(); }
+  // Averaging has begun: at the SFD time, or unsteady at unsteady_averaging_start.
+  bool averaging() const { return sfd_reached() || unsteady_; }
+  bool unsteady() const { return unsteady_; }
+  double averaging_start() const { return sfd_reached() ? sfd_time() : unsteady_start_time_; }
   std::uint64_t samples() const { return forces_.samples(); }
   const ForceBalance& forces() const { return forces_; }
 
-  // Writes the files of profiles/ under dir (only measure.json if the SFD was not reached).
+  // Writes the files of profiles/ under dir (only measure.json if no averaging took place).
   void write(const std::filesystem::path& dir) const;
 
   std::string save() const;
@@ -55,6 +60,7 @@ class Measurement {
 
  private:
   void average(const World& w);
+  void begin_averaging(const World& w);
   bool with_top() const { return context_.geometry == "shear_cell"; }
   std::string comments(const char* what, double bin) const;
   std::string json() const;
@@ -64,7 +70,9 @@ class Measurement {
   double dt_;
   PeriodicTrigger trigger_;
   SteadyStateDetector detector_;
-  std::uint64_t sfd_step_ = 0, end_step_ = 0;
+  std::uint64_t sfd_step_ = 0, end_step_ = 0;  // averaging runs over (sfd_step_, end_step_]
+  bool unsteady_ = false;
+  double unsteady_start_time_ = 0;
   double last_sample_time_ = 0;
   BinGrid z_grid_, wall_grid_;
   YzGrid yz_grid_;

@@ -41,11 +41,13 @@ std::string label(const RunResults& r) {
   return fmt::format("M̃={:g}, μ_pw={:g}", r.mass_tilde, r.mu_pw);
 }
 
+// The runs of one geometry that pass `keep`. The claims are about steady flows, so a run
+// averaged without an SFD state is left out unless `with_unsteady`.
 Runs select(const std::vector<RunResults>& all, const std::string& geometry,
-            const std::function<bool(const RunResults&)>& keep = {}) {
+            const std::function<bool(const RunResults&)>& keep = {}, bool with_unsteady = false) {
   Runs out;
   for (const RunResults& r : all)
-    if (r.geometry == geometry && (!keep || keep(r))) out.push_back(&r);
+    if (r.geometry == geometry && (!keep || keep(r)) && (with_unsteady || !r.unsteady)) out.push_back(&r);
   return out;
 }
 
@@ -146,9 +148,11 @@ Claim chute_whole_height(const std::vector<RunResults>& all) {
   Claim c = claim("chute", "Whole-height flow at μ_pw = 0",
                   "every chute run with μ_pw = 0 has ⟨v_x⟩ near the base above 30 % of the largest ⟨v_x⟩");
   std::vector<bool> pass;
-  for (const RunResults* r : select(all, "chute", [](const RunResults& x) { return x.mu_pw == 0; })) {
+  const auto frictionless = [](const RunResults& x) { return x.mu_pw == 0; };
+  for (const RunResults* r : select(all, "chute", frictionless, true)) {
     const Value ratio = base_over_surface(*r);
-    add(c.measured, fmt::format("{}: v_base/v_max = {}", label(*r), show(ratio)));
+    add(c.measured, fmt::format("{}: v_base/v_max = {}{}", label(*r), show(ratio),
+                                r->unsteady ? " (unsteady: no SFD state, averaged while it accelerates)" : ""));
     pass.push_back(ratio.ok() && ratio.v > 0.3);
   }
   decide(c, pass);

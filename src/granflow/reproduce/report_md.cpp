@@ -11,6 +11,7 @@ namespace fs = std::filesystem;
 std::string state_text(const JobResult& j) {
   if (j.state_before == JobState::finished) return "finished earlier (skipped)";
   if (j.status != 0) return fmt::format("FAILED (exit {})", j.status);
+  if (!j.invoked) return j.state_before == JobState::resumable ? "unfinished (a checkpoint; not run now)" : "not run";
   return j.state_before == JobState::resumable ? "resumed and finished" : "ran";
 }
 
@@ -47,11 +48,18 @@ void runs_table(std::string& out, const ReportInput& in) {
       params = r->geometry == "chute" ? fmt::format("chute θ = {:g}°, μ_pw = {:g}", r->theta_deg, r->mu_pw)
                                       : fmt::format("shear cell M̃ = {:g}, Ṽ = {:g}, μ_pw = {:g}", r->mass_tilde,
                                                     r->velocity_tilde, r->mu_pw);
-      sfd = r->sfd_reached ? fmt::format("{:.4g}", r->sfd_time) : "not reached";
+      sfd = r->sfd_reached ? fmt::format("{:.4g}", r->sfd_time)
+            : r->unsteady  ? fmt::format("not reached; unsteady average from t = {:.4g}", r->averaging_start)
+                           : "not reached";
       samples = fmt::format("{:g}", r->samples);
     }
     out += fmt::format("| {} | {} | {} | {:.0f} | {} | {} |\n", j.name, params, state_text(j), j.seconds, sfd, samples);
   }
+  double total = 0;
+  for (const JobResult& j : in.jobs) total += j.seconds;
+  out += fmt::format("\nSum of the runs' wall times: {:.0f} s", total);
+  if (in.sweep_seconds > 0) out += fmt::format("; this invocation ran for {:.0f} s", in.sweep_seconds);
+  out += ".\n";
   for (const std::string& m : in.missing) out += fmt::format("\nNo results: {}\n", m);
   out += "\n";
 }

@@ -20,6 +20,7 @@ struct ReportInput {
   std::string quick_shear_overlay;
   const SweepSpec* sweep = nullptr;
   std::vector<JobResult> jobs;
+  double sweep_seconds = 0;          // wall time of the invocation that ran the jobs (0: none ran)
   std::vector<RunResults> results;
   std::vector<std::string> missing;  // "name: why" for runs without results
   std::vector<Claim> claims;

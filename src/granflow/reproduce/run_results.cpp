@@ -40,6 +40,8 @@ std::optional<RunResults> load_run_results(const std::string& name, const fs::pa
     r.velocity_tilde = number_or(m, "wall_velocity", 0.0);
     r.sfd_reached = m.value("sfd_reached", false);
     r.sfd_time = number_or(m, "sfd_time", 0.0);
+    r.unsteady = m.value("unsteady", false);
+    r.averaging_start = number_or(m, "averaging_start", 0.0);
     r.samples = number_or(m, "samples", 0.0);
     r.summary = read_measure_json(dir / "summary.json");
     r.z = read_profile_z(prof / "profile_z.csv");

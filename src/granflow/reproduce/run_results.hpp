@@ -22,6 +22,8 @@ struct RunResults {
   double velocity_tilde = 0;     // shear cell V~ = V / sqrt(g<d>) (measure.json "wall_velocity")
   bool sfd_reached = false;
   double sfd_time = 0;
+  bool unsteady = false;         // averaged without an SFD state ([measure] unsteady_averaging_start)
+  double averaging_start = 0;
   double samples = 0;
   nlohmann::json summary;
   ProfileZ z;

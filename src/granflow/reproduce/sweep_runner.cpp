@@ -27,7 +27,22 @@ std::string read_text(const fs::path& file) {
   return s.str();
 }
 
-std::string done_marker(const std::string& config_text) { return fmt::format("{:016x}\n", fnv1a64(config_text)); }
+// reproduce.done: the config's checksum on the first line, the wall time in seconds on the second.
+std::string config_checksum_line(const std::string& config_text) {
+  return fmt::format("{:016x}\n", fnv1a64(config_text));
+}
+
+std::string done_marker(const std::string& config_text, double seconds) {
+  return config_checksum_line(config_text) + fmt::format("{:.1f}\n", seconds);
+}
+
+double recorded_seconds(const fs::path& done) {
+  std::istringstream in(read_text(done));
+  std::string checksum;
+  double seconds = 0;
+  in >> checksum >> seconds;
+  return in ? seconds : 0.0;
+}
 
 std::vector<std::string> run_command(const SweepJob& job, JobState state, int threads) {
   std::vector<std::string> argv{self_executable().string(), "run", (job.dir / "input.toml").string(), "-o",
@@ -47,11 +62,21 @@ struct Running {
 }  // namespace
 
 JobState job_state(const SweepJob& job) {
-  if (read_text(job.dir / "reproduce.done") == done_marker(job.config_text) && fs::exists(job.dir / "summary.json"))
+  if (read_text(job.dir / "reproduce.done").starts_with(config_checksum_line(job.config_text)))
     return JobState::finished;
   if (read_text(job.dir / "input.toml") == job.config_text && fs::exists(job.dir / "checkpoint.gfc"))
     return JobState::resumable;
   return JobState::fresh;
+}
+
+std::vector<JobResult> job_results_without_running(const std::vector<SweepJob>& jobs) {
+  std::vector<JobResult> out;
+  for (const SweepJob& j : jobs) {
+    JobResult r{j.name, job_state(j)};
+    if (r.state_before == JobState::finished) r.seconds = recorded_seconds(j.dir / "reproduce.done");
+    out.push_back(r);
+  }
+  return out;
 }
 
 std::vector<JobResult> run_sweep(const std::vector<SweepJob>& jobs, int parallel, int threads, std::ostream& log) {
@@ -65,6 +90,7 @@ std::vector<JobResult> run_sweep(const std::vector<SweepJob>& jobs, int parallel
       r.name = job.name;
       r.state_before = job_state(job);
       if (r.state_before == JobState::finished) {
+        r.seconds = recorded_seconds(job.dir / "reproduce.done");
         log << fmt::format("reproduce: {} already finished, skipped\n", job.name);
         continue;
       }
@@ -83,6 +109,7 @@ std::vector<JobResult> run_sweep(const std::vector<SweepJob>& jobs, int parallel
                          r.state_before == JobState::resumable ? "resumed from its checkpoint" : "started",
                          (job.dir / "run.log").string());
       log.flush();
+      r.invoked = true;
       running[pid] = {next++, Clock::now()};
       return;
     }
@@ -97,7 +124,7 @@ std::vector<JobResult> run_sweep(const std::vector<SweepJob>& jobs, int parallel
     r.status = status;
     r.seconds = std::chrono::duration<double>(Clock::now() - it->second.start).count();
     running.erase(it);
-    if (status == 0) write_file_atomic(job.dir / "reproduce.done", done_marker(job.config_text));
+    if (status == 0) write_file_atomic(job.dir / "reproduce.done", done_marker(job.config_text, r.seconds));
     log << fmt::format("reproduce: {} {} after {:.0f} s\n", job.name,
                        status == 0 ? "finished" : fmt::format("FAILED (exit status {}, see run.log)", status), r.seconds);
     log.flush();

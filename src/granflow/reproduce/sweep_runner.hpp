@@ -3,7 +3,8 @@
 // makes the sweep resumable after a kill. Each run owns a directory:
 //   <dir>/input.toml          the exact config it runs (written before it starts)
 //   <dir>/run.log             its stdout and stderr
-//   <dir>/reproduce.done      written after a successful finish: the checksum of input.toml
+//   <dir>/reproduce.done      written after a successful finish (exit 0, with or without an
+//                             SFD state): the checksum of input.toml, then the run's wall time
 // A run is skipped when reproduce.done matches the config it would run; continued from
 // <dir>/checkpoint.gfc when input.toml matches and a checkpoint exists; else started anew.
 #include <filesystem>
@@ -27,9 +28,14 @@ JobState job_state(const SweepJob& job);
 struct JobResult {
   std::string name;
   JobState state_before = JobState::fresh;
+  bool invoked = false;   // this invocation started the child (false: skipped or not run)
   int status = 0;         // the child's exit status (0 for a skipped finished run)
-  double seconds = 0;     // wall time of this invocation (0 when skipped)
+  double seconds = 0;     // the run's wall time: of this invocation, or as recorded when it finished
 };
+
+// The jobs as they stand, none run (`reproduce --report-only`): a finished job carries the wall
+// time recorded in its reproduce.done.
+std::vector<JobResult> job_results_without_running(const std::vector<SweepJob>& jobs);
 
 // Runs every job not finished, at most `parallel` at once, each with `threads` OpenMP
 // threads; prints a line when a run starts and ends. Returns one result per job, in order.

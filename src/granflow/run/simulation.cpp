@@ -108,9 +108,10 @@ class RunOutputs {
   void write_measurement() const {
     if (!measure_) return;
     measure_->write(dir_);
-    if (measure_->sfd_reached()) {
-      log_ << fmt::format("profiles: {} samples from t = {:.6g}, written to {}\n", measure_->samples(),
-                          measure_->sfd_time(), (dir_ / "profiles").string());
+    if (measure_->averaging()) {
+      log_ << fmt::format("profiles{}: {} samples from t = {:.6g}, written to {}\n",
+                          measure_->unsteady() ? " (UNSTEADY: no SFD state)" : "", measure_->samples(),
+                          measure_->averaging_start(), (dir_ / "profiles").string());
       analyze_result_dir(dir_);
       log_ << fmt::format("analysis: zones, lengths, kappa and mu_dagger in {}\n", (dir_ / "summary.json").string());
     } else {

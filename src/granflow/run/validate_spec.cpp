@@ -197,6 +197,8 @@ void check_measure(const MeasureSpec& m) {
   check_real("measure.sfd_sigmas", m.sfd_sigmas, m.sfd_sigmas > 0, "> 0 (standard errors)");
   check_real("measure.averaging_duration", m.averaging_duration, m.averaging_duration >= 2 * m.sample_interval,
              fmt::format(">= 2 * measure.sample_interval = {} (time, sqrt(<d>/g))", 2 * m.sample_interval));
+  check_real("measure.unsteady_averaging_start", m.unsteady_averaging_start, m.unsteady_averaging_start >= 0,
+             ">= 0 (time, sqrt(<d>/g); 0: never average an unsteady flow)");
 }
 
 }  // namespace
