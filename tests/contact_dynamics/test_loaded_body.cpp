@@ -16,6 +16,23 @@ LoadedBody make_body(double mass) {
   return b;
 }
 
+// 100 steps of a body of mass M on one grain (mass 1) on the floor (wall 0): each step the
+// grain pushes the body up with M g and the floor carries M g + m g; the body stays put.
+void expect_balanced_at_rest(World& w, double M) {
+  ContactDynamicsState st;
+  cd_prepare(w, st);
+  ContactDynamicsSettings s;
+  s.tolerance = 1e-10;
+  for (int k = 0; k < 100; ++k) {
+    const CdStepReport r = cd_step(w, st, s);
+    ASSERT_TRUE(r.converged);
+    EXPECT_NEAR(w.bodies[0].contact_force, M, 1e-8) << "step " << k;
+    EXPECT_NEAR(w.wall_force[0].z, -(M + 1.0), 1e-8) << "step " << k;
+  }
+  EXPECT_LT(std::abs(w.bodies[0].velocity), 1e-10);
+  EXPECT_LT(std::abs(w.bodies[0].displacement), 1e-10);
+}
+
 TEST(CdLoadedBody, OnOneGrainOnAWallExactBalance) {
   World w = cd_world(0.5);
   add_wall(w, "floor", {0, 0, 1}, 0.0, 0.5);
@@ -24,18 +41,22 @@ TEST(CdLoadedBody, OnOneGrainOnAWallExactBalance) {
   const double M = 5.0;
   w.bodies.push_back(make_body(M));
   make_member(w, top, 0);
-  ContactDynamicsState st;
-  cd_prepare(w, st);
-  ContactDynamicsSettings s;
-  s.tolerance = 1e-10;
-  for (int k = 0; k < 100; ++k) {
-    const CdStepReport r = cd_step(w, st, s);
-    ASSERT_TRUE(r.converged);
-    EXPECT_NEAR(w.bodies[0].contact_force, M, 1e-8);            // grain pushes up with M g
-    EXPECT_NEAR(w.wall_force[0].z, -(M + 1.0), 1e-8);           // floor carries body + grain
-  }
-  EXPECT_LT(std::abs(w.bodies[0].velocity), 1e-10);
-  EXPECT_LT(std::abs(w.bodies[0].displacement), 1e-10);
+  expect_balanced_at_rest(w, M);
+}
+
+// A body that is only its flat plane (body_wall: the wall named as the body), resting on
+// one grain: the plane's contact is the body's, so the grain carries M g and the body stays.
+// Were the plane an ordinary wall the body would fall freely (no contact force on it).
+TEST(CdLoadedBody, ItsPlaneIsPartOfIt) {
+  World w = cd_world(0.5);
+  add_wall(w, "floor", {0, 0, 1}, 0.0, 0.5);
+  add_grain(w, 0.5, {1.0, 1.0, 0.5});
+  add_wall(w, "top", {0, 0, -1}, -1.0, 0.5);  // the plane z = 1, facing down
+  const double M = 5.0;
+  w.bodies.push_back(make_body(M));
+  ASSERT_EQ(w.bodies[0].name, "top");
+  expect_balanced_at_rest(w, M);
+  EXPECT_NEAR(w.wall_force[1].z, M, 1e-8);  // the grain pushes the plane up with M g
 }
 
 // The body: the four top grains of a 4-layer pyramid (layers 5x5, 4x4, 3x3 free; 2x2 the

@@ -94,6 +94,13 @@ TEST(ContactDynamicsRun, ChuteRunsLogsEveryStepAndRestartsBitForBit) {
   EXPECT_EQ(std::memcmp(a.particles.vel.data(), b.particles.vel.data(), n * sizeof(Vec3)), 0);
   EXPECT_EQ(std::memcmp(a.particles.omega.data(), b.particles.omega.data(), n * sizeof(Vec3)), 0);
   EXPECT_DOUBLE_EQ(a.dt, 2.0e-3);
+  // The checkpoint holds the logs' lengths, not their rows: its run record stays small.
+  const std::string blob = read_checkpoint(dir / "long" / "checkpoint.gfc").run_blob;
+  EXPECT_EQ(blob.find("\n1,0.002"), std::string::npos) << "a solver.csv row in the checkpoint";
+  EXPECT_NE(blob.find(fmt::format("logs {} {}\n", slurp(dir / "long" / "thermo.csv").size(),
+                                  slurp(dir / "long" / "solver.csv").size())),
+            std::string::npos)
+      << blob.substr(0, 200);
 }
 
 TEST(ContactDynamicsRun, ARestartUnderTheOtherMethodIsRefused) {

@@ -68,8 +68,8 @@ json analyze_wall(const fs::path& file, const WallProfile& w, double mu_pw) {
 
 // Bookkeeping copied from measure.json to the summary's top level.
 void copy_run_fields(const json& measure, json& summary) {
-  for (const char* key : {"sfd_reached", "sfd_time", "averaging_start", "averaging_end", "samples", "bin_width",
-                          "kernel", "theta_deg", "mu_pw", "mu_pp", "wall_velocity", "M_tilde"})
+  for (const char* key : {"sfd_reached", "sfd_time", "unsteady", "averaging_start", "averaging_end", "samples",
+                          "bin_width", "kernel", "theta_deg", "mu_pw", "mu_pp", "wall_velocity", "M_tilde"})
     if (measure.contains(key)) summary[key] = measure[key];
   summary["run"] = measure;
 }

@@ -9,14 +9,11 @@
 namespace granflow {
 
 std::string RunRecord::serialize() const {
-  std::string out = fmt::format("snapshots {}\n", snapshots.size());
+  std::string out = fmt::format("logs {} {}\nsnapshots {}\n", thermo_bytes, solver_bytes, snapshots.size());
   for (const auto& [t, file] : snapshots) out += fmt::format("{:.17g} {}\n", t, file);
   if (!measure_state.empty()) out += fmt::format("measure {}\n", measure_state.size()) + measure_state + "\n";
   if (!solver_state.empty()) out += fmt::format("solver {}\n", solver_state.size()) + solver_state + "\n";
-  if (!solver_rows.empty()) out += fmt::format("solver_rows {}\n", solver_rows.size()) + solver_rows + "\n";
-  out += "thermo\n";
-  out += thermo_rows;
-  return out;
+  return out + "end\n";
 }
 
 namespace {
@@ -37,6 +34,9 @@ RunRecord RunRecord::parse(std::string_view blob, const std::string& where) {
   std::istringstream in{std::string(blob)};
   std::string word;
   std::size_t n = 0;
+  if (!(in >> word) || word != "logs" || !(in >> r.thermo_bytes >> r.solver_bytes))
+    throw InputError(where, "run record: missing log lengths (a checkpoint of granflow before the append-only logs "
+                            "holds its log rows instead; continue it with that version)");
   if (!(in >> word >> n) || word != "snapshots") throw InputError(where, "run record: missing snapshot list");
   for (std::size_t k = 0; k < n; ++k) {
     double t = 0;
@@ -44,15 +44,12 @@ RunRecord RunRecord::parse(std::string_view blob, const std::string& where) {
     if (!(in >> t >> file)) throw InputError(where, fmt::format("run record: snapshot entry {} unreadable", k));
     r.snapshots.emplace_back(t, file);
   }
-  if (!(in >> word)) throw InputError(where, "run record: missing thermo rows");
+  if (!(in >> word)) throw InputError(where, "run record: truncated after the snapshot list");
   // The optional blocks, in the order serialize() writes them.
-  const std::pair<const char*, std::string*> blocks[] = {
-      {"measure", &r.measure_state}, {"solver", &r.solver_state}, {"solver_rows", &r.solver_rows}};
+  const std::pair<const char*, std::string*> blocks[] = {{"measure", &r.measure_state}, {"solver", &r.solver_state}};
   for (const auto& [name, block] : blocks)
     if (word == name) read_block(in, blob.size(), *block, word, where, name);
-  if (word != "thermo") throw InputError(where, "run record: missing thermo rows");
-  in.get();
-  r.thermo_rows.assign(std::istreambuf_iterator<char>(in), {});
+  if (word != "end") throw InputError(where, "run record: unexpected '" + word + "' (or truncated)");
   return r;
 }
 

@@ -1,9 +1,10 @@
 #pragma once
 // The run's own bookkeeping, kept in every checkpoint so a restarted run continues its
-// log and snapshot series as if it had never stopped: the thermo rows so far and the
-// list of snapshot files, and the measurement's accumulators. Serialized as text (it is
-// small and easy to inspect), except the measurement and solver states and the solver log:
-// length-prefixed byte blocks.
+// logs and snapshot series as if it had never stopped: the lengths of thermo.csv and
+// solver.csv (core/append_log.hpp: the rows stay in the files), the list of snapshot files,
+// and the measurement's and solver's states. Serialized as text (it is small and easy to
+// inspect), except those two states: length-prefixed byte blocks.
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -12,11 +13,11 @@
 namespace granflow {
 
 struct RunRecord {
-  std::string thermo_rows;  // CSV lines (no header)
+  std::uint64_t thermo_bytes = 0;  // length of thermo.csv at the checkpoint, header included
+  std::uint64_t solver_bytes = 0;  // of solver.csv (contact dynamics; 0 otherwise)
   std::vector<std::pair<double, std::string>> snapshots;  // (time, file relative to the output dir)
   std::string measure_state;  // Measurement::save() bytes ([measure] enabled), "" otherwise
   std::string solver_state;   // contact dynamics: its records (io/cd_records_io.hpp), "" otherwise
-  std::string solver_rows;    // contact dynamics: the per-step solver log so far (CSV lines)
 
   std::string serialize() const;
   // Throws InputError(where, …) on a malformed blob.

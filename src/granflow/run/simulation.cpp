@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "granflow/analysis/analyze_result_dir.hpp"
+#include "granflow/core/append_log.hpp"
 #include "granflow/core/atomic_file.hpp"
 #include "granflow/core/error.hpp"
 #include "granflow/io/checkpoint.hpp"
@@ -56,7 +57,9 @@ MeasureContext measure_context(const SimulationSpec& spec, std::size_t mobile) {
 // The observers of a run and where they write. Each is scheduled by its trigger.
 class RunOutputs {
  public:
-  RunOutputs(const SimulationSpec& spec, const World& w, RunRecord record, const Stepper& stepper, std::ostream& log)
+  // restart_dir: the directory of the checkpoint a restart continues (its logs are continued).
+  RunOutputs(const SimulationSpec& spec, const World& w, RunRecord record, Stepper& stepper,
+             const std::optional<fs::path>& restart_dir, std::ostream& log)
       : dir_(spec.output.dir),
         thermo_(PeriodicTrigger::from_interval(spec.output.thermo_interval, w.dt)),
         snapshot_(PeriodicTrigger::from_interval(spec.output.snapshot_interval, w.dt)),
@@ -68,6 +71,7 @@ class RunOutputs {
         stepper_(stepper),
         log_(log) {
     if (spec.measure.enabled) start_measurement(spec, w);
+    open_logs(restart_dir);
   }
 
   void observe(const World& w) {
@@ -77,8 +81,8 @@ class RunOutputs {
     if (checkpoint_(w.step)) write_state(w, "checkpoint.gfc");
   }
   void add_thermo(const World& w) {
-    record_.thermo_rows += thermo_csv_line(sample_thermo(w));
-    if (++rows_since_flush_ >= 100) flush_thermo();
+    thermo_log_.add(thermo_csv_line(sample_thermo(w)));
+    if (++rows_since_flush_ >= 100) flush_logs();
   }
   void write_snapshot(const World& w) {
     if (!record_.snapshots.empty() && record_.snapshots.back().first == w.time) return;
@@ -95,10 +99,16 @@ class RunOutputs {
     record_.snapshots.emplace_back(w.time, file);
     if (dump_format_ != DumpFormat::lammps) write_pvd(dir_ / "grains.pvd", record_.snapshots);
   }
-  void write_state(const World& w, const char* name) const { write_checkpoint(dir_ / name, w, full_record().serialize()); }
-  // The record with the measurement's and the solver's states: what a checkpoint holds.
+  // The logs are flushed first, so the files hold every row the checkpoint counts.
+  void write_state(const World& w, const char* name) {
+    flush_logs();
+    write_checkpoint(dir_ / name, w, full_record().serialize());
+  }
+  // The record with the logs' lengths and the measurement's and the solver's states: what a
+  // checkpoint holds. Small: the rows stay in the log files.
   RunRecord full_record() const {
     RunRecord full = record_;
+    full.thermo_bytes = thermo_log_.length();
     if (measure_) full.measure_state = measure_->save();
     stepper_.save(full);
     return full;
@@ -118,9 +128,9 @@ class RunOutputs {
       log_ << "steady state (SFD) never reached: no profiles averaged (profiles/measure.json says so)\n";
     }
   }
-  void flush_thermo() {
-    write_file_atomic(dir_ / "thermo.csv", thermo_csv_header(with_top_) + record_.thermo_rows);
-    stepper_.write_log(dir_.string());
+  void flush_logs() {
+    thermo_log_.flush();
+    stepper_.flush_log();
     rows_since_flush_ = 0;
   }
   const RunRecord& record() const { return record_; }
@@ -131,13 +141,25 @@ class RunOutputs {
   fs::path dir_;
   PeriodicTrigger thermo_, snapshot_, checkpoint_;
   RunRecord record_;
+  AppendLog thermo_log_;  // thermo.csv
   int rows_since_flush_ = 0;
   DumpFormat dump_format_;
   bool dump_forces_;
   bool with_top_;  // thermo.csv has the top wall's columns (a shear cell)
-  const Stepper& stepper_;
+  Stepper& stepper_;
   std::ostream& log_;
   std::optional<Measurement> measure_;
+
+  // thermo.csv and solver.csv: new, or continued from the checkpoint's at its lengths.
+  void open_logs(const std::optional<fs::path>& restart_dir) {
+    const std::string header = thermo_csv_header(with_top_);
+    if (!restart_dir) {
+      thermo_log_.start(dir_ / "thermo.csv", header);
+    } else if (!thermo_log_.resume(dir_ / "thermo.csv", *restart_dir / "thermo.csv", record_.thermo_bytes, header)) {
+      log_ << "thermo.csv: the checkpoint's thermo.csv is missing or short; the new one starts at the restart\n";
+    }
+    stepper_.open_log(dir_, restart_dir, log_);
+  }
 
   // A restart continues the checkpoint's accumulators; without them (a checkpoint of a run
   // without [measure], or blowup_last_good.gfc) detection and averaging start afresh.
@@ -229,7 +251,9 @@ RunOutcome run_simulation(const SimulationSpec& spec, const std::optional<fs::pa
 
   fs::create_directories(spec.output.dir);
   write_file_atomic(fs::path(spec.output.dir) / "config.toml", to_toml(spec));
-  RunOutputs out(spec, w, std::move(s.record), stepper, log);
+  std::optional<fs::path> restart_dir;
+  if (restart) restart_dir = restart->has_parent_path() ? restart->parent_path() : fs::path(".");
+  RunOutputs out(spec, w, std::move(s.record), stepper, restart_dir, log);
   if (s.fresh) {
     out.add_thermo(w);
     if (out.snapshot_due(0)) out.write_snapshot(w);
@@ -268,7 +292,7 @@ RunOutcome run_simulation(const SimulationSpec& spec, const std::optional<fs::pa
     if (spec.output.snapshot_interval > 0.0) out.write_snapshot(w);
     if (!out.checkpoint_due(w.step)) out.write_state(w, "checkpoint.gfc");
   }
-  out.flush_thermo();
+  out.flush_logs();
   log << stepper.summary();
   if (!outcome.blew_up) out.write_measurement();
   return outcome;

@@ -4,7 +4,6 @@
 
 #include <fmt/format.h>
 
-#include "granflow/core/atomic_file.hpp"
 #include "granflow/core/error.hpp"
 #include "granflow/io/cd_records_io.hpp"
 #include "granflow/solver/contact_dynamics/cd_step.hpp"
@@ -56,7 +55,7 @@ void Stepper::restore(const RunRecord& record, const std::string& where) {
                                                "solver; a restart continues the same method",
                                                contact_dynamics() ? "contact_dynamics" : "soft_sphere", where));
   if (!contact_dynamics()) return;
-  rows_ = record.solver_rows;
+  resume_bytes_ = record.solver_bytes;
   cd_state_ = cd_state_from_records(decode_cd_records(record.solver_state, where));
 }
 
@@ -69,18 +68,24 @@ void Stepper::advance(World& w) {
   for (std::size_t b = 0; b < w.bodies.size(); ++b) before[b] = w.bodies[b].displacement;
   const CdStepReport r = cd_step(w, cd_state_, cd_);
   move_body_walls(w, before);
-  rows_ += fmt::format("{},{:.10g},{},{:.6g},{},{},{},{},{},{:.6g}\n", w.step, w.time, r.iterations, r.error,
-                       r.converged ? 1 : 0, r.contacts, r.active, r.colours, r.serial, r.max_penetration);
+  log_.add(fmt::format("{},{:.10g},{},{:.6g},{},{},{},{},{},{:.6g}\n", w.step, w.time, r.iterations, r.error,
+                       r.converged ? 1 : 0, r.contacts, r.active, r.colours, r.serial, r.max_penetration));
 }
 
 void Stepper::save(RunRecord& record) const {
   if (!contact_dynamics()) return;
   record.solver_state = encode_cd_records(cd_to_records(cd_state_));
-  record.solver_rows = rows_;
+  record.solver_bytes = log_.length();
 }
 
-void Stepper::write_log(const std::string& dir) const {
-  if (contact_dynamics()) write_file_atomic(std::filesystem::path(dir) / "solver.csv", kSolverHeader + rows_);
+void Stepper::open_log(const std::filesystem::path& dir, const std::optional<std::filesystem::path>& restart_dir,
+                       std::ostream& log) {
+  if (!contact_dynamics()) return;
+  if (!restart_dir) {
+    log_.start(dir / "solver.csv", kSolverHeader);
+  } else if (!log_.resume(dir / "solver.csv", *restart_dir / "solver.csv", resume_bytes_, kSolverHeader)) {
+    log << "solver.csv: the checkpoint's solver.csv is missing or short; the new one starts at the restart\n";
+  }
 }
 
 std::string Stepper::summary() const {

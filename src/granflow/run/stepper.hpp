@@ -3,9 +3,13 @@
 // (SPEC.md §4), behind the few calls the run loop makes, so the loop, the scenes and the
 // observers are the same for both. Contact dynamics keeps its warm start and counters here
 // and logs every step (iterations, final error, contacts, penetration) to solver.csv.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
 #include <ostream>
 #include <string>
 
+#include "granflow/core/append_log.hpp"
 #include "granflow/run/run_record.hpp"
 #include "granflow/run/run_spec.hpp"
 #include "granflow/solver/contact_dynamics/cd_state.hpp"
@@ -24,10 +28,14 @@ class Stepper {
   void restore(const RunRecord& record, const std::string& where);
   // One step; throws BlowUpError as the solver's guard finds one.
   void advance(World& w);
-  // The solver's state and step log into a record that goes into a checkpoint.
+  // The solver's state and the length of its step log into a record for a checkpoint.
   void save(RunRecord& record) const;
-  // solver.csv (contact dynamics only), written atomically.
-  void write_log(const std::string& dir) const;
+  // solver.csv in `dir` (contact dynamics only): new, or on a restart continued from the
+  // one in `restart_dir` (the checkpoint's directory) at the checkpoint's length.
+  void open_log(const std::filesystem::path& dir, const std::optional<std::filesystem::path>& restart_dir,
+                std::ostream& log);
+  // Appends the waiting rows to solver.csv.
+  void flush_log() { log_.flush(); }
   // End-of-run lines: steps that hit the iteration cap, the iteration histogram, the
   // largest interpenetration ("" for soft-sphere runs).
   std::string summary() const;
@@ -37,7 +45,8 @@ class Stepper {
   SafetyLimits limits_;
   ContactDynamicsSettings cd_;
   ContactDynamicsState cd_state_;
-  std::string rows_;  // solver.csv rows so far
+  AppendLog log_;                 // solver.csv
+  std::uint64_t resume_bytes_ = 0;  // its length at the checkpoint restored
 };
 
 }  // namespace granflow

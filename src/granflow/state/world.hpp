@@ -56,4 +56,13 @@ struct World {
   ContactStats stats;
 };
 
+// Index of the flat wall that is part of body b (its name is the body's: the plane behind
+// the shear cell's bumpy top), or walls.size() if none. Both solvers move it with the body
+// and count the grains' force on it in the body's.
+inline std::size_t body_wall(const World& w, std::size_t b) {
+  for (std::size_t q = 0; q < w.walls.size(); ++q)
+    if (w.walls[q].name == w.bodies[b].name) return q;
+  return w.walls.size();
+}
+
 }  // namespace granflow

@@ -29,6 +29,19 @@ void warm_start(CdContact& c, const Vec3* stored, bool flip) {
   if (rt2 > bound * bound) c.rt *= bound / std::sqrt(rt2);
 }
 
+// What a contact with LoadedBody b adds to the diagonal Delassus terms (local_solve.hpp):
+// W_nn += (a.n)^2 / M and W_tt += (1 - (a.n)^2) / M, a the body's axis; nothing for b < 0.
+struct BodyTerms {
+  double wnn = 0, wtt = 0;
+};
+
+BodyTerms body_terms(const World& w, int b, const Vec3& n) {
+  if (b < 0) return {};
+  const LoadedBody& body = w.bodies[static_cast<std::size_t>(b)];
+  const double an = dot(body.axis, n);
+  return {an * an / body.mass, (1.0 - an * an) / body.mass};
+}
+
 void add_pair(const World& w, const ContactDynamicsSettings& s, std::uint32_t pi, std::uint32_t pj,
               const std::vector<ImpulseRecord>& stored, ContactSet& out) {
   const Particles& p = w.particles;
@@ -51,15 +64,10 @@ void add_pair(const World& w, const ContactDynamicsSettings& s, std::uint32_t pi
   c.body = body_of_flag(p.glued[b]);
   const double un = dot(p.vel[a] - p.vel[b], c.n);
   c.bias = gap_bias(gap, un, s);
-  const double wnn_body = c.body >= 0 ? [&] {
-    const LoadedBody& body = w.bodies[static_cast<std::size_t>(c.body)];
-    const double an = dot(body.axis, c.n);
-    return an * an / body.mass;
-  }() : 0.0;
-  const double wtt_body = c.body >= 0 ? 1.0 / w.bodies[static_cast<std::size_t>(c.body)].mass - wnn_body : 0.0;
+  const BodyTerms body = body_terms(w, c.body, c.n);
   const double im = p.inv_mass[a] + p.inv_mass[b];
-  c.inv_wnn = 1.0 / (im + wnn_body);
-  c.inv_wtt = 1.0 / (im + c.arm_i * c.arm_i * p.inv_inertia[a] + c.arm_j * c.arm_j * p.inv_inertia[b] + wtt_body);
+  c.inv_wnn = 1.0 / (im + body.wnn);
+  c.inv_wtt = 1.0 / (im + c.arm_i * c.arm_i * p.inv_inertia[a] + c.arm_j * c.arm_j * p.inv_inertia[b] + body.wtt);
   CdContactInfo info;
   info.key = pair_key(p.id[a], p.id[b]);
   info.gap = gap;
@@ -72,8 +80,8 @@ void add_pair(const World& w, const ContactDynamicsSettings& s, std::uint32_t pi
   out.cold.push_back(info);
 }
 
-void add_walls(const World& w, const ContactDynamicsSettings& s, std::uint32_t i, const std::vector<ImpulseRecord>& stored,
-               ContactSet& out) {
+void add_walls(const World& w, const ContactDynamicsSettings& s, std::uint32_t i, const std::vector<int>& wall_body,
+               const std::vector<ImpulseRecord>& stored, ContactSet& out) {
   const Particles& p = w.particles;
   for (std::size_t q = 0; q < w.walls.size(); ++q) {
     const PlaneWall& wall = w.walls[q];
@@ -86,9 +94,18 @@ void add_walls(const World& w, const ContactDynamicsSettings& s, std::uint32_t i
     c.arm_i = p.radius[i] + gap;  // the contact point is on the plane
     c.arm_j = 0.0;
     c.mu = wall.mu;
-    c.bias = gap_bias(gap, dot(p.vel[i] - wall.velocity, c.n), s);
-    c.inv_wnn = 1.0 / p.inv_mass[i];
-    c.inv_wtt = 1.0 / (p.inv_mass[i] + c.arm_i * c.arm_i * p.inv_inertia[i]);
+    // The plane of a loaded body is the body: its contacts share the body's velocity and
+    // 1/M, like the member grains'.
+    c.body = wall_body[q];
+    Vec3 wall_velocity = wall.velocity;
+    if (c.body >= 0) {
+      const LoadedBody& lb = w.bodies[static_cast<std::size_t>(c.body)];
+      wall_velocity = lb.velocity * lb.axis;
+    }
+    c.bias = gap_bias(gap, dot(p.vel[i] - wall_velocity, c.n), s);
+    const BodyTerms body = body_terms(w, c.body, c.n);
+    c.inv_wnn = 1.0 / (p.inv_mass[i] + body.wnn);
+    c.inv_wtt = 1.0 / (p.inv_mass[i] + c.arm_i * c.arm_i * p.inv_inertia[i] + body.wtt);
     CdContactInfo info;
     info.key = wall_key(p.id[i], static_cast<std::uint32_t>(q));
     info.gap = gap;
@@ -109,10 +126,15 @@ void build_contacts(const World& w, const ContactDynamicsSettings& s, const std:
   out.cold.clear();
   const Particles& p = w.particles;
   const VerletList& list = w.list;
+  std::vector<int> wall_body(w.walls.size(), -1);  // the body each wall belongs to, or -1
+  for (std::size_t b = 0; b < w.bodies.size(); ++b) {
+    const std::size_t q = body_wall(w, b);
+    if (q < w.walls.size()) wall_body[q] = static_cast<int>(b);
+  }
   for (std::uint32_t i = 0; i < p.n_real; ++i) {
     for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k)
       add_pair(w, s, i, list.neighbor[k], pair_impulses, out);
-    if (p.glued[i] == kFreeGrain) add_walls(w, s, i, wall_impulses, out);
+    if (p.glued[i] == kFreeGrain) add_walls(w, s, i, wall_body, wall_impulses, out);
   }
 }
 

@@ -31,7 +31,7 @@ struct CdContact {
   double bias = 0;        // max(g_pred, 0) / (θ dt), sqrt(g<d>) (local_solve.hpp)
   std::uint32_t i = 0;    // index into SolverVelocities (a real grain)
   std::uint32_t j = 0;    // index into SolverVelocities (a real grain, or n_real + wall)
-  std::int32_t body = -1; // LoadedBody index when j is a member grain, else -1
+  std::int32_t body = -1; // LoadedBody index when j is a member grain or its plane, else -1
   std::uint32_t unused = 0;
 };
 

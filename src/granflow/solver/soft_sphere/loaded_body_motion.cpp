@@ -25,12 +25,6 @@ void impose_member_velocities(World& w) {
 }
 }  // namespace
 
-std::size_t body_wall(const World& w, std::size_t b) {
-  for (std::size_t q = 0; q < w.walls.size(); ++q)
-    if (w.walls[q].name == w.bodies[b].name) return q;
-  return w.walls.size();
-}
-
 void sum_body_forces(World& w) {
   if (w.bodies.empty()) return;
   const Particles& p = w.particles;

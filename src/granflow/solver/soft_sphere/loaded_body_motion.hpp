@@ -8,7 +8,7 @@
 // with F = F_applied + F_contact and F_contact = a . sum_k (f_k - m_k g) over the member
 // grains k: the force stage leaves f_k = m_k g + (contacts on k) on every grain, glued or
 // not, and the members' own weight is already in F_applied = -M g (M is the body's whole
-// mass). A flat wall whose name equals the body's name (the flat plane behind the shear
+// mass). A flat wall whose name equals the body's name (body_wall(), the plane behind the shear
 // cell's bumpy top, scene/shear_cell_walls.hpp) is part of the body: it moves with it (its
 // offset, and its PlaneWall::velocity = V a, which the dashpot sees), and the grains'
 // force on it (World::wall_force) counts in F_contact.
@@ -19,8 +19,6 @@
 
 namespace granflow {
 
-// Index of the wall moving with body b (its name is the body's), or walls.size() if none.
-std::size_t body_wall(const World& w, std::size_t b);
 // F_contact of every body from the forces just computed (call after compute_forces).
 void sum_body_forces(World& w);
 // V += h (F_applied + F_contact) / M for every body; then the members' velocities.

@@ -1,0 +1,92 @@
+// AppendLog (core/append_log.hpp): rows reach the file only at flush(); length() counts the
+// waiting rows too; a resume truncates the file to a checkpoint's length (cutting what was
+// written after it, a partial line included) or copies that prefix from another directory,
+// and says so when the rows are not there.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "granflow/core/append_log.hpp"
+
+namespace granflow {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& f) {
+  std::ifstream in(f, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path scratch(const char* name) {
+  const fs::path d = fs::temp_directory_path() / "granflow_append_log" / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+TEST(AppendLog, RowsReachTheFileAtFlush) {
+  const fs::path d = scratch("flush");
+  AppendLog log;
+  log.start(d / "a.csv", "x,y\n");
+  EXPECT_EQ(slurp(d / "a.csv"), "x,y\n");
+  log.add("1,2\n");
+  log.add("3,4\n");
+  EXPECT_EQ(log.length(), 12u);  // the header and both rows, though not yet written
+  EXPECT_EQ(slurp(d / "a.csv"), "x,y\n");
+  log.flush();
+  EXPECT_EQ(slurp(d / "a.csv"), "x,y\n1,2\n3,4\n");
+  log.flush();  // nothing waiting: the file stays as it is
+  EXPECT_EQ(slurp(d / "a.csv"), "x,y\n1,2\n3,4\n");
+}
+
+TEST(AppendLog, ResumeInPlaceCutsWhatFollowsTheCheckpoint) {
+  const fs::path d = scratch("in_place");
+  AppendLog log;
+  log.start(d / "a.csv", "x\n");
+  log.add("1\n");
+  const std::uint64_t at_checkpoint = log.length();
+  log.add("2\n");
+  log.flush();
+  std::ofstream(d / "a.csv", std::ios::app) << "3";  // a crash left a partial line
+  AppendLog again;
+  ASSERT_TRUE(again.resume(d / "a.csv", d / "a.csv", at_checkpoint, "x\n"));
+  EXPECT_EQ(slurp(d / "a.csv"), "x\n1\n");
+  again.add("2\n");
+  again.flush();
+  EXPECT_EQ(slurp(d / "a.csv"), "x\n1\n2\n");
+  EXPECT_EQ(again.length(), 6u);
+}
+
+TEST(AppendLog, ResumeElsewhereCopiesThePrefix) {
+  const fs::path d = scratch("elsewhere");
+  fs::create_directories(d / "new");
+  AppendLog log;
+  log.start(d / "a.csv", "x\n");
+  log.add("1\n2\n");
+  log.flush();
+  AppendLog moved;
+  ASSERT_TRUE(moved.resume(d / "new" / "a.csv", d / "a.csv", 4, "x\n"));
+  EXPECT_EQ(slurp(d / "new" / "a.csv"), "x\n1\n");
+  EXPECT_EQ(slurp(d / "a.csv"), "x\n1\n2\n");  // the source is left alone
+}
+
+TEST(AppendLog, AShortSourceStartsANewLogThatSaysSo) {
+  const fs::path d = scratch("short");
+  std::ofstream(d / "a.csv") << "x\n1\n";
+  AppendLog log;
+  EXPECT_FALSE(log.resume(d / "b.csv", d / "a.csv", 100, "x\n"));
+  const std::string text = slurp(d / "b.csv");
+  EXPECT_EQ(text.rfind("# the rows before this restart are not here", 0), 0u) << text;
+  EXPECT_NE(text.find("held 4 of the checkpoint's 100 bytes"), std::string::npos) << text;
+  EXPECT_TRUE(text.ends_with("\nx\n")) << text;
+  EXPECT_FALSE(log.resume(d / "c.csv", d / "missing.csv", 10, "x\n"));
+  EXPECT_TRUE(fs::exists(d / "c.csv"));
+}
+
+}  // namespace
+}  // namespace granflow
