@@ -86,6 +86,9 @@ TEST(AppendLog, AShortSourceStartsANewLogThatSaysSo) {
   EXPECT_TRUE(text.ends_with("\nx\n")) << text;
   EXPECT_FALSE(log.resume(d / "c.csv", d / "missing.csv", 10, "x\n"));
   EXPECT_TRUE(fs::exists(d / "c.csv"));
+  // short in place: the only copy of the earlier rows is kept aside
+  EXPECT_FALSE(log.resume(d / "a.csv", d / "a.csv", 100, "x\n"));
+  EXPECT_EQ(slurp(d / "a.csv.orphan"), "x\n1\n");
 }
 
 }  // namespace

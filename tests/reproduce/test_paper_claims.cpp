@@ -54,6 +54,10 @@ TEST(PaperClaims, LocalisationAgreesForACreepingBaseAndNotForASlidingOne) {
   EXPECT_EQ(find(evaluate_paper_claims({chute(40, 0.5, 10, 0.17, 1e-3)}), "Flow localised").verdict, Verdict::agree);
   EXPECT_EQ(find(evaluate_paper_claims({chute(40, 0.5, 10, 0.17, 2.0)}), "Flow localised").verdict, Verdict::disagree);
   EXPECT_EQ(find(evaluate_paper_claims({chute(40, 0.0, 10, 0.17, 2.0)}), "Whole-height").verdict, Verdict::agree);
+  // base/max = 0.3 / 5.3 = 5.7 %: the base shears (a Bagnold-like profile), not localised
+  EXPECT_EQ(find(evaluate_paper_claims({chute(40, 0.0, 10, 0.17, 0.3)}), "Whole-height").verdict, Verdict::agree);
+  EXPECT_EQ(find(evaluate_paper_claims({chute(40, 0.0, 10, 0.17, 1e-3)}), "Whole-height").verdict,
+            Verdict::disagree);
 }
 
 // Claims about steady flows leave an unsteady run out; whole-height flow at mu_pw = 0 (a
@@ -63,6 +67,7 @@ TEST(PaperClaims, UnsteadyRunsOnlyCountForWholeHeightFlow) {
   sliding.unsteady = true;
   sliding.sfd_reached = false;
   EXPECT_EQ(find(evaluate_paper_claims({sliding}), "Flow localised").verdict, Verdict::not_measured);
+  EXPECT_EQ(find(evaluate_paper_claims({sliding}), "Sidewalls are a heat source").verdict, Verdict::not_measured);
   RunResults frictionless = chute(40, 0.0, 10, 0.17, 2.0);
   frictionless.unsteady = true;
   frictionless.sfd_reached = false;
@@ -82,7 +87,12 @@ TEST(PaperClaims, FlowThicknessTrendWithTheta) {
 }
 
 TEST(PaperClaims, MuDaggerNearPoint17) {
-  EXPECT_EQ(find(evaluate_paper_claims({chute(40, 0.5, 9, 0.18, 0)}), "μ_τ weakens").verdict, Verdict::agree);
+  RunResults run = chute(40, 0.5, 9, 0.18, 0);
+  for (std::size_t k = 0; k < run.wall.z.size(); ++k)
+    if (run.wall.z[k] <= 15.0) run.wall.mu_tau[k] = 0.21;  // zone D is 0.5-15
+  const Claim near = find(evaluate_paper_claims({run}), "μ_τ weakens");
+  EXPECT_EQ(near.verdict, Verdict::agree);  // the rule reads μ† = 0.18 only
+  EXPECT_NE(near.measured.find("μ_τ over zone D: 0.21"), std::string::npos) << near.measured;
   EXPECT_EQ(find(evaluate_paper_claims({chute(40, 0.5, 9, 0.30, 0)}), "μ_τ weakens").verdict, Verdict::disagree);
 }
 
@@ -97,17 +107,33 @@ TEST(PaperClaims, NoRunsMeansNotMeasured) {
   for (const Claim& c : evaluate_paper_claims({})) EXPECT_EQ(c.verdict, Verdict::not_measured) << c.statement;
 }
 
-TEST(PaperClaims, ShearRegimes) {
+// A shear cell at M~ = 2, mu_pw = 0.5 whose analysis found `regime`.
+RunResults shear_run(const char* regime) {
   RunResults s;
   s.name = "shear";
   s.geometry = "shear_cell";
   s.mass_tilde = 2;
   s.mu_pw = 0.5;
-  s.summary["zones"] = {{"regime", "bottom_localised"}};
+  s.summary["zones"] = {{"regime", regime}};
+  return s;
+}
+
+TEST(PaperClaims, ShearRegimes) {
+  RunResults s = shear_run("bottom_localised");
   EXPECT_EQ(find(evaluate_paper_claims({s}), "Bottom localisation").verdict, Verdict::agree);
   s.summary["zones"]["regime"] = "top_localised";
   EXPECT_EQ(find(evaluate_paper_claims({s}), "Bottom localisation").verdict, Verdict::disagree);
   EXPECT_EQ(find(evaluate_paper_claims({s}), "Top localisation").verdict, Verdict::not_measured);
+}
+
+// The F-zone fit's length is negative where v_x falls away from the moving bottom: the rule
+// takes its size.
+TEST(PaperClaims, ShearCreepLengthBySize) {
+  RunResults s = shear_run("bottom_localised");
+  s.summary["zones"]["F"] = {{"fit", {{"length", value(-20.0, 0.5)}}}};
+  EXPECT_EQ(find(evaluate_paper_claims({s}), "Creep lengths of a few tens").verdict, Verdict::agree);
+  s.summary["zones"]["F"]["fit"]["length"] = value(-3.0, 0.1);
+  EXPECT_EQ(find(evaluate_paper_claims({s}), "Creep lengths of a few tens").verdict, Verdict::disagree);
 }
 
 }  // namespace

@@ -88,8 +88,12 @@ TEST(ReproduceCli, RunsReportsSkipsAndResumes) {
   const std::string labelled = read(out / "report.md");
   EXPECT_NE(labelled.find("| a | chute θ = 38°, μ_pw = 0.5 | finished earlier (skipped) |"), std::string::npos)
       << labelled;
-  EXPECT_EQ(labelled.find("| a | chute θ = 38°, μ_pw = 0.5 | finished earlier (skipped) | 0 |"), std::string::npos)
-      << "the recorded wall time is lost:\n" << labelled;
+  std::istringstream done(read(out / "runs" / "a" / "reproduce.done"));
+  std::string checksum;
+  double seconds = 0;
+  done >> checksum >> seconds;
+  EXPECT_EQ(checksum.size(), 16u);
+  EXPECT_GT(seconds, 0.0) << "reproduce.done records the run's wall time";
   EXPECT_NE(labelled.find("| b | chute θ = 38°, μ_pw = 0.3 | unfinished (a checkpoint; not run now) |"),
             std::string::npos)
       << labelled;

@@ -24,6 +24,8 @@ bool AppendLog::resume(const fs::path& file, const fs::path& source, std::uint64
   std::error_code ec;
   const std::uintmax_t have = fs::exists(source, ec) ? fs::file_size(source, ec) : 0;
   if (ec || have < length) {
+    // Keep what is there: in the same directory it is the only copy of the earlier rows.
+    if (fs::exists(file)) fs::rename(file, fs::path(file) += ".orphan");
     start(file, "# the rows before this restart are not here: " + source.string() + " held " + std::to_string(have) +
                     " of the checkpoint's " + std::to_string(length) + " bytes\n" + std::string(header));
     return false;

@@ -20,8 +20,8 @@ class AppendLog {
   // A new log at `file` holding `header` (written atomically).
   void start(const std::filesystem::path& file, std::string_view header);
   // Continues `file` from the first `length` bytes of `source`. If `source` holds fewer,
-  // the rows before the restart are lost: the log starts anew with a comment line saying
-  // so, then `header`, and resume() returns false.
+  // the log starts anew with a comment line saying so, then `header`, and resume() returns
+  // false; a `file` already there is kept as "<file>.orphan".
   bool resume(const std::filesystem::path& file, const std::filesystem::path& source, std::uint64_t length,
               std::string_view header);
   void add(std::string_view line) { pending_ += line; }

@@ -18,7 +18,7 @@ constexpr const char* kernel_name = "sphere slab volume in z (exact, mass-conser
 // The spec values that shape the accumulators; a restart must use the same.
 std::vector<double> signature(const MeasureSpec& s) {
   return {s.sample_interval, s.bin_width, s.yz_bin_height, static_cast<double>(s.yz_bins_y), s.wall_bin_height,
-          s.sfd_window,      s.sfd_tolerance, s.sfd_sigmas, s.averaging_duration, s.unsteady_averaging_start};
+          s.sfd_window,      s.sfd_tolerance, s.sfd_sigmas, s.averaging_duration};
 }
 
 std::string json_number(double x) { return std::isfinite(x) ? fmt::format("{:.10g}", x) : "null"; }
@@ -58,18 +58,21 @@ void Measurement::observe(const World& w, std::ostream& log) {
     if (w.step > sfd_step_ && w.step <= end_step_) average(w);
     return;
   }
-  if (spec_.unsteady_averaging_start > 0 && w.time >= spec_.unsteady_averaging_start) {
-    unsteady_ = true;
-    unsteady_start_time_ = w.time;
-    begin_averaging(w);
-    log << fmt::format("no steady state (SFD) by t = {:.6g}: averaging anyway, labelled unsteady, until t = {:.6g}\n",
-                       w.time, w.time + spec_.averaging_duration);
-    return;
-  }
   const ThermoRow t = sample_thermo(w);
   std::vector<double> signals{t.kinetic_translational, t.flow_rate};
   if (with_top()) signals.push_back(t.top_height);
-  if (!detector_.add(w.time, signals)) return;
+  if (!detector_.add(w.time, signals)) {
+    // Compared in steps: the time, a sum of dt, can fall just short of the start.
+    if (spec_.unsteady_averaging_start > 0 &&
+        w.step >= static_cast<std::uint64_t>(std::llround(spec_.unsteady_averaging_start / dt_))) {
+      unsteady_ = true;
+      unsteady_start_time_ = w.time;
+      begin_averaging(w);
+      log << fmt::format("no steady state (SFD) by t = {:.6g}: averaging anyway, labelled unsteady, until t = {:.6g}\n",
+                         w.time, w.time + spec_.averaging_duration);
+    }
+    return;
+  }
   begin_averaging(w);
   log << fmt::format("steady state (SFD) reached at t = {:.6g}: no significant drift over the last {:.6g}\n", w.time,
                      spec_.sfd_window)

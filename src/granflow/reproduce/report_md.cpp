@@ -38,7 +38,8 @@ void header(std::string& out, const ReportInput& in) {
 }
 
 void runs_table(std::string& out, const ReportInput& in) {
-  out += "## Runs\n\n| run | parameters | state | wall time (s) | SFD at t | samples |\n|---|---|---|---|---|---|\n";
+  out += "## Runs\n\n| run | parameters | state | wall time (s; of the invocation that finished it) | SFD at t | samples "
+         "|\n|---|---|---|---|---|---|\n";
   for (const JobResult& j : in.jobs) {
     const RunResults* r = nullptr;
     for (const RunResults& x : in.results)
@@ -57,7 +58,7 @@ void runs_table(std::string& out, const ReportInput& in) {
   }
   double total = 0;
   for (const JobResult& j : in.jobs) total += j.seconds;
-  out += fmt::format("\nSum of the runs' wall times: {:.0f} s", total);
+  out += fmt::format("\nSum of those wall times: {:.0f} s", total);
   if (in.sweep_seconds > 0) out += fmt::format("; this invocation ran for {:.0f} s", in.sweep_seconds);
   out += ".\n";
   for (const std::string& m : in.missing) out += fmt::format("\nNo results: {}\n", m);

@@ -113,19 +113,21 @@ class RunOutputs {
     stepper_.save(full);
     return full;
   }
-  // [measure]: the run ends once the averaging after the SFD time is complete.
+  // [measure]: the run ends once the averaging (after the SFD time, or unsteady) is complete.
   bool measurement_finished(std::uint64_t step) const { return measure_ && measure_->finished(step); }
   void write_measurement() const {
     if (!measure_) return;
     measure_->write(dir_);
-    if (measure_->averaging()) {
+    if (measure_->averaging() && measure_->samples() > 0) {
       log_ << fmt::format("profiles{}: {} samples from t = {:.6g}, written to {}\n",
                           measure_->unsteady() ? " (UNSTEADY: no SFD state)" : "", measure_->samples(),
                           measure_->averaging_start(), (dir_ / "profiles").string());
       analyze_result_dir(dir_);
       log_ << fmt::format("analysis: zones, lengths, kappa and mu_dagger in {}\n", (dir_ / "summary.json").string());
     } else {
-      log_ << "steady state (SFD) never reached: no profiles averaged (profiles/measure.json says so)\n";
+      log_ << (measure_->averaging() ? "the run ended as the averaging began: no profiles averaged\n"
+                                     : "steady state (SFD) never reached: no profiles averaged (profiles/measure.json "
+                                       "says so)\n");
     }
   }
   void flush_logs() {
@@ -161,8 +163,9 @@ class RunOutputs {
     stepper_.open_log(dir_, restart_dir, log_);
   }
 
-  // A restart continues the checkpoint's accumulators; without them (a checkpoint of a run
-  // without [measure], or blowup_last_good.gfc) detection and averaging start afresh.
+  // A restart continues the checkpoint's accumulators (blowup_last_good.gfc holds the guard's
+  // copy of them); without them (a checkpoint of a run without [measure]) detection and
+  // averaging start afresh.
   void start_measurement(const SimulationSpec& spec, const World& w) {
     std::size_t mobile = 0;
     for (std::size_t i = 0; i < w.particles.n_real; ++i) mobile += w.particles.glued[i] ? 0 : 1;
@@ -274,6 +277,7 @@ RunOutcome run_simulation(const SimulationSpec& spec, const std::optional<fs::pa
       outcome.blew_up = true;
       outcome.message = e.what();
       const fs::path file = fs::path(spec.output.dir) / "blowup_last_good.gfc";
+      out.flush_logs();  // the logs must hold the rows the last good record counts
       write_checkpoint(file, last_good, last_good_record.serialize());
       outcome.message += fmt::format("\nlast good state (step {}) written to {}", last_good.step, file.string());
       break;

@@ -20,7 +20,8 @@
 // |r_t| = μ r_n ⇒ u_t = -λ r_t with λ ≥ 0 (sliding opposite to the friction impulse).
 // With relaxation ω ≤ 1 the result is ω r_new + (1-ω) r_old, still in the cone.
 //
-// A contact with a member of LoadedBody b (free along the unit axis a, mass M): j moves
+// A contact with a member of LoadedBody b, or with its flat plane (free along the unit axis
+// a, mass M): j moves
 // with V_b a and the impulse changes V_b by -(a·R)/M, which couples every contact of the
 // body. The full local block is W + (1/M) â âᵀ with â = (a·n, a·t1, a·t2). We keep its
 // diagonal in the local solve, as scalars that keep the fixed point exact:
