@@ -12,6 +12,11 @@ endif()
 option(GRANFLOW_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GRANFLOW_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GRANFLOW_BUILD_BENCH "Build the Google Benchmark suite" ON)
+# For this machine's CPU only (AVX2 and FMA here): ~17 % more grain-steps/s in
+# `granflow bench` (docs/performance.md). Off by default: the binary would not run on an
+# older CPU, and FMA contraction changes round-off against a default build (each build is
+# still deterministic and restarts bit-identically).
+option(GRANFLOW_NATIVE "Compile for the building machine's CPU (-march=native)" OFF)
 
 # Every dependency is a Debian package (README: "Dependencies").
 find_package(fmt REQUIRED)
@@ -25,6 +30,9 @@ set(GRANFLOW_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-c
 
 add_library(granflow_warnings INTERFACE)
 target_compile_options(granflow_warnings INTERFACE ${GRANFLOW_WARNINGS})
+if(GRANFLOW_NATIVE)
+  target_compile_options(granflow_warnings INTERFACE -march=native)
+endif()
 if(GRANFLOW_SANITIZE)
   target_compile_options(granflow_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
   target_link_options(granflow_warnings INTERFACE -fsanitize=address,undefined)
