@@ -116,7 +116,7 @@ std::string Measurement::comments(const char* what, double bin) const {
 }
 
 std::string Measurement::json() const {
-  const bool ok = averaging() && samples() > 0;
+  const bool ok = has_profiles();
   const auto value = [ok](double x) { return ok ? json_number(x) : std::string("null"); };
   using F = ForceBalance;
   std::string scene;
@@ -148,7 +148,7 @@ void Measurement::write(const std::filesystem::path& dir) const {
   const std::filesystem::path out = dir / "profiles";
   std::filesystem::create_directories(out);
   write_file_atomic(out / "measure.json", json());
-  if (!averaging() || samples() == 0) return;
+  if (!has_profiles()) return;
   const ProfileGeometry g{context_.lx, context_.width};
   write_file_atomic(out / "profile_z.csv", comments("profile_z", spec_.bin_width) +
                                                fmt::format("# gamma_dot: central difference over +-{} <d>\n",

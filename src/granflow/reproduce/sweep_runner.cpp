@@ -69,13 +69,19 @@ JobState job_state(const SweepJob& job) {
   return JobState::fresh;
 }
 
+namespace {
+// The job as it stands before this invocation: its state, and the wall time it recorded
+// if it finished earlier.
+JobResult standing(const SweepJob& job) {
+  JobResult r{job.name, job_state(job)};
+  if (r.state_before == JobState::finished) r.seconds = recorded_seconds(job.dir / "reproduce.done");
+  return r;
+}
+}  // namespace
+
 std::vector<JobResult> job_results_without_running(const std::vector<SweepJob>& jobs) {
   std::vector<JobResult> out;
-  for (const SweepJob& j : jobs) {
-    JobResult r{j.name, job_state(j)};
-    if (r.state_before == JobState::finished) r.seconds = recorded_seconds(j.dir / "reproduce.done");
-    out.push_back(r);
-  }
+  for (const SweepJob& j : jobs) out.push_back(standing(j));
   return out;
 }
 
@@ -87,10 +93,8 @@ std::vector<JobResult> run_sweep(const std::vector<SweepJob>& jobs, int parallel
     for (; next < jobs.size(); ++next) {
       const SweepJob& job = jobs[next];
       JobResult& r = results[next];
-      r.name = job.name;
-      r.state_before = job_state(job);
+      r = standing(job);
       if (r.state_before == JobState::finished) {
-        r.seconds = recorded_seconds(job.dir / "reproduce.done");
         log << fmt::format("reproduce: {} already finished, skipped\n", job.name);
         continue;
       }

@@ -118,7 +118,7 @@ class RunOutputs {
   void write_measurement() const {
     if (!measure_) return;
     measure_->write(dir_);
-    if (measure_->averaging() && measure_->samples() > 0) {
+    if (measure_->has_profiles()) {
       log_ << fmt::format("profiles{}: {} samples from t = {:.6g}, written to {}\n",
                           measure_->unsteady() ? " (UNSTEADY: no SFD state)" : "", measure_->samples(),
                           measure_->averaging_start(), (dir_ / "profiles").string());
