@@ -6,11 +6,17 @@
 // and contacts per step, ns per contact update, and the effect of warm start, random order
 // and relaxation (docs/contact_dynamics.md, "Performance").
 //   build/release/bench/bench_contact_dynamics [--benchmark_filter=Cd]
+// GRANFLOW_CD_BENCH_STATE=file.gfc caches the prepared packing (a checkpoint with the
+// solver's records): the first run writes it, later runs start from it.
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 
 #include "granflow/core/rng.hpp"
+#include "granflow/io/cd_records_io.hpp"
+#include "granflow/io/checkpoint.hpp"
 #include "granflow/solver/contact_dynamics/cd_step.hpp"
 
 namespace granflow {
@@ -65,13 +71,25 @@ ContactDynamicsSettings base_settings() {
   return s;
 }
 
-// Built once: compaction under the top's weight and shear for 3 time units.
+// Compaction under the top's weight and shear for 3 time units.
+Case prepare_case() {
+  Case out{sheared_packing(), {}};
+  cd_prepare(out.world, out.state);
+  const ContactDynamicsSettings s = base_settings();
+  for (int k = 0; k < 3000; ++k) cd_step(out.world, out.state, s);
+  return out;
+}
+
+// Built once per process, or read from the cache file when one is named and exists.
 const Case& sheared_case() {
   static const Case c = [] {
-    Case out{sheared_packing(), {}};
-    cd_prepare(out.world, out.state);
-    const ContactDynamicsSettings s = base_settings();
-    for (int k = 0; k < 3000; ++k) cd_step(out.world, out.state, s);
+    const char* cache = std::getenv("GRANFLOW_CD_BENCH_STATE");
+    if (cache != nullptr && std::filesystem::exists(cache)) {
+      LoadedCheckpoint in = read_checkpoint(cache);
+      return Case{std::move(in.world), cd_state_from_records(decode_cd_records(in.run_blob, cache))};
+    }
+    Case out = prepare_case();
+    if (cache != nullptr) write_checkpoint(cache, out.world, encode_cd_records(cd_to_records(out.state)));
     return out;
   }();
   return c;
@@ -119,19 +137,27 @@ void BM_CdStep(benchmark::State& state) {
 void BM_CdStepNoWarmStart(benchmark::State& state) { run_case(state, base_settings(), false, "no warm start"); }
 void BM_CdStepFixedOrder(benchmark::State& state) {
   ContactDynamicsSettings s = base_settings();
-  s.random_order = false;
+  s.order = CdOrder::Colours;
   run_case(state, s, true, "fixed order");
+}
+void BM_CdStepSlabs(benchmark::State& state) {
+  ContactDynamicsSettings s = base_settings();
+  s.order = CdOrder::Slabs;
+  s.threads = static_cast<int>(state.range(0));
+  s.relaxation = static_cast<double>(state.range(1)) / 10.0;
+  run_case(state, s, true, "slabs");
 }
 void BM_CdStepRelaxed(benchmark::State& state) {
   ContactDynamicsSettings s = base_settings();
-  s.relaxation = 0.8;
-  run_case(state, s, true, "relaxation 0.8");
+  s.relaxation = static_cast<double>(state.range(0)) / 10.0;
+  run_case(state, s, true, "relaxation");
 }
 
 BENCHMARK(BM_CdStep)->Arg(1)->Arg(2)->Iterations(150)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CdStepNoWarmStart)->Iterations(100)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CdStepFixedOrder)->Iterations(100)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_CdStepRelaxed)->Iterations(100)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CdStepSlabs)->Args({1, 10})->Args({2, 10})->Args({1, 13})->Args({1, 14})->Args({2, 14})->Args({1, 16})->Iterations(150)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CdStepRelaxed)->Arg(8)->Arg(13)->Arg(15)->Arg(16)->Arg(17)->Iterations(100)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace granflow

@@ -11,6 +11,8 @@
 #include "granflow/io/checkpoint.hpp"
 #include "granflow/run/dense_chute_state.hpp"
 #include "granflow/core/error.hpp"
+#include "granflow/scene/tile_along_x.hpp"
+#include "granflow/state/memory_footprint.hpp"
 #include "granflow/solver/soft_sphere/neighbor_update.hpp"
 #include "granflow/solver/soft_sphere/step.hpp"
 
@@ -23,6 +25,7 @@ struct BenchArgs {
   std::string state_file = "results/bench/dense_chute.gfc";
   int threads = 0;
   double skin = 0;  // 0: the state's own
+  int tile = 1;     // copies of the state along x (scene/tile_along_x.hpp)
 };
 
 World load_or_make_state(const BenchArgs& a) {
@@ -40,6 +43,9 @@ Command add_bench_command(CLI::App& app) {
   auto args = std::make_shared<BenchArgs>();
   CLI::App* sub = app.add_subcommand("bench", "Measure grain-steps/s on a dense flowing chute");
   sub->add_option("--grains", args->recipe.n_grains, "Flowing grains")->capture_default_str();
+  sub->add_option("--lx", args->recipe.lx, "Period of the chute that is prepared, <d>")->capture_default_str();
+  sub->add_option("--tile", args->tile, "Copies of the prepared state side by side along x (same flow, K times the grains)")
+      ->capture_default_str();
   sub->add_option("--kn", args->recipe.kn, "Normal stiffness of the measured state")->capture_default_str();
   sub->add_option("--steps", args->steps, "Steps timed")->capture_default_str();
   sub->add_option("--state", args->state_file, "Prepared state (made once, then reused)")->capture_default_str();
@@ -49,6 +55,7 @@ Command add_bench_command(CLI::App& app) {
     if (args->threads > 0) omp_set_num_threads(args->threads);
     if (args->skin < 0.0) throw InputError("bench --skin", fmt::format("must be >= 0 (0: the state's own), got {}", args->skin));
     World w = load_or_make_state(*args);
+    if (args->tile != 1) w = tile_along_x(w, args->tile);
     if (args->skin > 0.0) {
       w.skin = args->skin;
       rebuild_neighbors(w);
@@ -65,6 +72,13 @@ Command add_bench_command(CLI::App& app) {
         "{} list rebuilds, {:.3f} s: {:.4g} grain-steps/s\n",
         n, omp_get_max_threads(), args->steps, w.stats.contacts, skin,
         static_cast<double>(w.list.num_entries()) / static_cast<double>(n), w.rebuilds - rebuilds0, secs, rate);
+    const MemoryFootprint m = memory_footprint(w);
+    const auto per_grain = [n](std::size_t b) { return static_cast<double>(b) / static_cast<double>(n); };
+    std::cout << fmt::format(
+        "memory: {:.0f} bytes per grain (grains {:.0f}, neighbour list {:.0f}, cell grid {:.0f}, walls {:.0f}, "
+        "thread scratch {:.0f})\n",
+        per_grain(m.total()), per_grain(m.grains), per_grain(m.neighbor_list), per_grain(m.cell_grid),
+        per_grain(m.walls), per_grain(m.scratch));
     return 0;
   };
 }

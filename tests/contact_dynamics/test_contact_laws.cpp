@@ -36,11 +36,14 @@ World random_dense(std::uint64_t seed, int n) {
   return w;
 }
 
-TEST(CdContactLaws, HoldAtEveryContactOfARandomDenseProblem) {
+class CdContactLaws : public ::testing::TestWithParam<CdOrder> {};
+
+TEST_P(CdContactLaws, HoldAtEveryContactOfARandomDenseProblem) {
   World w = random_dense(7, 45);
   ContactDynamicsState st;
   cd_prepare(w, st);
   ContactDynamicsSettings s;
+  s.order = GetParam();
   s.tolerance = 1e-12;
   s.max_iterations = 200000;
   s.alert_distance = 0.15;
@@ -97,6 +100,9 @@ TEST(CdContactLaws, HoldAtEveryContactOfARandomDenseProblem) {
   EXPECT_GT(sticking, 3u);
 }
 
+INSTANTIATE_TEST_SUITE_P(EveryOrder, CdContactLaws,
+                         ::testing::Values(CdOrder::RandomColours, CdOrder::Colours, CdOrder::Slabs));
+
 TEST(CdSettings, BadFieldsAreNamed) {
   const auto where = [](ContactDynamicsSettings s) {
     try {
@@ -111,7 +117,7 @@ TEST(CdSettings, BadFieldsAreNamed) {
   s.theta = 0.0;
   EXPECT_EQ(where(s), "contact_dynamics.theta");
   s = {};
-  s.relaxation = 1.5;
+  s.relaxation = 2.0;
   EXPECT_EQ(where(s), "contact_dynamics.relaxation");
   s = {};
   s.check_every = 0;

@@ -235,6 +235,10 @@ void read_value(const toml::node& n, const std::string& path, Method& out) { rea
 constexpr std::pair<CdNorm, std::string_view> cd_norm_names[] = {{CdNorm::Quad, "Quad"}, {CdNorm::Maxm, "Maxm"}};
 void read_value(const toml::node& n, const std::string& path, CdNorm& out) { read_enum(n, path, out, cd_norm_names); }
 std::string toml_value(CdNorm v) { return write_enum(v, cd_norm_names); }
+constexpr std::pair<CdOrder, std::string_view> cd_order_names[] = {
+    {CdOrder::RandomColours, "random_colours"}, {CdOrder::Colours, "colours"}, {CdOrder::Slabs, "slabs"}};
+void read_value(const toml::node& n, const std::string& path, CdOrder& out) { read_enum(n, path, out, cd_order_names); }
+std::string toml_value(CdOrder v) { return write_enum(v, cd_order_names); }
 std::string toml_value(SceneKind v) { return write_enum(v, scene_names); }
 std::string toml_value(Method v) { return write_enum(v, method_names); }
 std::string toml_value(LeverArm v) { return write_enum(v, lever_arm_names); }
@@ -383,8 +387,9 @@ const std::vector<Section>& schema() {
         field("max_iterations", "sweep cap per step (a capped step is counted)",
               [](auto& s) -> auto& { return s.contact_dynamics.max_iterations; }),
         field("relaxation", "impulse relaxation omega, (0, 1]", [](auto& s) -> auto& { return s.contact_dynamics.relaxation; }),
-        field("random_order", "shuffle the contact order every sweep", [](auto& s) -> auto& { return s.contact_dynamics.random_order; }),
-        field("seed", "seed of that shuffle", [](auto& s) -> auto& { return s.contact_dynamics.seed; }),
+        field("order", "sweep order: \"random_colours\", \"colours\" or \"slabs\"",
+              [](auto& s) -> auto& { return s.contact_dynamics.order; }),
+        field("seed", "seed of the random_colours shuffle", [](auto& s) -> auto& { return s.contact_dynamics.seed; }),
         field("alert_distance", "candidate contacts: gap below this, <d>",
               [](auto& s) -> auto& { return s.contact_dynamics.alert_distance; }),
         field("max_penetration", "blow-up guard on interpenetration, <d>",

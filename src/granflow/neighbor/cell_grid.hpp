@@ -33,6 +33,10 @@ class CellGrid {
   const std::vector<std::uint32_t>& members() const { return members_; }
   // Cell of each point, as built.
   const std::vector<std::uint32_t>& point_cell() const { return point_cell_; }
+  // Heap bytes held (capacities), for the memory report.
+  std::size_t heap_bytes() const {
+    return (cell_start_.capacity() + members_.capacity() + point_cell_.capacity()) * sizeof(std::uint32_t);
+  }
 
  private:
   Vec3 lo_;

@@ -24,6 +24,7 @@ World make_dense_chute_state(const DenseChuteRecipe& recipe, std::ostream& log) 
   spec.run.seed = recipe.seed;
   spec.run.dt_divisor = recipe.dt_divisor;
   spec.chute.n_grains = recipe.n_grains;
+  spec.chute.lx = recipe.lx;
   spec.chute.theta_deg = recipe.theta_deg;
   spec.chute.initial_speed = 0.5;
   spec.contact.kn = recipe.settle_kn;

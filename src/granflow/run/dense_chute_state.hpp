@@ -15,6 +15,7 @@ namespace granflow {
 
 struct DenseChuteRecipe {
   std::size_t n_grains = 15000;
+  double lx = 25.0;            // period; 15 000 grains over 25 x 10 is the paper's depth
   double theta_deg = 40.0;
   double kn = 5.6e6;           // final stiffness
   double settle_kn = 1.0e5;    // stiffness while the pile falls from the lattice (softer lets impacts overlap too much)

@@ -20,8 +20,8 @@ void validate(const ContactDynamicsSettings& s) {
   require(s.check_every >= 1, "check_every", "must be at least 1 sweep");
   require(s.max_iterations >= 1, "max_iterations", "must be at least 1 sweep");
   require(s.check_every <= s.max_iterations, "check_every", "must not exceed max_iterations");
-  require(std::isfinite(s.relaxation) && s.relaxation > 0.0 && s.relaxation <= 1.0, "relaxation",
-          "must be in (0, 1] (over-relaxation would leave the Coulomb cone)");
+  require(std::isfinite(s.relaxation) && s.relaxation > 0.0 && s.relaxation < 2.0, "relaxation",
+          "must be in (0, 2) (projected SOR diverges from 2 on)");
   require(std::isfinite(s.alert_distance) && s.alert_distance >= 0.0, "alert_distance", "must be >= 0");
   require(std::isfinite(s.max_penetration) && s.max_penetration > 0.0, "max_penetration", "must be positive");
   require(s.threads >= 0, "threads", "must be >= 0 (0: all OpenMP threads)");

@@ -10,6 +10,14 @@ namespace granflow {
 // Quad uses the quadratic means over the contacts, Maxm the largest contact value.
 enum class CdNorm { Quad, Maxm };
 
+// The order of the local solves in a sweep (docs/contact_dynamics.md, "Sweep order"):
+// RandomColours: greedy colouring of a shuffled contact list, colours in a shuffled order
+//   every sweep (colouring.hpp);
+// Colours: the same colouring of the list order, colours always in the same order;
+// Slabs: x-slabs in two groups of independent blocks, contacts by height inside a slab
+//   (slab_order.hpp): two parallel groups per sweep instead of one per colour.
+enum class CdOrder { RandomColours, Colours, Slabs };
+
 struct ContactDynamicsSettings {
   double theta = 0.5;            // θ of x^{n+1} = x^n + dt((1-θ) v^n + θ v^{n+1}), in (0, 1]
   double dt = 1.0e-3;            // time step, sqrt(<d>/g)
@@ -17,9 +25,9 @@ struct ContactDynamicsSettings {
   CdNorm norm = CdNorm::Quad;
   int check_every = 5;           // sweeps between two convergence checks (>= 1)
   int max_iterations = 2000;     // sweep cap; a step reaching it is counted, never silent
-  double relaxation = 1.0;       // r <- ω r_local + (1-ω) r_old, ω in (0, 1]
-  bool random_order = true;      // shuffled colouring and colour sequence per sweep
-  std::uint64_t seed = 12345;    // of that shuffle; the order depends on (seed, step, sweep) only
+  double relaxation = 1.0;       // ω of the projected SOR step (local_solve.hpp), in (0, 2)
+  CdOrder order = CdOrder::RandomColours;
+  std::uint64_t seed = 12345;    // of the RandomColours shuffle: (seed, step, sweep) fix the order
   double alert_distance = 0.05;  // candidate contacts: gap below this, <d> (< World::skin)
   double max_penetration = 0.1;  // blow-up guard on the interpenetration, <d>
   int threads = 0;               // OpenMP threads of the sweep; 0: omp_get_max_threads()

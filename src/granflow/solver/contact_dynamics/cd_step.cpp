@@ -10,6 +10,7 @@
 #include "granflow/neighbor/ghosts.hpp"
 #include "granflow/solver/contact_dynamics/colouring.hpp"
 #include "granflow/solver/contact_dynamics/nlgs.hpp"
+#include "granflow/solver/contact_dynamics/slab_order.hpp"
 #include "granflow/solver/soft_sphere/neighbor_update.hpp"
 
 namespace granflow {
@@ -203,7 +204,8 @@ CdStepReport cd_step(World& w, ContactDynamicsState& st, const ContactDynamicsSe
   ContactSet& set = st.contacts;
   build_contacts(w, s, st.pair_impulses, st.wall_impulses, set);
   free_velocities(w, s, st);
-  colour_contacts(set, st.velocities, s.random_order ? seed : 0);
+  if (s.order == CdOrder::Slabs) order_in_slabs(set, w, s.alert_distance);
+  else colour_contacts(set, st.velocities, s.order == CdOrder::RandomColours ? seed : 0);
   apply_impulses(set, st.velocities);
   const NlgsResult solved = run_nlgs(set, st.velocities, s, seed);
   integrate(w, s, st);

@@ -11,6 +11,21 @@ namespace granflow {
 namespace {
 
 constexpr std::uint32_t kSerial = 64;  // group index of the serial contacts
+constexpr std::uint32_t kBlock = 64;   // contacts per block of a colour
+
+// Blocks of kBlock contacts over every colour but the serial group (the last).
+void cut_blocks(ContactSet& set) {
+  set.block_start.clear();
+  set.group_block.assign(set.groups() + 1, 0);
+  for (std::size_t g = 0; g + 1 < set.groups(); ++g) {
+    set.group_block[g] = static_cast<std::uint32_t>(set.block_start.size());
+    for (std::uint32_t b = set.group_start[g]; b < set.group_start[g + 1]; b += kBlock) set.block_start.push_back(b);
+  }
+  const auto blocks = static_cast<std::uint32_t>(set.block_start.size());
+  set.block_start.push_back(set.groups() > 0 ? set.group_start[set.groups() - 1] : 0);
+  if (set.groups() > 0) set.group_block[set.groups() - 1] = blocks;
+  set.group_block[set.groups()] = blocks;
+}
 
 void visiting_order(ContactSet& set, std::uint64_t shuffle_seed) {
   const std::size_t n = set.size();
@@ -61,6 +76,7 @@ void colour_contacts(ContactSet& set, const SolverVelocities& vel, std::uint64_t
   }
   set.hot.swap(set.hot_tmp);
   set.cold.swap(set.cold_tmp);
+  cut_blocks(set);
 }
 
 }  // namespace granflow

@@ -8,15 +8,15 @@
 //
 // Greedy colouring: contacts are visited in a seeded random order (or list order) and each
 // takes the lowest colour not yet used by its mobile grains (a 64-bit mask per grain).
-// Contacts are then stored colour by colour. The result depends on the contact set and
-// the seed only, never on the thread count.
+// Contacts are then stored colour by colour, each colour cut into blocks of 64 contacts.
+// The result depends on the contact set and the seed only, never on the thread count.
 #include <cstdint>
 
 #include "granflow/solver/contact_dynamics/contact_set.hpp"
 
 namespace granflow {
 
-// Reorders `set` by colour and fills set.group_start (the last group is the serial one).
+// Reorders `set` by colour and fills its groups (the last is the serial one) and blocks.
 // shuffle_seed = 0 keeps the list order as the visiting order.
 void colour_contacts(ContactSet& set, const SolverVelocities& vel, std::uint64_t shuffle_seed);
 

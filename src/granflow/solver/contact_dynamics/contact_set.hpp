@@ -51,9 +51,14 @@ struct CdContactInfo {
 struct ContactSet {
   std::vector<CdContact> hot;
   std::vector<CdContactInfo> cold;
-  // colour c holds contacts [group_start[c], group_start[c+1]); the last group is the
+  // group g holds contacts [group_start[g], group_start[g+1]); the last group is the
   // serial one (contacts of a LoadedBody and colour overflow), swept by one thread
   std::vector<std::uint32_t> group_start;
+  // The other groups are cut into blocks, the work items of the threads: block b holds
+  // contacts [block_start[b], block_start[b+1]), group g blocks [group_block[g],
+  // group_block[g+1]). Two blocks of one group share no mobile grain.
+  std::vector<std::uint32_t> block_start;
+  std::vector<std::uint32_t> group_block;
   // scratch of the colouring, kept so that a step allocates only when the set grows
   std::vector<CdContact> hot_tmp;
   std::vector<CdContactInfo> cold_tmp;

@@ -18,7 +18,9 @@
 // with b = max(g_pred, 0)/(θ dt) the gap bias (cd_step.hpp). Its fixed points are exactly
 // the contact laws: r_n > 0 ⇒ u_n + b = 0, r_n = 0 ⇒ u_n + b ≥ 0; |r_t| < μ r_n ⇒ u_t = 0,
 // |r_t| = μ r_n ⇒ u_t = -λ r_t with λ ≥ 0 (sliding opposite to the friction impulse).
-// With relaxation ω ≤ 1 the result is ω r_new + (1-ω) r_old, still in the cone.
+// Relaxation ω in (0, 2) scales the step before the projection (projected SOR):
+//   r_n ← max(0, r_n - ω (u_n + b)/W_nn),   r_t ← proj(r_t - ω u_t/W_tt),
+// so every iterate is in the cone and the fixed points are the same contact laws for any ω.
 //
 // A contact with a member of LoadedBody b, or with its flat plane (free along the unit axis
 // a, mass M): j moves
@@ -52,15 +54,11 @@ inline void solve_contact(CdContact& c, SolverVelocities& s, double relax, Check
   const double un = dot(u, n);
   const Vec3 ut = u - un * n;
 
-  double rn = std::max(0.0, c.rn - (un + c.bias) * c.inv_wnn);
-  Vec3 rt = c.rt - c.inv_wtt * ut;
+  const double rn = std::max(0.0, c.rn - relax * (un + c.bias) * c.inv_wnn);
+  Vec3 rt = c.rt - (relax * c.inv_wtt) * ut;
   const double bound = c.mu * rn;
   const double rt2 = norm2(rt);
   if (rt2 > bound * bound) rt *= bound / std::sqrt(rt2);  // rt2 > 0 here
-  if (relax != 1.0) {
-    rn = relax * rn + (1.0 - relax) * c.rn;
-    rt = relax * rt + (1.0 - relax) * c.rt;
-  }
   const double drn = rn - c.rn;
   const Vec3 drt = rt - c.rt;
   if constexpr (kCheck) add_check(sums, c, rn, rt, drn, drt);

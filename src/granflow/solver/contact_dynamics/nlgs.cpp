@@ -12,25 +12,7 @@ namespace granflow {
 
 namespace {
 
-constexpr std::uint32_t kChunk = 64;              // contacts per work item of a colour
 constexpr std::size_t kMinContactsForThreads = 1024;  // below: fork/join costs more than it saves
-
-struct Chunk {
-  std::uint32_t begin, end;
-};
-
-// Chunks of every colour group but the serial one (the last); chunk_start[g] = first chunk of g.
-void make_chunks(const ContactSet& set, std::vector<Chunk>& chunks, std::vector<std::uint32_t>& chunk_start) {
-  chunks.clear();
-  chunk_start.assign(set.groups() + 1, 0);
-  for (std::size_t g = 0; g + 1 < set.groups(); ++g) {
-    chunk_start[g] = static_cast<std::uint32_t>(chunks.size());
-    for (std::uint32_t b = set.group_start[g]; b < set.group_start[g + 1]; b += kChunk)
-      chunks.push_back({b, std::min(b + kChunk, set.group_start[g + 1])});
-  }
-  if (set.groups() > 0) chunk_start[set.groups() - 1] = static_cast<std::uint32_t>(chunks.size());
-  chunk_start[set.groups()] = static_cast<std::uint32_t>(chunks.size());
-}
 
 template <bool kCheck>
 void sweep_range(ContactSet& set, SolverVelocities& vel, std::uint32_t begin, std::uint32_t end, double relax,
@@ -44,10 +26,11 @@ void sweep_range(ContactSet& set, SolverVelocities& vel, std::uint32_t begin, st
   else sweep_range<false>(set, vel, begin, end, relax, sums);
 }
 
-// The order in which the groups are swept in a given sweep (the same on every thread).
-void group_sequence(std::vector<std::uint32_t>& seq, bool random, std::uint64_t step_seed, int sweep) {
+// The order in which the groups are swept in a given sweep (the same on every thread):
+// reshuffled every sweep for RandomColours, in storage order otherwise.
+void group_sequence(std::vector<std::uint32_t>& seq, CdOrder order, std::uint64_t step_seed, int sweep) {
   std::iota(seq.begin(), seq.end(), 0u);
-  if (!random || seq.size() < 2) return;
+  if (order != CdOrder::RandomColours || seq.size() < 2) return;
   Rng rng(step_seed ^ (0x9e3779b97f4a7c15ULL * static_cast<std::uint64_t>(sweep)));
   for (std::size_t k = seq.size(); k > 1; --k) std::swap(seq[k - 1], seq[static_cast<std::size_t>(rng.next_u64() % k)]);
 }
@@ -79,10 +62,8 @@ NlgsResult run_nlgs(ContactSet& set, SolverVelocities& vel, const ContactDynamic
     result.converged = true;
     return result;
   }
-  std::vector<Chunk> chunks;
-  std::vector<std::uint32_t> chunk_start;
-  make_chunks(set, chunks, chunk_start);
-  std::vector<CheckSums> chunk_sums(chunks.size());
+  const std::size_t n_blocks = set.block_start.empty() ? 0 : set.block_start.size() - 1;
+  std::vector<CheckSums> block_sums(n_blocks);
   CheckSums serial_sums;
   const std::uint32_t groups = static_cast<std::uint32_t>(set.groups());
   const std::uint32_t serial = groups - 1;
@@ -94,7 +75,7 @@ NlgsResult run_nlgs(ContactSet& set, SolverVelocities& vel, const ContactDynamic
     std::vector<std::uint32_t> seq(groups);
     for (int sweep = 1; sweep <= s.max_iterations; ++sweep) {
       const bool check = sweep % s.check_every == 0 || sweep == s.max_iterations;
-      group_sequence(seq, s.random_order, step_seed, sweep);
+      group_sequence(seq, s.order, step_seed, sweep);
       for (const std::uint32_t g : seq) {
         if (g == serial) {
 #pragma omp single
@@ -104,21 +85,21 @@ NlgsResult run_nlgs(ContactSet& set, SolverVelocities& vel, const ContactDynamic
           }
           continue;
         }
-        const auto first = static_cast<std::ptrdiff_t>(chunk_start[g]);
-        const auto last = static_cast<std::ptrdiff_t>(chunk_start[g + 1]);
+        const auto first = static_cast<std::ptrdiff_t>(set.group_block[g]);
+        const auto last = static_cast<std::ptrdiff_t>(set.group_block[g + 1]);
 #pragma omp for schedule(static)
-        for (std::ptrdiff_t ch = first; ch < last; ++ch) {
+        for (std::ptrdiff_t b = first; b < last; ++b) {
           CheckSums local;
-          const Chunk& c = chunks[static_cast<std::size_t>(ch)];
-          sweep_range(set, vel, c.begin, c.end, s.relaxation, check, local);
-          chunk_sums[static_cast<std::size_t>(ch)] = local;
+          const auto k = static_cast<std::size_t>(b);
+          sweep_range(set, vel, set.block_start[k], set.block_start[k + 1], s.relaxation, check, local);
+          block_sums[k] = local;
         }
       }
       if (!check) continue;
 #pragma omp single
       {
         CheckSums all;
-        for (const CheckSums& c : chunk_sums) merge(all, c);
+        for (const CheckSums& c : block_sums) merge(all, c);
         merge(all, serial_sums);
         result.norms = evaluate(all, s);
         result.iterations = sweep;

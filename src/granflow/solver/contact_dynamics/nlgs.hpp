@@ -3,11 +3,12 @@
 // sweeps of exact local solves (local_solve.hpp) colour by colour, a convergence check
 // every check_every sweeps with LMGC90's norms (convergence_norms.hpp), and a sweep cap.
 //
-// Threads: the colours of colouring.hpp are swept one after the other; inside a colour the
-// contacts are split into fixed chunks of 64 shared out among the threads, the serial group
-// runs on one thread. Check sums are kept per chunk and added in chunk order, so the
-// iterates, the norms and the sweep count are the same bit for bit on any thread count.
-// Random order: the colour sequence is reshuffled every sweep from (seed, step, sweep).
+// Threads: the groups (colours, or the slab groups of slab_order.hpp) are swept one after
+// the other; inside a group the blocks, which share no mobile grain, are shared out among
+// the threads, and the serial group runs on one thread. Check sums are kept per block and
+// added in block order, so the iterates, the norms and the sweep count are the same bit
+// for bit on any thread count. The group sequence is reshuffled every sweep from (seed,
+// step, sweep) for the RandomColours order (cd_settings.hpp), fixed otherwise.
 #include <cstdint>
 
 #include "granflow/solver/contact_dynamics/cd_settings.hpp"

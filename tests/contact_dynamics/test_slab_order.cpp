@@ -1,0 +1,154 @@
+// The Slabs sweep order (solver/contact_dynamics/slab_order.hpp), checked from the
+// contacts themselves: the slab count keeps every slab wider than the reach of a grain's
+// contacts; two blocks of one group never share a mobile grain (recomputed here from the
+// contacts' grain indices); every contact is kept once, sorted by height inside its block;
+// runs on 1 and 2 threads are bit-identical; and on a pile loaded by its own weight the
+// slab order converges in about as many sweeps as the colour orders.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <set>
+
+#include "cd_scenes.hpp"
+#include "granflow/solver/contact_dynamics/slab_order.hpp"
+
+namespace granflow::test {
+namespace {
+
+TEST(CdSlabOrder, SlabCountKeepsSlabsWiderThanAGrainsReach) {
+  EXPECT_EQ(slab_count(10.0, 0.55, 0.05), 8);  // w_min = 1.2: 8 slabs of 1.25
+  EXPECT_EQ(slab_count(2.4, 0.55, 0.05), 1);   // two slabs of exactly w_min would touch
+  EXPECT_EQ(slab_count(2.41, 0.55, 0.05), 2);
+  for (double lx = 0.5; lx < 60.0; lx += 0.37) {
+    const int n = slab_count(lx, 0.6, 0.05);
+    const double w_min = 2.0 * (0.6 + 0.05);
+    ASSERT_TRUE(n == 1 || n % 2 == 0) << lx;
+    if (n > 1) {
+      EXPECT_GT(lx / n, w_min) << lx;
+    }
+    EXPECT_LE(lx / (n + 2), w_min) << lx;  // the largest such count
+  }
+}
+
+// A periodic box (L_x = 7.5) of random grains settling on a floor between sidewalls.
+World periodic_heap(std::uint64_t seed) {
+  World w = cd_world(0.5);
+  w.domain.lx = 7.5;
+  add_wall(w, "floor", {0, 0, 1}, 0.0, 0.5);
+  add_wall(w, "y_low", {0, 1, 0}, 0.0, 0.5);
+  add_wall(w, "y_high", {0, -1, 0}, -4.0, 0.5);
+  Rng rng(seed);
+  for (int k = 0; k < 6; ++k)
+    for (int a = 0; a < 7; ++a)
+      for (int b = 0; b < 4; ++b) {
+        const double r = 0.5 * rng.uniform(0.9, 1.1);
+        add_grain(w, r, {a * 1.07 + 0.5, b + 0.5, 0.56 + 1.02 * k}, {0.3 * rng.normal(), 0.3 * rng.normal(), 0.0});
+      }
+  return w;
+}
+
+TEST(CdSlabOrder, BlocksOfAGroupShareNoMobileGrainAndAreSortedByHeight) {
+  World w = periodic_heap(3);
+  w.sort_every = 0;  // keep indices: heights are taken from the positions before the step
+  ContactDynamicsState st;
+  cd_prepare(w, st);
+  ContactDynamicsSettings s;
+  s.order = CdOrder::Slabs;
+  s.max_iterations = 300;
+  std::size_t checked_pairs = 0;
+  for (int step = 0; step < 40; ++step) {
+    const std::vector<Vec3> x0 = w.particles.pos;
+    cd_step(w, st, s);
+    const ContactSet& set = st.contacts;
+    const Particles& p = w.particles;
+    ASSERT_EQ(set.groups(), 3u);  // 6 slabs of 1.25: even slabs, odd slabs, serial (empty)
+    ASSERT_EQ(set.block_start.size(), 7u);
+    ASSERT_EQ(set.block_start.back(), set.size());
+    std::multiset<std::pair<CdContactKind, std::uint64_t>> keys;  // pair and wall keys may coincide
+    for (const CdContactInfo& c : set.cold) keys.insert({c.kind, c.key});
+    for (const CdContactInfo& c : set.cold) ASSERT_EQ(keys.count({c.kind, c.key}), 1u);
+    const auto mobile_grains = [&](std::size_t b) {
+      std::set<std::uint32_t> g;
+      for (std::uint32_t k = set.block_start[b]; k < set.block_start[b + 1]; ++k) {
+        const CdContact& c = set.hot[k];
+        g.insert(c.i);
+        if (c.j < p.n_real && p.inv_mass[c.j] > 0.0) g.insert(c.j);
+      }
+      return g;
+    };
+    for (std::size_t g = 0; g < 2; ++g)
+      for (std::size_t a = set.group_block[g]; a < set.group_block[g + 1]; ++a)
+        for (std::size_t b = a + 1; b < set.group_block[g + 1]; ++b) {
+          const auto ga = mobile_grains(a), gb = mobile_grains(b);
+          for (const std::uint32_t i : ga) ASSERT_EQ(gb.count(i), 0u) << "step " << step << " grain " << i;
+          ++checked_pairs;
+        }
+    for (std::size_t b = 0; b + 1 < set.block_start.size(); ++b)
+      for (std::uint32_t k = set.block_start[b] + 1; k < set.block_start[b + 1]; ++k) {
+        const CdContact& lo = set.hot[k - 1];
+        const CdContact& hi = set.hot[k];
+        ASSERT_LE((x0[lo.i] - lo.arm_i * lo.n).z, (x0[hi.i] - hi.arm_i * hi.n).z);
+      }
+  }
+  EXPECT_EQ(checked_pairs, 40u * 2u * 3u);  // three block pairs per group and step
+}
+
+World run_slabs(int threads, int steps, CdRunCounters& counters) {
+  World w = cd_world(0.5);
+  add_pyramid(w, 14, 14, 0.5, 0.3);  // 1 015 grains: enough contacts for the threaded sweep
+  Rng rng(9);
+  for (std::size_t i = 0; i < w.particles.n_real; ++i)
+    w.particles.vel[i] = {0.05 * rng.normal(), 0.05 * rng.normal(), 0.05 * rng.normal()};
+  ContactDynamicsState st;
+  cd_prepare(w, st);
+  ContactDynamicsSettings s;
+  s.order = CdOrder::Slabs;
+  s.threads = threads;
+  s.max_iterations = 150;
+  for (int k = 0; k < steps; ++k) cd_step(w, st, s);
+  counters = st.counters;
+  return w;
+}
+
+TEST(CdSlabOrder, OneAndTwoThreadsAreBitIdentical) {
+  CdRunCounters c1, c2;
+  const World a = run_slabs(1, 6, c1);
+  const World b = run_slabs(2, 6, c2);
+  ASSERT_GT(a.stats.contacts, 1024u);  // active <= candidates; else the sweep would not use the second thread
+  for (std::size_t i = 0; i < a.particles.n_real; ++i) {
+    ASSERT_EQ(a.particles.pos[i], b.particles.pos[i]);
+    ASSERT_EQ(a.particles.vel[i], b.particles.vel[i]);
+    ASSERT_EQ(a.particles.omega[i], b.particles.omega[i]);
+  }
+  EXPECT_EQ(c1.total_iterations, c2.total_iterations);
+}
+
+// Sweeps of the first step of a pyramid at rest under its own weight (no warm start: the
+// whole load must be found by the sweeps).
+int first_step_sweeps(CdOrder order) {
+  World w = cd_world(0.5);
+  add_pyramid(w, 9, 9, 0.5, 0.0);
+  ContactDynamicsState st;
+  cd_prepare(w, st);
+  ContactDynamicsSettings s;
+  s.order = order;
+  s.max_iterations = 20000;
+  s.check_every = 1;
+  const CdStepReport r = cd_step(w, st, s);
+  EXPECT_TRUE(r.converged);
+  return r.iterations;
+}
+
+// Measured: 91 sweeps with slabs, 86 with colours, 79 with random colours (sweeping by
+// height up, down, or alternating gave 91–128: the order barely matters to convergence).
+TEST(CdSlabOrder, ConvergesAboutAsFastAsColoursOnALoadedPile) {
+  const int slabs = first_step_sweeps(CdOrder::Slabs);
+  const int colours = first_step_sweeps(CdOrder::Colours);
+  const int random = first_step_sweeps(CdOrder::RandomColours);
+  std::printf("first-step sweeps: slabs %d, colours %d, random colours %d\n", slabs, colours, random);
+  EXPECT_LT(slabs, 1.25 * colours);
+  EXPECT_LT(slabs, 1.25 * random);
+}
+
+}  // namespace
+}  // namespace granflow::test
