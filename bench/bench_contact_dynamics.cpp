@@ -156,8 +156,8 @@ void BM_CdStepRelaxed(benchmark::State& state) {
 BENCHMARK(BM_CdStep)->Arg(1)->Arg(2)->Iterations(150)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CdStepNoWarmStart)->Iterations(100)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CdStepFixedOrder)->Iterations(100)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_CdStepSlabs)->Args({1, 10})->Args({2, 10})->Args({1, 13})->Args({1, 14})->Args({2, 14})->Args({1, 16})->Iterations(150)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_CdStepRelaxed)->Arg(8)->Arg(13)->Arg(15)->Arg(16)->Arg(17)->Iterations(100)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CdStepSlabs)->Args({1, 10})->Args({2, 10})->Args({1, 10})->Args({2, 10})->Args({1, 18})->Args({2, 18})->Iterations(150)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CdStepRelaxed)->Arg(8)->Arg(13)->Arg(16)->Arg(18)->Iterations(100)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace granflow

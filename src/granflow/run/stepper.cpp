@@ -20,19 +20,6 @@ constexpr const char* kSolverHeader =
     "# contacts in the serial group, largest interpenetration after the step (<d>)\n"
     "step,time,iterations,error,converged,contacts,active,colours,serial,max_penetration\n";
 
-// The flat plane of a loaded body (the shear cell's top) follows the body's displacement,
-// as the soft-sphere drift does: offset' = offset + dz (n . a), and moves at V a.
-void move_body_walls(World& w, const std::vector<double>& displacement_before) {
-  for (std::size_t b = 0; b < w.bodies.size(); ++b) {
-    const std::size_t q = body_wall(w, b);
-    if (q >= w.walls.size()) continue;
-    const LoadedBody& body = w.bodies[b];
-    PlaneWall& wall = w.walls[q];
-    wall.offset += (body.displacement - displacement_before[b]) * dot(wall.normal, body.axis);
-    wall.velocity = body.velocity * body.axis;
-  }
-}
-
 }  // namespace
 
 Stepper::Stepper(const SimulationSpec& spec)
@@ -64,10 +51,7 @@ void Stepper::advance(World& w) {
     step(w, limits_);
     return;
   }
-  std::vector<double> before(w.bodies.size());
-  for (std::size_t b = 0; b < w.bodies.size(); ++b) before[b] = w.bodies[b].displacement;
   const CdStepReport r = cd_step(w, cd_state_, cd_);
-  move_body_walls(w, before);
   log_.add(fmt::format("{},{:.10g},{},{:.6g},{},{},{},{},{},{:.6g}\n", w.step, w.time, r.iterations, r.error,
                        r.converged ? 1 : 0, r.contacts, r.active, r.colours, r.serial, r.max_penetration));
 }

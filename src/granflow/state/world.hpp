@@ -65,4 +65,13 @@ inline std::size_t body_wall(const World& w, std::size_t b) {
   return w.walls.size();
 }
 
+// Body b moved by dz along its axis a: its displacement grows, and its plane n.x = offset
+// (if it has one) follows, offset' = offset + dz (n . a). Both solvers' position updates.
+inline void displace_body(World& w, std::size_t b, double dz) {
+  LoadedBody& body = w.bodies[b];
+  body.displacement += dz;
+  const std::size_t q = body_wall(w, b);
+  if (q < w.walls.size()) w.walls[q].offset += dz * dot(w.walls[q].normal, body.axis);
+}
+
 }  // namespace granflow

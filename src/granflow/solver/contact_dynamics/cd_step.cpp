@@ -46,7 +46,8 @@ void free_velocities(const World& w, const ContactDynamicsSettings& s, ContactDy
     if (p.glued[i] == kFreeGrain) st.velocities.g[i].v += dv;
 }
 
-// x^{n+1} = x^n + dt((1-θ) v^n + θ v^{n+1}) and the new velocities into the world.
+// x^{n+1} = x^n + dt((1-θ) v^n + θ v^{n+1}) and the new velocities into the world; a
+// LoadedBody's plane moves with the body.
 void integrate(World& w, const ContactDynamicsSettings& s, const ContactDynamicsState& st) {
   Particles& p = w.particles;
   const SolverVelocities& vel = st.velocities;
@@ -68,9 +69,11 @@ void integrate(World& w, const ContactDynamicsSettings& s, const ContactDynamics
     }
   }
   for (std::size_t k = 0; k < w.bodies.size(); ++k) {
+    displace_body(w, k, a * w.bodies[k].velocity + b * vel.body_v[k]);
     LoadedBody& lb = w.bodies[k];
-    lb.displacement += a * lb.velocity + b * vel.body_v[k];
     lb.velocity = vel.body_v[k];
+    const std::size_t q = body_wall(w, k);
+    if (q < w.walls.size()) w.walls[q].velocity = lb.velocity * lb.axis;
   }
 }
 

@@ -1,5 +1,6 @@
 #include "granflow/solver/contact_dynamics/nlgs.hpp"
 
+#include <limits>
 #include <numeric>
 #include <vector>
 
@@ -70,6 +71,10 @@ NlgsResult run_nlgs(ContactSet& set, SolverVelocities& vel, const ContactDynamic
   const int wanted = s.threads > 0 ? s.threads : omp_get_max_threads();
   const int threads = set.size() < kMinContactsForThreads ? 1 : wanted;
   bool stop = false;
+  // Over-relaxation backs off while it overshoots: when the norm at a check is above the
+  // last check's, ω ← 1 + (ω − 1)/2 for the rest of the step (shared; changed in a single).
+  double relax = s.relaxation;
+  double last_error = std::numeric_limits<double>::infinity();
 #pragma omp parallel num_threads(threads)
   {
     std::vector<std::uint32_t> seq(groups);
@@ -81,7 +86,7 @@ NlgsResult run_nlgs(ContactSet& set, SolverVelocities& vel, const ContactDynamic
 #pragma omp single
           {
             serial_sums = {};
-            sweep_range(set, vel, set.group_start[g], set.group_start[g + 1], s.relaxation, check, serial_sums);
+            sweep_range(set, vel, set.group_start[g], set.group_start[g + 1], relax, check, serial_sums);
           }
           continue;
         }
@@ -91,7 +96,7 @@ NlgsResult run_nlgs(ContactSet& set, SolverVelocities& vel, const ContactDynamic
         for (std::ptrdiff_t b = first; b < last; ++b) {
           CheckSums local;
           const auto k = static_cast<std::size_t>(b);
-          sweep_range(set, vel, set.block_start[k], set.block_start[k + 1], s.relaxation, check, local);
+          sweep_range(set, vel, set.block_start[k], set.block_start[k + 1], relax, check, local);
           block_sums[k] = local;
         }
       }
@@ -105,6 +110,8 @@ NlgsResult run_nlgs(ContactSet& set, SolverVelocities& vel, const ContactDynamic
         result.iterations = sweep;
         result.converged = result.norms.converged;
         stop = result.converged;
+        if (relax > 1.0 && result.norms.error > last_error) relax = 1.0 + 0.5 * (relax - 1.0);
+        last_error = result.norms.error;
       }
       if (stop) break;
     }

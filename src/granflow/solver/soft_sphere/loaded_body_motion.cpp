@@ -50,14 +50,7 @@ void kick_bodies(World& w, double h) {
 }
 
 void drift_bodies(World& w) {
-  for (std::size_t b = 0; b < w.bodies.size(); ++b) {
-    LoadedBody& body = w.bodies[b];
-    const double dz = w.dt * body.velocity;
-    body.displacement += dz;
-    // The plane n.x = offset moved by dz a: offset' = offset + dz (n . a).
-    const std::size_t q = body_wall(w, b);
-    if (q < w.walls.size()) w.walls[q].offset += dz * dot(w.walls[q].normal, body.axis);
-  }
+  for (std::size_t b = 0; b < w.bodies.size(); ++b) displace_body(w, b, w.dt * w.bodies[b].velocity);
 }
 
 }  // namespace granflow
