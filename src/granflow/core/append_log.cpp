@@ -57,4 +57,14 @@ void AppendLog::flush() {
   pending_.clear();
 }
 
+void AppendLog::open(const std::filesystem::path& dir, std::string_view name,
+                     const std::optional<std::filesystem::path>& restart_dir, std::uint64_t length,
+                     std::string_view header, std::ostream& log) {
+  if (!restart_dir) {
+    start(dir / name, header);
+  } else if (!resume(dir / name, *restart_dir / name, length, header)) {
+    log << name << ": the checkpoint's " << name << " is missing or short; the new one starts at the restart\n";
+  }
+}
+
 }  // namespace granflow

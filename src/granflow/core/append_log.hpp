@@ -10,6 +10,8 @@
 // crash left after the last flush is cut off by the same truncation.
 #include <cstdint>
 #include <filesystem>
+#include <optional>
+#include <ostream>
 #include <string>
 #include <string_view>
 
@@ -24,6 +26,12 @@ class AppendLog {
   // false; a `file` already there is kept as "<file>.orphan".
   bool resume(const std::filesystem::path& file, const std::filesystem::path& source, std::uint64_t length,
               std::string_view header);
+  // The run loop's way in: start() the log `name` in `dir` for a fresh run (no
+  // restart_dir), else resume() it from the log of that name in restart_dir, saying on
+  // `log` when that one was missing or short.
+  void open(const std::filesystem::path& dir, std::string_view name,
+            const std::optional<std::filesystem::path>& restart_dir, std::uint64_t length, std::string_view header,
+            std::ostream& log);
   void add(std::string_view line) { pending_ += line; }
   // Appends the waiting lines to the file and syncs it (nothing to do: no write).
   void flush();

@@ -154,12 +154,7 @@ class RunOutputs {
 
   // thermo.csv and solver.csv: new, or continued from the checkpoint's at its lengths.
   void open_logs(const std::optional<fs::path>& restart_dir) {
-    const std::string header = thermo_csv_header(with_top_);
-    if (!restart_dir) {
-      thermo_log_.start(dir_ / "thermo.csv", header);
-    } else if (!thermo_log_.resume(dir_ / "thermo.csv", *restart_dir / "thermo.csv", record_.thermo_bytes, header)) {
-      log_ << "thermo.csv: the checkpoint's thermo.csv is missing or short; the new one starts at the restart\n";
-    }
+    thermo_log_.open(dir_, "thermo.csv", restart_dir, record_.thermo_bytes, thermo_csv_header(with_top_), log_);
     stepper_.open_log(dir_, restart_dir, log_);
   }
 

@@ -65,11 +65,7 @@ void Stepper::save(RunRecord& record) const {
 void Stepper::open_log(const std::filesystem::path& dir, const std::optional<std::filesystem::path>& restart_dir,
                        std::ostream& log) {
   if (!contact_dynamics()) return;
-  if (!restart_dir) {
-    log_.start(dir / "solver.csv", kSolverHeader);
-  } else if (!log_.resume(dir / "solver.csv", *restart_dir / "solver.csv", resume_bytes_, kSolverHeader)) {
-    log << "solver.csv: the checkpoint's solver.csv is missing or short; the new one starts at the restart\n";
-  }
+  log_.open(dir, "solver.csv", restart_dir, resume_bytes_, kSolverHeader, log);
 }
 
 std::string Stepper::summary() const {
