@@ -91,5 +91,27 @@ TEST(AppendLog, AShortSourceStartsANewLogThatSaysSo) {
   EXPECT_EQ(slurp(d / "a.csv.orphan"), "x\n1\n");
 }
 
+TEST(AppendLog, OpenStartsAFreshRunAndResumesARestartSayingWhenRowsAreMissing) {
+  const fs::path run = scratch("open_run");
+  const fs::path other = scratch("open_other");
+  std::ostringstream said;
+  AppendLog fresh;
+  fresh.open(run, "t.csv", std::nullopt, 0, "h\n", said);
+  fresh.add("1\n");
+  fresh.add("2\n");
+  fresh.flush();
+  EXPECT_EQ(said.str(), "");
+
+  AppendLog resumed;  // from the first row only, in the run's own directory
+  resumed.open(run, "t.csv", run, 4, "h\n", said);
+  EXPECT_EQ(slurp(run / "t.csv"), "h\n1\n");
+  EXPECT_EQ(said.str(), "");
+
+  AppendLog elsewhere;  // a restart directory without the log
+  elsewhere.open(other, "t.csv", other / "missing", 4, "h\n", said);
+  EXPECT_NE(said.str().find("t.csv: the checkpoint's t.csv is missing or short"), std::string::npos) << said.str();
+  EXPECT_NE(slurp(other / "t.csv").find("h\n"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace granflow
