@@ -1,6 +1,7 @@
 // `granflow reproduce` end to end on a tiny two-run sweep: it runs both, writes the report
 // with its claims table, skips finished runs when started again, continues a run from its
-// checkpoint when only the finish marker is missing, labels runs as they stand with
+// checkpoint when only the finish marker is missing (and afresh when that checkpoint is
+// unusable), labels runs as they stand with
 // --report-only, and rejects a bad sweep before
 // running anything.
 #include <gtest/gtest.h>
@@ -102,6 +103,17 @@ TEST(ReproduceCli, RunsReportsSkipsAndResumes) {
   const auto third = run_granflow(again, dir / "log3.txt");
   ASSERT_EQ(third.code, 0) << third.output;
   EXPECT_NE(third.output.find("b resumed from its checkpoint"), std::string::npos) << third.output;
+  EXPECT_EQ(read(out / "runs" / "b" / "summary.json"), summary_b);
+
+  // A checkpoint the run would refuse (here: corrupted) is not called resumable: the run
+  // starts afresh, says why, and being deterministic gives the same summary.
+  fs::remove(out / "runs" / "b" / "reproduce.done");
+  fs::resize_file(out / "runs" / "b" / "checkpoint.gfc", fs::file_size(out / "runs" / "b" / "checkpoint.gfc") - 9);
+  const auto fourth = run_granflow(again, dir / "log4.txt");
+  ASSERT_EQ(fourth.code, 0) << fourth.output;
+  EXPECT_NE(fourth.output.find("b started afresh (its checkpoint cannot be continued: "), std::string::npos)
+      << fourth.output;
+  EXPECT_NE(fourth.output.find("truncated"), std::string::npos) << fourth.output;
   EXPECT_EQ(read(out / "runs" / "b" / "summary.json"), summary_b);
 }
 

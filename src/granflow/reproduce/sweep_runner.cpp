@@ -10,7 +10,10 @@
 
 #include "granflow/core/atomic_file.hpp"
 #include "granflow/core/checksum.hpp"
+#include "granflow/core/error.hpp"
+#include "granflow/io/checkpoint.hpp"
 #include "granflow/reproduce/child_process.hpp"
+#include "granflow/run/run_record.hpp"
 
 namespace granflow {
 
@@ -54,6 +57,19 @@ std::vector<std::string> run_command(const SweepJob& job, JobState state, int th
   return argv;
 }
 
+// Why `granflow run --restart` would refuse this checkpoint ("" when it can continue it):
+// unreadable, corrupt, of another format version, or with a run record of an older
+// granflow. The same reading the run does, so "resumable" never means a failed start.
+std::string checkpoint_problem(const fs::path& checkpoint) {
+  try {
+    const LoadedCheckpoint c = read_checkpoint(checkpoint);
+    (void)RunRecord::parse(c.run_blob, checkpoint.string());
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return {};
+}
+
 struct Running {
   std::size_t job = 0;
   Clock::time_point start;
@@ -64,7 +80,9 @@ struct Running {
 JobState job_state(const SweepJob& job) {
   if (read_text(job.dir / "reproduce.done").starts_with(config_checksum_line(job.config_text)))
     return JobState::finished;
-  if (read_text(job.dir / "input.toml") == job.config_text && fs::exists(job.dir / "checkpoint.gfc"))
+  const fs::path checkpoint = job.dir / "checkpoint.gfc";
+  if (read_text(job.dir / "input.toml") == job.config_text && fs::exists(checkpoint) &&
+      checkpoint_problem(checkpoint).empty())
     return JobState::resumable;
   return JobState::fresh;
 }
@@ -98,6 +116,11 @@ std::vector<JobResult> run_sweep(const std::vector<SweepJob>& jobs, int parallel
         log << fmt::format("reproduce: {} already finished, skipped\n", job.name);
         continue;
       }
+      std::string how = r.state_before == JobState::resumable ? "resumed from its checkpoint" : "started";
+      if (r.state_before == JobState::fresh && fs::exists(job.dir / "checkpoint.gfc")) {
+        const std::string problem = checkpoint_problem(job.dir / "checkpoint.gfc");
+        if (!problem.empty()) how += fmt::format(" afresh (its checkpoint cannot be continued: {})", problem);
+      }
       fs::create_directories(job.dir);
       fs::remove(job.dir / "reproduce.done");
       if (r.state_before == JobState::fresh) write_file_atomic(job.dir / "input.toml", job.config_text);
@@ -109,9 +132,7 @@ std::vector<JobResult> run_sweep(const std::vector<SweepJob>& jobs, int parallel
         log << fmt::format("reproduce: {} FAILED to start: {}\n", job.name, e.what());
         continue;
       }
-      log << fmt::format("reproduce: {} {} (log: {})\n", job.name,
-                         r.state_before == JobState::resumable ? "resumed from its checkpoint" : "started",
-                         (job.dir / "run.log").string());
+      log << fmt::format("reproduce: {} {} (log: {})\n", job.name, how, (job.dir / "run.log").string());
       log.flush();
       r.invoked = true;
       running[pid] = {next++, Clock::now()};

@@ -6,7 +6,9 @@
 //   <dir>/reproduce.done      written after a successful finish (exit 0, with or without an
 //                             SFD state): the checksum of input.toml, then the run's wall time
 // A run is skipped when reproduce.done matches the config it would run; continued from
-// <dir>/checkpoint.gfc when input.toml matches and a checkpoint exists; else started anew.
+// <dir>/checkpoint.gfc when input.toml matches and that checkpoint can be continued (it
+// reads, and its run record is of this granflow); else started anew, saying why when a
+// checkpoint was there.
 #include <filesystem>
 #include <ostream>
 #include <string>
