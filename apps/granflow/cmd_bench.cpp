@@ -30,7 +30,8 @@ struct BenchArgs {
 
 World load_or_make_state(const BenchArgs& a) {
   if (std::filesystem::exists(a.state_file)) {
-    std::cout << "using the prepared state " << a.state_file << " (delete it to rebuild)\n";
+    std::cout << "using the prepared state " << a.state_file << " (delete it to rebuild; --grains, --lx and --kn "
+                 "apply only to a new state)\n";
     return read_checkpoint(a.state_file).world;
   }
   World w = make_dense_chute_state(a.recipe, std::cout);
@@ -45,6 +46,7 @@ Command add_bench_command(CLI::App& app) {
   sub->add_option("--grains", args->recipe.n_grains, "Flowing grains")->capture_default_str();
   sub->add_option("--lx", args->recipe.lx, "Period of the chute that is prepared, <d>")->capture_default_str();
   sub->add_option("--tile", args->tile, "Copies of the prepared state side by side along x (same flow, K times the grains)")
+      ->check(CLI::PositiveNumber)
       ->capture_default_str();
   sub->add_option("--kn", args->recipe.kn, "Normal stiffness of the measured state")->capture_default_str();
   sub->add_option("--steps", args->steps, "Steps timed")->capture_default_str();

@@ -5,6 +5,8 @@
 //   Coulomb: |r_t| <= mu r_n; sticking (|r_t| < mu r_n) => u_t = 0; sliding => r_t = -|r_t| u_t/|u_t|
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 #include "cd_scenes.hpp"
 #include "granflow/core/error.hpp"
 
@@ -36,14 +38,17 @@ World random_dense(std::uint64_t seed, int n) {
   return w;
 }
 
-class CdContactLaws : public ::testing::TestWithParam<CdOrder> {};
+// Every sweep order, plain (ω = 1) and over-relaxed (ω = 1.8: the projected SOR step has
+// the same fixed points, and its back-off runs).
+class CdContactLaws : public ::testing::TestWithParam<std::tuple<CdOrder, double>> {};
 
 TEST_P(CdContactLaws, HoldAtEveryContactOfARandomDenseProblem) {
   World w = random_dense(7, 45);
   ContactDynamicsState st;
   cd_prepare(w, st);
   ContactDynamicsSettings s;
-  s.order = GetParam();
+  s.order = std::get<0>(GetParam());
+  s.relaxation = std::get<1>(GetParam());
   s.tolerance = 1e-12;
   s.max_iterations = 200000;
   s.alert_distance = 0.15;
@@ -101,7 +106,8 @@ TEST_P(CdContactLaws, HoldAtEveryContactOfARandomDenseProblem) {
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryOrder, CdContactLaws,
-                         ::testing::Values(CdOrder::RandomColours, CdOrder::Colours, CdOrder::Slabs));
+                         ::testing::Combine(::testing::Values(CdOrder::RandomColours, CdOrder::Colours, CdOrder::Slabs),
+                                            ::testing::Values(1.0, 1.8)));
 
 TEST(CdSettings, BadFieldsAreNamed) {
   const auto where = [](ContactDynamicsSettings s) {

@@ -59,6 +59,31 @@ TEST(CdLoadedBody, ItsPlaneIsPartOfIt) {
   EXPECT_NEAR(w.wall_force[1].z, M, 1e-8);  // the grain pushes the plane up with M g
 }
 
+// A body that is only its plane, above one grain and falling onto it: the CD step moves the
+// plane with the body (offset - offset_0 = -displacement for the downward-facing plane z =
+// -offset, axis +z) and gives it the body's velocity, until it lands and stops on the grain.
+TEST(CdLoadedBody, ItsPlaneMovesWithIt) {
+  World w = cd_world(0.5);
+  add_wall(w, "floor", {0, 0, 1}, 0.0, 0.5);
+  add_grain(w, 0.5, {1.0, 1.0, 0.5});
+  add_wall(w, "top", {0, 0, -1}, -1.2, 0.5);  // the plane z = 1.2: a gap of 0.2 above the grain
+  w.bodies.push_back(make_body(5.0));
+  const double offset0 = w.walls[1].offset;
+  ContactDynamicsState st;
+  cd_prepare(w, st);
+  ContactDynamicsSettings s;
+  double fell = 0.0;
+  for (int k = 0; k < 1500; ++k) {
+    cd_step(w, st, s);
+    const LoadedBody& b = w.bodies[0];
+    ASSERT_NEAR(w.walls[1].offset - offset0, -b.displacement, 1e-12) << "step " << k;
+    ASSERT_EQ(w.walls[1].velocity, b.velocity * b.axis) << "step " << k;
+    fell = std::max(fell, -b.displacement);
+  }
+  EXPECT_NEAR(fell, 0.2, 1e-3);  // it fell by the gap, and stopped on the grain
+  EXPECT_LT(std::abs(w.bodies[0].velocity), 1e-6);
+}
+
 // The body: the four top grains of a 4-layer pyramid (layers 5x5, 4x4, 3x3 free; 2x2 the
 // body), M = 20; it falls from 0.05 above its seat, lands, and its contact force then
 // averages M g.

@@ -30,16 +30,17 @@ TEST(CdSlabOrder, SlabCountKeepsSlabsWiderThanAGrainsReach) {
   }
 }
 
-// A periodic box (L_x = 7.5) of random grains settling on a floor between sidewalls.
-World periodic_heap(std::uint64_t seed) {
+// A periodic box (L_x = 7.5 for 7 columns) of random grains settling on a floor between
+// sidewalls.
+World periodic_heap(std::uint64_t seed, int columns = 7, int layers = 6) {
   World w = cd_world(0.5);
-  w.domain.lx = 7.5;
+  w.domain.lx = 7.5 * columns / 7.0;
   add_wall(w, "floor", {0, 0, 1}, 0.0, 0.5);
   add_wall(w, "y_low", {0, 1, 0}, 0.0, 0.5);
   add_wall(w, "y_high", {0, -1, 0}, -4.0, 0.5);
   Rng rng(seed);
-  for (int k = 0; k < 6; ++k)
-    for (int a = 0; a < 7; ++a)
+  for (int k = 0; k < layers; ++k)
+    for (int a = 0; a < columns; ++a)
       for (int b = 0; b < 4; ++b) {
         const double r = 0.5 * rng.uniform(0.9, 1.1);
         add_grain(w, r, {a * 1.07 + 0.5, b + 0.5, 0.56 + 1.02 * k}, {0.3 * rng.normal(), 0.3 * rng.normal(), 0.0});
@@ -93,34 +94,47 @@ TEST(CdSlabOrder, BlocksOfAGroupShareNoMobileGrainAndAreSortedByHeight) {
   EXPECT_EQ(checked_pairs, 40u * 2u * 3u);  // three block pairs per group and step
 }
 
-World run_slabs(int threads, int steps, CdRunCounters& counters) {
-  World w = cd_world(0.5);
-  add_pyramid(w, 14, 14, 0.5, 0.3);  // 1 015 grains: enough contacts for the threaded sweep
-  Rng rng(9);
-  for (std::size_t i = 0; i < w.particles.n_real; ++i)
-    w.particles.vel[i] = {0.05 * rng.normal(), 0.05 * rng.normal(), 0.05 * rng.normal()};
+// 14 columns (L_x = 15: 12 slabs, 6 blocks per group) and 10 layers: enough contacts for
+// the threaded sweep, and blocks with contacts on both threads; over-relaxed, so the
+// back-off runs too.
+World run_slabs(int threads, int steps, CdRunCounters& counters, std::size_t& contacts) {
+  World w = periodic_heap(11, 14, 10);
   ContactDynamicsState st;
   cd_prepare(w, st);
   ContactDynamicsSettings s;
   s.order = CdOrder::Slabs;
+  s.relaxation = 1.8;
   s.threads = threads;
-  s.max_iterations = 150;
-  for (int k = 0; k < steps; ++k) cd_step(w, st, s);
+  s.max_iterations = 300;
+  for (int k = 0; k < steps; ++k) {
+    cd_step(w, st, s);
+    const ContactSet& set = st.contacts;
+    for (std::size_t g = 0; g < 2; ++g) {  // round-robin: even and odd block ranks, two threads
+      std::size_t on[2] = {0, 0};
+      for (std::size_t b = set.group_block[g]; b < set.group_block[g + 1]; ++b)
+        on[(b - set.group_block[g]) % 2] += set.block_start[b + 1] - set.block_start[b];
+      EXPECT_GT(on[0], 0u);
+      EXPECT_GT(on[1], 0u);
+    }
+  }
   counters = st.counters;
+  contacts = st.contacts.size();
   return w;
 }
 
 TEST(CdSlabOrder, OneAndTwoThreadsAreBitIdentical) {
   CdRunCounters c1, c2;
-  const World a = run_slabs(1, 6, c1);
-  const World b = run_slabs(2, 6, c2);
-  ASSERT_GT(a.stats.contacts, 1024u);  // active <= candidates; else the sweep would not use the second thread
+  std::size_t contacts = 0;
+  const World a = run_slabs(1, 8, c1, contacts);
+  const World b = run_slabs(2, 8, c2, contacts);
+  ASSERT_GT(contacts, 1024u);  // else the sweep would not use the second thread
   for (std::size_t i = 0; i < a.particles.n_real; ++i) {
     ASSERT_EQ(a.particles.pos[i], b.particles.pos[i]);
     ASSERT_EQ(a.particles.vel[i], b.particles.vel[i]);
     ASSERT_EQ(a.particles.omega[i], b.particles.omega[i]);
   }
   EXPECT_EQ(c1.total_iterations, c2.total_iterations);
+  EXPECT_GT(c1.total_iterations, 8u * 5u);  // the sweeps did work
 }
 
 // Sweeps of the first step of a pyramid at rest under its own weight (no warm start: the

@@ -91,8 +91,26 @@ TEST(TileAlongX, BadRequestsAreRefused) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.where(), "tile");
   }
-  w.bodies.push_back(LoadedBody{});
-  EXPECT_THROW((void)tile_along_x(w, 2), InputError);
+  const auto refusal = [](const World& x) {
+    try {
+      (void)tile_along_x(x, 2);
+    } catch (const InputError& e) {
+      return std::string(e.where()) + ": " + e.what();
+    }
+    return std::string("accepted");
+  };
+  World with_body = w;
+  with_body.bodies.push_back(LoadedBody{});
+  EXPECT_NE(refusal(with_body).find("loaded bodies"), std::string::npos) << refusal(with_body);
+  World inclined = w;
+  inclined.walls.push_back(PlaneWall{"end", {0.6, 0.0, 0.8}, 0.0, 0.5, {}});
+  EXPECT_NE(refusal(inclined).find("wall 'end' is not parallel to x"), std::string::npos) << refusal(inclined);
+  World unprepared = w;
+  unprepared.ref_pos.clear();
+  EXPECT_NE(refusal(unprepared).find("no neighbour list"), std::string::npos) << refusal(unprepared);
+  World big_ids = w;
+  big_ids.particles.id[0] = 0xF0000000u;
+  EXPECT_NE(refusal(big_ids).find("overflow 32-bit"), std::string::npos) << refusal(big_ids);
 }
 
 }  // namespace

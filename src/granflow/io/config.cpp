@@ -386,7 +386,7 @@ const std::vector<Section>& schema() {
         field("check_every", "sweeps between convergence checks", [](auto& s) -> auto& { return s.contact_dynamics.check_every; }),
         field("max_iterations", "sweep cap per step (a capped step is counted)",
               [](auto& s) -> auto& { return s.contact_dynamics.max_iterations; }),
-        field("relaxation", "impulse relaxation omega, (0, 1]", [](auto& s) -> auto& { return s.contact_dynamics.relaxation; }),
+        field("relaxation", "omega of the projected SOR step, (0, 2); backs off while it overshoots", [](auto& s) -> auto& { return s.contact_dynamics.relaxation; }),
         field("order", "sweep order: \"random_colours\", \"colours\" or \"slabs\"",
               [](auto& s) -> auto& { return s.contact_dynamics.order; }),
         field("seed", "seed of the random_colours shuffle", [](auto& s) -> auto& { return s.contact_dynamics.seed; }),

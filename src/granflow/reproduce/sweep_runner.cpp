@@ -10,7 +10,7 @@
 
 #include "granflow/core/atomic_file.hpp"
 #include "granflow/core/checksum.hpp"
-#include "granflow/core/error.hpp"
+#include "granflow/io/cd_records_io.hpp"
 #include "granflow/io/checkpoint.hpp"
 #include "granflow/reproduce/child_process.hpp"
 #include "granflow/run/run_record.hpp"
@@ -57,14 +57,16 @@ std::vector<std::string> run_command(const SweepJob& job, JobState state, int th
   return argv;
 }
 
-// Why `granflow run --restart` would refuse this checkpoint ("" when it can continue it):
-// unreadable, corrupt, of another format version, or with a run record of an older
-// granflow. The same reading the run does, so "resumable" never means a failed start.
+// Why `granflow run --restart` would refuse this checkpoint ("" when it can read it):
+// unreadable, corrupt, of another format version, or with a run record or solver records
+// of an older granflow. The config's agreement with it is not checked here: input.toml,
+// which wrote it, must equal the job's config for the job to be resumable at all.
 std::string checkpoint_problem(const fs::path& checkpoint) {
   try {
     const LoadedCheckpoint c = read_checkpoint(checkpoint);
-    (void)RunRecord::parse(c.run_blob, checkpoint.string());
-  } catch (const InputError& e) {
+    const RunRecord r = RunRecord::parse(c.run_blob, checkpoint.string());
+    if (!r.solver_state.empty()) (void)cd_state_from_records(decode_cd_records(r.solver_state, checkpoint.string()));
+  } catch (const std::exception& e) {
     return e.what();
   }
   return {};

@@ -52,6 +52,14 @@ World tile_along_x(const World& w, int copies) {
   const Particles& p = w.particles;
   const std::size_t n = p.n_real;
   if (w.ref_pos.size() != n) throw InputError("tile", "the world has no neighbour list yet (prepare it first)");
+  for (const PlaneWall& wall : w.walls)
+    if (wall.normal.x != 0.0)
+      throw InputError("tile", fmt::format("wall '{}' is not parallel to x: copies along x would cut it", wall.name));
+  // A spring's image is chosen as the one within L_x / 2, which is unique only if no
+  // pair reaches that far.
+  if (!(w.domain.lx > 2.0 * neighbor_cutoff(p, w.skin)))
+    throw InputError("tile", fmt::format("the period {} is too short to tell a spring's periodic image (needs > {})",
+                                         w.domain.lx, 2.0 * neighbor_cutoff(p, w.skin)));
   std::uint32_t max_id = 0;
   for (std::size_t i = 0; i < n; ++i) max_id = std::max(max_id, p.id[i]);
   const std::uint64_t span = std::uint64_t{max_id} + 1;
@@ -90,6 +98,7 @@ World tile_along_x(const World& w, int copies) {
   repeat(w.ref_pos, n, copies, out.ref_pos);
   shift_copies(out.ref_pos, n, w.domain.lx);
   repeat(w.wall_shear, w.wall_shear.size(), copies, out.wall_shear);
+  repeat(w.wall_contact_force, w.wall_contact_force.size(), copies, out.wall_contact_force);
   out.wall_force.assign(w.walls.size(), Vec3{});
   rebuild_from_reference(out, tiled_history(w, copies, span32));
   return out;

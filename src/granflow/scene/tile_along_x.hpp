@@ -14,7 +14,8 @@
 namespace granflow {
 
 // Throws InputError("tile", …) for copies < 1, a world with LoadedBodies (one body would
-// become K), or ids that would overflow 32 bits.
+// become K), a wall not parallel to x, a period shorter than two neighbour cutoffs, or
+// ids that would overflow 32 bits.
 World tile_along_x(const World& w, int copies);
 
 }  // namespace granflow

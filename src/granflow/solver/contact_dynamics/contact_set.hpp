@@ -4,7 +4,7 @@
 // Layout: one compact record per contact (CdContact, 120 bytes) rather than one array per
 // field. The local solve reads and writes every field of its contact together, so a record
 // is two cache lines where fourteen separate arrays would be fourteen streams; contacts are
-// stored colour by colour (colouring.hpp), so a colour is swept in memory order. What only
+// stored group by group (colouring.hpp, slab_order.hpp), so a group is swept in memory order. What only
 // the bookkeeping reads (keys, gaps, particle indices) is kept apart in CdContactInfo.
 #include <cstdint>
 #include <vector>
@@ -63,6 +63,7 @@ struct ContactSet {
   std::vector<CdContact> hot_tmp;
   std::vector<CdContactInfo> cold_tmp;
   std::vector<std::uint32_t> order, colour;
+  std::vector<double> height;  // of the slab order (slab_order.hpp)
   std::vector<std::uint64_t> used;
 
   std::size_t size() const { return hot.size(); }

@@ -71,7 +71,7 @@ inline void solve_contact(CdContact& c, SolverVelocities& s, double relax, Check
   gi.w -= (c.arm_i * gi.ii) * n_x_dr;
   if (on_body) {
     s.body_v[b] -= s.body_im[b] * dot(s.body_axis[b], dr);
-  } else if (gj.im > 0.0) {  // glued grains and walls are never written (shared by a colour)
+  } else if (gj.im > 0.0) {  // glued grains and walls are never written (shared by a group's blocks)
     gj.v -= gj.im * dr;
     gj.w -= (c.arm_j * gj.ii) * n_x_dr;
   }

@@ -92,7 +92,9 @@ NlgsResult run_nlgs(ContactSet& set, SolverVelocities& vel, const ContactDynamic
         }
         const auto first = static_cast<std::ptrdiff_t>(set.group_block[g]);
         const auto last = static_cast<std::ptrdiff_t>(set.group_block[g + 1]);
-#pragma omp for schedule(static)
+        // Blocks dealt round-robin: a group's few slabs (or a packing filling part of the
+        // cell) then fall on every thread; blocks are independent, so the result is the same.
+#pragma omp for schedule(static, 1)
         for (std::ptrdiff_t b = first; b < last; ++b) {
           CheckSums local;
           const auto k = static_cast<std::size_t>(b);

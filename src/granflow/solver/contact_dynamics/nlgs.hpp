@@ -8,7 +8,8 @@
 // the threads, and the serial group runs on one thread. Check sums are kept per block and
 // added in block order, so the iterates, the norms and the sweep count are the same bit
 // for bit on any thread count. The group sequence is reshuffled every sweep from (seed,
-// step, sweep) for the RandomColours order (cd_settings.hpp), fixed otherwise.
+// step, sweep) for the RandomColours order (cd_settings.hpp), fixed otherwise. Relaxation
+// ω > 1 backs off within the step while the norm grows between checks.
 #include <cstdint>
 
 #include "granflow/solver/contact_dynamics/cd_settings.hpp"

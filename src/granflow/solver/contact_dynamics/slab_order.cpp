@@ -37,7 +37,8 @@ void order_in_slabs(ContactSet& set, const World& w, double alert_distance) {
   const double slab_width = w.domain.lx / n;
   const auto serial = static_cast<std::uint32_t>(n);  // block index of the serial group
   std::vector<std::uint32_t>& block = set.colour;      // scratch: block of each contact
-  std::vector<double> height(n_contacts);
+  std::vector<double>& height = set.height;
+  height.resize(n_contacts);
   block.resize(n_contacts);
   for (std::size_t k = 0; k < n_contacts; ++k) {
     const CdContact& c = set.hot[k];
@@ -70,9 +71,9 @@ void order_in_slabs(ContactSet& set, const World& w, double alert_distance) {
   set.hot.swap(set.hot_tmp);
   set.cold.swap(set.cold_tmp);
   const auto blocks = static_cast<std::uint32_t>(n);
-  const auto first_odd = static_cast<std::uint32_t>(n == 1 ? 1 : n / 2);
   // groups: the even slabs, the odd slabs (none if n = 1), the serial group
-  set.group_block = n == 1 ? std::vector<std::uint32_t>{0, 1, 1} : std::vector<std::uint32_t>{0, first_odd, blocks, blocks};
+  if (n == 1) set.group_block = {0, 1, 1};
+  else set.group_block = {0, blocks / 2, blocks, blocks};
   set.group_start.clear();
   for (std::size_t g = 0; g + 1 < set.group_block.size(); ++g) set.group_start.push_back(set.block_start[set.group_block[g]]);
   set.group_start.push_back(static_cast<std::uint32_t>(n_contacts));
