@@ -16,8 +16,9 @@ namespace {
 
 constexpr const char* kSolverHeader =
     "# contact dynamics, one row per step: NLGS sweeps, the deciding LMGC90 norm over the tolerance at the\n"
-    "# last check, converged (0: the step hit max_iterations), candidate and active contacts, colours,\n"
-    "# contacts in the serial group, largest interpenetration after the step (<d>)\n"
+    "# last check, converged (0: the step hit max_iterations), candidate and active contacts, colours\n"
+    "# (the parallel groups: colours, or 2 for the slab order), contacts in the serial group, largest\n"
+    "# interpenetration after the step (<d>)\n"
     "step,time,iterations,error,converged,contacts,active,colours,serial,max_penetration\n";
 
 }  // namespace
