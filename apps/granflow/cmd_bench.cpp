@@ -26,6 +26,7 @@ struct BenchArgs {
   int threads = 0;
   double skin = 0;  // 0: the state's own
   int tile = 1;     // copies of the state along x (scene/tile_along_x.hpp)
+  std::string save_file;  // the measured state (tiled) as a checkpoint, for export
 };
 
 World load_or_make_state(const BenchArgs& a) {
@@ -48,6 +49,8 @@ Command add_bench_command(CLI::App& app) {
   sub->add_option("--tile", args->tile, "Copies of the prepared state side by side along x (same flow, K times the grains)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  sub->add_option("--save", args->save_file,
+                  "Also write the measured state (after --tile) to this checkpoint, e.g. for export --lammps");
   sub->add_option("--kn", args->recipe.kn, "Normal stiffness of the measured state")->capture_default_str();
   sub->add_option("--steps", args->steps, "Steps timed")->capture_default_str();
   sub->add_option("--state", args->state_file, "Prepared state (made once, then reused)")->capture_default_str();
@@ -58,6 +61,7 @@ Command add_bench_command(CLI::App& app) {
     if (args->skin < 0.0) throw InputError("bench --skin", fmt::format("must be >= 0 (0: the state's own), got {}", args->skin));
     World w = load_or_make_state(*args);
     if (args->tile != 1) w = tile_along_x(w, args->tile);
+    if (!args->save_file.empty()) write_checkpoint(args->save_file, w, "snapshots 0\nthermo\n");
     if (args->skin > 0.0) {
       w.skin = args->skin;
       rebuild_neighbors(w);
