@@ -74,4 +74,13 @@ inline void displace_body(World& w, std::size_t b, double dz) {
   if (q < w.walls.size()) w.walls[q].offset += dz * dot(w.walls[q].normal, body.axis);
 }
 
+// Body b moves at v along its axis a, and so does its plane (PlaneWall::velocity = v a,
+// what the contact laws see). Both solvers' velocity updates.
+inline void set_body_velocity(World& w, std::size_t b, double v) {
+  LoadedBody& body = w.bodies[b];
+  body.velocity = v;
+  const std::size_t q = body_wall(w, b);
+  if (q < w.walls.size()) w.walls[q].velocity = v * body.axis;
+}
+
 }  // namespace granflow

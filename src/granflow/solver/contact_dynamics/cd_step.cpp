@@ -70,10 +70,7 @@ void integrate(World& w, const ContactDynamicsSettings& s, const ContactDynamics
   }
   for (std::size_t k = 0; k < w.bodies.size(); ++k) {
     displace_body(w, k, a * w.bodies[k].velocity + b * vel.body_v[k]);
-    LoadedBody& lb = w.bodies[k];
-    lb.velocity = vel.body_v[k];
-    const std::size_t q = body_wall(w, k);
-    if (q < w.walls.size()) w.walls[q].velocity = lb.velocity * lb.axis;
+    set_body_velocity(w, k, vel.body_v[k]);
   }
 }
 

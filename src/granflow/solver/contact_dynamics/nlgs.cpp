@@ -83,6 +83,7 @@ NlgsResult run_nlgs(ContactSet& set, SolverVelocities& vel, const ContactDynamic
       group_sequence(seq, s.order, step_seed, sweep);
       for (const std::uint32_t g : seq) {
         if (g == serial) {
+          if (set.group_start[g] == set.group_start[g + 1]) continue;  // no LoadedBody: spare its barrier
 #pragma omp single
           {
             serial_sums = {};

@@ -6,12 +6,8 @@
 namespace granflow {
 
 namespace {
-// Members and the body's wall move at V a: the contact law sees their true velocity.
+// Members move at V a (the body's wall is set with V): the contact law sees their true velocity.
 void impose_member_velocities(World& w) {
-  for (std::size_t b = 0; b < w.bodies.size(); ++b) {
-    const std::size_t q = body_wall(w, b);
-    if (q < w.walls.size()) w.walls[q].velocity = w.bodies[b].velocity * w.bodies[b].axis;
-  }
   Particles& p = w.particles;
   for (std::size_t i = 0; i < p.n_real; ++i) {
     const int b = body_of_flag(p.glued[i]);
@@ -45,7 +41,10 @@ void sum_body_forces(World& w) {
 
 void kick_bodies(World& w, double h) {
   if (w.bodies.empty()) return;
-  for (LoadedBody& body : w.bodies) body.velocity += h * (body.applied_force + body.contact_force) / body.mass;
+  for (std::size_t b = 0; b < w.bodies.size(); ++b) {
+    const LoadedBody& body = w.bodies[b];
+    set_body_velocity(w, b, body.velocity + h * (body.applied_force + body.contact_force) / body.mass);
+  }
   impose_member_velocities(w);
 }
 
