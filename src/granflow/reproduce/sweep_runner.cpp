@@ -79,25 +79,29 @@ struct Running {
 
 }  // namespace
 
-JobState job_state(const SweepJob& job) {
+namespace {
+// The job's state; `problem` says why a checkpoint of its config was not usable.
+JobState classify(const SweepJob& job, std::string& problem) {
   if (read_text(job.dir / "reproduce.done").starts_with(config_checksum_line(job.config_text)))
     return JobState::finished;
   const fs::path checkpoint = job.dir / "checkpoint.gfc";
-  if (read_text(job.dir / "input.toml") == job.config_text && fs::exists(checkpoint) &&
-      checkpoint_problem(checkpoint).empty())
-    return JobState::resumable;
-  return JobState::fresh;
+  if (read_text(job.dir / "input.toml") != job.config_text || !fs::exists(checkpoint)) return JobState::fresh;
+  problem = checkpoint_problem(checkpoint);
+  return problem.empty() ? JobState::resumable : JobState::fresh;
 }
 
-namespace {
-// The job as it stands before this invocation: its state, and the wall time it recorded
-// if it finished earlier.
+// The job as it stands before this invocation: its state, the wall time it recorded if it
+// finished earlier, and what was wrong with its checkpoint if that is why it starts afresh.
 JobResult standing(const SweepJob& job) {
-  JobResult r{job.name, job_state(job)};
+  JobResult r;
+  r.name = job.name;
+  r.state_before = classify(job, r.unusable_checkpoint);
   if (r.state_before == JobState::finished) r.seconds = recorded_seconds(job.dir / "reproduce.done");
   return r;
 }
 }  // namespace
+
+JobState job_state(const SweepJob& job) { return standing(job).state_before; }
 
 std::vector<JobResult> job_results_without_running(const std::vector<SweepJob>& jobs) {
   std::vector<JobResult> out;
@@ -119,10 +123,8 @@ std::vector<JobResult> run_sweep(const std::vector<SweepJob>& jobs, int parallel
         continue;
       }
       std::string how = r.state_before == JobState::resumable ? "resumed from its checkpoint" : "started";
-      if (r.state_before == JobState::fresh && fs::exists(job.dir / "checkpoint.gfc")) {
-        const std::string problem = checkpoint_problem(job.dir / "checkpoint.gfc");
-        if (!problem.empty()) how += fmt::format(" afresh (its checkpoint cannot be continued: {})", problem);
-      }
+      if (!r.unusable_checkpoint.empty())
+        how += fmt::format(" afresh (its checkpoint cannot be continued: {})", r.unusable_checkpoint);
       fs::create_directories(job.dir);
       fs::remove(job.dir / "reproduce.done");
       if (r.state_before == JobState::fresh) write_file_atomic(job.dir / "input.toml", job.config_text);

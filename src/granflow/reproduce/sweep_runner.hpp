@@ -33,6 +33,7 @@ struct JobResult {
   bool invoked = false;   // this invocation started the child (false: skipped or not run)
   int status = 0;         // the child's exit status (0 for a skipped finished run)
   double seconds = 0;     // the run's wall time: of this invocation, or as recorded when it finished
+  std::string unusable_checkpoint;  // why a checkpoint in its directory cannot be continued ("": none, or usable)
 };
 
 // The jobs as they stand, none run (`reproduce --report-only`): a finished job carries the wall
