@@ -10,6 +10,7 @@
 #include "commands.hpp"
 #include "granflow/io/checkpoint.hpp"
 #include "granflow/run/dense_chute_state.hpp"
+#include "granflow/run/run_record.hpp"
 #include "granflow/core/error.hpp"
 #include "granflow/scene/tile_along_x.hpp"
 #include "granflow/state/memory_footprint.hpp"
@@ -29,6 +30,10 @@ struct BenchArgs {
   std::string save_file;  // the measured state (tiled) as a checkpoint, for export
 };
 
+// A bench state is a checkpoint with an empty run record in the current format (the
+// literal written before was a run record of granflow before the append-only logs).
+void save_state(const std::string& file, const World& w) { write_checkpoint(file, w, RunRecord{}.serialize()); }
+
 World load_or_make_state(const BenchArgs& a) {
   if (std::filesystem::exists(a.state_file)) {
     std::cout << "using the prepared state " << a.state_file << " (delete it to rebuild; --grains, --lx and --kn "
@@ -36,7 +41,7 @@ World load_or_make_state(const BenchArgs& a) {
     return read_checkpoint(a.state_file).world;
   }
   World w = make_dense_chute_state(a.recipe, std::cout);
-  write_checkpoint(a.state_file, w, "snapshots 0\nthermo\n");
+  save_state(a.state_file, w);
   return w;
 }
 }  // namespace
@@ -61,7 +66,7 @@ Command add_bench_command(CLI::App& app) {
     if (args->skin < 0.0) throw InputError("bench --skin", fmt::format("must be >= 0 (0: the state's own), got {}", args->skin));
     World w = load_or_make_state(*args);
     if (args->tile != 1) w = tile_along_x(w, args->tile);
-    if (!args->save_file.empty()) write_checkpoint(args->save_file, w, "snapshots 0\nthermo\n");
+    if (!args->save_file.empty()) save_state(args->save_file, w);
     if (args->skin > 0.0) {
       w.skin = args->skin;
       rebuild_neighbors(w);

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "../support/world_builder.hpp"
 #include "granflow/core/error.hpp"
 #include "granflow/scene/chute.hpp"
 #include "granflow/scene/tile_along_x.hpp"
@@ -33,12 +34,6 @@ World flowing_chute(int steps) {
   return w;
 }
 
-std::size_t index_of_id(const Particles& p, std::uint32_t id) {
-  for (std::size_t i = 0; i < p.n_real; ++i)
-    if (p.id[i] == id) return i;
-  return p.n_real;
-}
-
 TEST(TileAlongX, CopiesFeelTheOriginalsForcesStepAfterStep) {
   World w = flowing_chute(20000);
   World t = tile_along_x(w, 3);
@@ -49,8 +44,8 @@ TEST(TileAlongX, CopiesFeelTheOriginalsForcesStepAfterStep) {
 
   std::size_t crossing_springs = 0;  // springs of the original that cross the period
   for (const HistoryRecord& r : collect_history(w.list, w.particles)) {
-    const std::size_t a = index_of_id(w.particles, static_cast<std::uint32_t>(r.key >> 32));
-    const std::size_t b = index_of_id(w.particles, static_cast<std::uint32_t>(r.key & 0xffffffffu));
+    const std::size_t a = test::index_of(w.particles, static_cast<std::uint32_t>(r.key >> 32));
+    const std::size_t b = test::index_of(w.particles, static_cast<std::uint32_t>(r.key & 0xffffffffu));
     if (std::abs(w.ref_pos[a].x - w.ref_pos[b].x) > 0.5 * w.domain.lx) ++crossing_springs;
   }
   ASSERT_GT(crossing_springs, 5u) << "of " << collect_history(w.list, w.particles).size();
@@ -64,8 +59,7 @@ TEST(TileAlongX, CopiesFeelTheOriginalsForcesStepAfterStep) {
   for (std::size_t i = 0; i < w.particles.n_real; ++i) f_scale = std::max(f_scale, norm(w.particles.force[i]));
   for (std::size_t i = 0; i < w.particles.n_real; ++i)
     for (std::uint32_t c = 0; c < 3; ++c) {
-      const std::size_t k = index_of_id(t.particles, w.particles.id[i] + c * span);
-      ASSERT_LT(k, t.particles.n_real);
+      const std::size_t k = test::index_of(t.particles, w.particles.id[i] + c * span);
       worst_force = std::max(worst_force, norm(t.particles.force[k] - w.particles.force[i]));
       const double dx = t.domain.wrap_x(t.particles.pos[k].x - c * w.domain.lx) - w.domain.wrap_x(w.particles.pos[i].x);
       worst_pos = std::max(worst_pos, std::abs(std::remainder(dx, w.domain.lx)) +
