@@ -30,6 +30,10 @@ set(GRANFLOW_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-c
 
 add_library(granflow_warnings INTERFACE)
 target_compile_options(granflow_warnings INTERFACE ${GRANFLOW_WARNINGS})
+# No errno from sqrt and no trapping floating point: granflow reads neither, and both let
+# the batched contact loop (solver/soft_sphere/pair_batch.cpp) vectorise. Neither changes
+# a result: every operation still rounds as IEEE 754 says (unlike -ffast-math).
+target_compile_options(granflow_warnings INTERFACE -fno-math-errno -fno-trapping-math)
 if(GRANFLOW_NATIVE)
   target_compile_options(granflow_warnings INTERFACE -march=native)
 endif()

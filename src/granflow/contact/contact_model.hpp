@@ -36,7 +36,16 @@ inline ContactForce contact_force(const ContactModel& law, const Vec3& n, double
   const double fn = law.normal.force(delta, v_n, m_eff);
   const Vec3 v_t = v_rel - v_n * n;
   const Vec3 ft = law.tangential.force(xi, n, v_t, dt, mu, std::abs(fn));
-  return {fn * n + ft, ft};
+  // Filled member by member: g++ 12 does not vectorise a loop over contacts that copies
+  // the Vec3s in as aggregates (the batched pair loop, solver/soft_sphere/pair_batch.cpp).
+  ContactForce f;
+  f.total.x = fn * n.x + ft.x;
+  f.total.y = fn * n.y + ft.y;
+  f.total.z = fn * n.z + ft.z;
+  f.tangential.x = ft.x;
+  f.tangential.y = ft.y;
+  f.tangential.z = ft.z;
+  return f;
 }
 
 }  // namespace granflow

@@ -21,19 +21,20 @@ namespace granflow {
 struct TangentialSpring {
   double kt = 1.6e6;  // tangential stiffness, m g / <d>
 
-  // Updates xi in place and returns the tangential force on grain i.
+  // Updates xi in place and returns the tangential force on grain i. Written without
+  // branches (both sides computed, one chosen: the same values as the if/else form), so the
+  // batched pair loop runs it on several contacts at once (solver/soft_sphere/pair_batch.hpp).
   Vec3 force(Vec3& xi, const Vec3& n, const Vec3& v_t, double dt, double mu, double fn_abs) const {
     const double len2 = norm2(xi);
-    if (len2 > 0.0) {
-      Vec3 proj = xi - dot(xi, n) * n;
-      const double p2 = norm2(proj);
-      xi = p2 > 0.0 ? proj * std::sqrt(len2 / p2) : Vec3{};
-    }
+    const Vec3 proj = xi - dot(xi, n) * n;
+    const double p2 = norm2(proj);
+    const Vec3 rotated = select(p2 > 0.0, proj * std::sqrt(len2 / p2), Vec3{});
+    xi = select(len2 > 0.0, rotated, xi);
     xi += v_t * dt;
-    // Compared squared: a sticking contact (the common case in dense flow) needs no sqrt.
+    // Compared squared: a sticking contact keeps its xi exactly (a factor of 1 is exact).
     const double f_trial2 = kt * kt * norm2(xi);
     const double f_max = mu * fn_abs;
-    if (f_trial2 > f_max * f_max) xi *= f_max / std::sqrt(f_trial2);
+    xi *= f_trial2 > f_max * f_max ? f_max / std::sqrt(f_trial2) : 1.0;
     return -kt * xi;
   }
 };

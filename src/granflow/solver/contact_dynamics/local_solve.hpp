@@ -61,7 +61,20 @@ inline void solve_contact(CdContact& c, SolverVelocities& s, double relax, Check
   if (rt2 > bound * bound) rt *= bound / std::sqrt(rt2);  // rt2 > 0 here
   const double drn = rn - c.rn;
   const Vec3 drt = rt - c.rt;
-  if constexpr (kCheck) add_check(sums, c, rn, rt, drn, drt);
+  if constexpr (kCheck) {
+    if (relax == 1.0) {
+      add_check(sums, c, rn, rt, drn, drt);
+    } else {
+      // The check measures the plain Gauss–Seidel update at this iterate (LMGC90's
+      // quantity), not the relaxed step, which is ω times longer near the fixed point.
+      const double rn1 = std::max(0.0, c.rn - (un + c.bias) * c.inv_wnn);
+      Vec3 rt1 = c.rt - c.inv_wtt * ut;
+      const double bound1 = c.mu * rn1;
+      const double rt1_2 = norm2(rt1);
+      if (rt1_2 > bound1 * bound1) rt1 *= bound1 / std::sqrt(rt1_2);
+      add_check(sums, c, rn1, rt1, rn1 - c.rn, rt1 - c.rt);
+    }
+  }
   c.rn = rn;
   c.rt = rt;
 

@@ -4,6 +4,7 @@
 
 #include <omp.h>
 
+#include "granflow/solver/soft_sphere/pair_batch.hpp"
 #include "granflow/solver/soft_sphere/threading.hpp"
 
 namespace granflow {
@@ -44,43 +45,74 @@ void apply_gravity(World& w, const RowRange& r) {
   }
 }
 
+// Where range r adds the reaction on grain j: its own slot when r owns j, else its spill
+// slot (real grains past the range's rows, then the ghosts).
+struct ReactionSink {
+  Vec3* force;
+  Vec3* torque;
+  Vec3* spill_force;
+  Vec3* spill_torque;
+  RowRange r;
+  std::uint32_t n_real;
+
+  void add(std::uint32_t j, const Vec3& f, const Vec3& t) const {
+    const bool direct = j < r.end;
+    const std::uint32_t slot = direct ? j : (j < n_real ? j - r.end : j - n_real + r.window);
+    (direct ? force : spill_force)[slot] += f;
+    (direct ? torque : spill_torque)[slot] += t;
+  }
+};
+
+// Evaluates the batch and adds its forces in the order its contacts were found (the order
+// of a contact-by-contact loop, so the sums round alike), then empties it.
+void flush(PairBatch& b, const World& w, const ReactionSink& sink, Vec3* shear, ContactStats& stats) {
+  evaluate(b, w.contact, w.dt);
+  for (std::size_t m = 0; m < b.count; ++m) {
+    const std::uint32_t i = b.i[m];
+    const Vec3 f{b.fx[m], b.fy[m], b.fz[m]};
+    sink.force[i] += f;
+    sink.torque[i] -= Vec3{b.tix[m], b.tiy[m], b.tiz[m]};
+    sink.add(b.j[m], -f, -Vec3{b.tjx[m], b.tjy[m], b.tjz[m]});
+    shear[b.entry[m]] = {b.xix[m], b.xiy[m], b.xiz[m]};
+    note_overlap(stats, b.delta[m], w.particles.id[i]);
+  }
+  b.count = 0;
+}
+
+// Copies list entry k (grains i, j) into the next slot of the batch.
+void gather(PairBatch& b, const Particles& p, std::uint32_t i, std::uint32_t j, std::uint32_t k, const Vec3& d,
+            double dist2, const Vec3& xi) {
+  const std::size_t m = b.count++;
+  const Vec3 dv = p.vel[i] - p.vel[j];
+  b.dx[m] = d.x; b.dy[m] = d.y; b.dz[m] = d.z;
+  b.dist2[m] = dist2;
+  b.ri[m] = p.radius[i]; b.rj[m] = p.radius[j];
+  b.dvx[m] = dv.x; b.dvy[m] = dv.y; b.dvz[m] = dv.z;
+  b.wix[m] = p.omega[i].x; b.wiy[m] = p.omega[i].y; b.wiz[m] = p.omega[i].z;
+  b.wjx[m] = p.omega[j].x; b.wjy[m] = p.omega[j].y; b.wjz[m] = p.omega[j].z;
+  b.im_sum[m] = p.inv_mass[i] + p.inv_mass[j];
+  b.xix[m] = xi.x; b.xiy[m] = xi.y; b.xiz[m] = xi.z;
+  b.i[m] = i; b.j[m] = j; b.entry[m] = k;
+}
+
 // Grain–grain contacts of the rows of range r: forces on grains [r.begin, r.end) summed
 // straight into the particle arrays, on other real grains and on ghosts into the spill.
-// n points from j to i. The contact point sits at lever arms a_i = r_i - f delta and
-// a_j = r_j - f delta from the centres (f = 1/2 by default: mid-overlap, a_i + a_j =
-// |x_i - x_j|, so the torques conserve angular momentum exactly; f = 0 is LAMMPS's full
-// radius). The contact points move at v_i - a_i (omega_i x n) and v_j + a_j (omega_j x n).
-//
-// The hot loop (66 % of a step before tuning) works on raw pointers, with grain i's data in
-// locals: every store through a Vec3* could alias the particle arrays, and the compiler
-// would otherwise reload them for every entry. (Measured with callgrind: summing row i's
-// force in locals and storing it once, or splitting each row into owned / spilled / ghost
-// runs, both cost more instructions than this.)
+// The overlap check runs entry by entry; the contact law runs on batches of contacts
+// (pair_batch.hpp), 66 % of a step before batching.
 void pair_rows(World& w, const RowRange& r, ThreadSpill& spill, ContactStats& stats_out) {
   ContactStats stats;  // on the stack: adjacent per-thread slots would share a cache line
+  PairBatch batch;     // on the stack, ~15 KB: nothing allocated per step
   Particles& p = w.particles;
-  const ContactModel& law = w.contact;
   const Vec3* pos = p.pos.data();
-  const Vec3* vel = p.vel.data();
-  const Vec3* omega = p.omega.data();
   const double* radius = p.radius.data();
-  const double* inv_mass = p.inv_mass.data();
-  Vec3* force = p.force.data();
-  Vec3* torque = p.torque.data();
-  Vec3* spill_force = spill.force.data();
-  Vec3* spill_torque = spill.torque.data();
   const std::uint32_t* row_start = w.list.row_start.data();
   const std::uint32_t* neighbor = w.list.neighbor.data();
   Vec3* shear = w.list.shear.data();
-  const auto n_real = static_cast<std::uint32_t>(p.n_real);
-  const double lever = law.lever_overlap_fraction;
-  const double dt = w.dt;
+  const ReactionSink sink{p.force.data(), p.torque.data(), spill.force.data(), spill.torque.data(),
+                          r, static_cast<std::uint32_t>(p.n_real)};
   for (std::uint32_t i = r.begin; i < r.end; ++i) {
     const Vec3 x_i = pos[i];
-    const Vec3 v_i = vel[i];
-    const Vec3 w_i = omega[i];
     const double r_i = radius[i];
-    const double im_i = inv_mass[i];
     for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) {
       const std::uint32_t j = neighbor[k];
       const Vec3 d = x_i - pos[j];
@@ -90,27 +122,11 @@ void pair_rows(World& w, const RowRange& r, ThreadSpill& spill, ContactStats& st
         shear[k] = {};
         continue;
       }
-      const double dist = std::sqrt(dist2);
-      const Vec3 n = d * (1.0 / dist);
-      const double delta = rsum - dist;
-      const double arm_i = r_i - lever * delta;
-      const double arm_j = radius[j] - lever * delta;
-      const Vec3 v_rel = v_i - vel[j] - cross(arm_i * w_i + arm_j * omega[j], n);
-      const double m_eff = 1.0 / (im_i + inv_mass[j]);
-      const ContactForce f = contact_force(law, n, delta, v_rel, m_eff, law.mu_pp, dt, shear[k]);
-      const Vec3 n_x_ft = cross(n, f.tangential);  // torque_i = (-a_i n) x F_t, torque_j = (a_j n) x (-F_t)
-      force[i] += f.total;
-      torque[i] -= arm_i * n_x_ft;
-      // Reaction on j: its own slot when range r owns j, else its spill slot.
-      const bool direct = j < r.end;
-      const std::uint32_t slot = direct ? j : (j < n_real ? j - r.end : j - n_real + r.window);
-      Vec3* fj = direct ? force : spill_force;
-      Vec3* tj = direct ? torque : spill_torque;
-      fj[slot] -= f.total;
-      tj[slot] -= arm_j * n_x_ft;
-      note_overlap(stats, delta, p.id[i]);
+      gather(batch, p, i, j, k, d, dist2, shear[k]);
+      if (batch.full()) flush(batch, w, sink, shear, stats);
     }
   }
+  flush(batch, w, sink, shear, stats);
   merge(stats_out, stats);
 }
 
