@@ -12,20 +12,22 @@
 namespace granflow {
 
 namespace {
-// Folds grain i's state into a check (NaN fails every comparison, so it is caught).
+// Folds grain i's state into a check. One probe carries both tests: v² plus zero times
+// the other components is v² when all are finite and NaN when any is not (inf × 0 = NaN),
+// so the common grain costs one comparison.
 void inspect(KinematicsCheck& c, const Particles& p, std::size_t i) {
   c.min_radius = std::min(c.min_radius, p.radius[i]);
+  const Vec3& x = p.pos[i];
   const double v2 = norm2(p.vel[i]);
-  const double w2 = norm2(p.omega[i]);
-  if (!std::isfinite(v2) || !std::isfinite(w2) || !is_finite(p.pos[i])) {
+  const double probe = v2 + (norm2(p.omega[i]) + x.x + x.y + x.z) * 0.0;
+  if (probe <= c.max_speed2) return;  // finite and not the fastest so far
+  if (!std::isfinite(probe)) {
     if (c.finite) c.fastest_grain = p.id[i];
     c.finite = false;
     return;
   }
-  if (v2 > c.max_speed2) {
-    c.max_speed2 = v2;
-    if (c.finite) c.fastest_grain = p.id[i];
-  }
+  c.max_speed2 = v2;
+  if (c.finite) c.fastest_grain = p.id[i];
 }
 
 // Merges per-thread checks in thread order: the first non-finite grain wins, else the fastest.
