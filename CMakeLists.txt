@@ -30,10 +30,12 @@ set(GRANFLOW_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-c
 
 add_library(granflow_warnings INTERFACE)
 target_compile_options(granflow_warnings INTERFACE ${GRANFLOW_WARNINGS})
-# No errno from sqrt and no trapping floating point: granflow reads neither, and both let
-# the batched contact loop (solver/soft_sphere/pair_batch.cpp) vectorise. Neither changes
-# a result: every operation still rounds as IEEE 754 says (unlike -ffast-math).
-target_compile_options(granflow_warnings INTERFACE -fno-math-errno -fno-trapping-math)
+# Floating point, for every target: no errno from sqrt and no trapping (granflow reads
+# neither; both let the batched contact loop, solver/soft_sphere/pair_batch.cpp, vectorise),
+# and no FMA contraction, so a vector lane rounds exactly as the scalar code, with or
+# without GRANFLOW_NATIVE. None of these changes a rounding. Never -ffast-math: the
+# blow-up probe (integrator.cpp) needs x * 0.0 to stay NaN for non-finite x.
+target_compile_options(granflow_warnings INTERFACE -fno-math-errno -fno-trapping-math -ffp-contract=off)
 if(GRANFLOW_NATIVE)
   target_compile_options(granflow_warnings INTERFACE -march=native)
 endif()

@@ -36,6 +36,17 @@ OneContact approaching(double vz, double vx) {
   return o;
 }
 
+void expect_same_check(const CheckSums& a, const CheckSums& b) {
+  EXPECT_EQ(a.sum_dvdv, b.sum_dvdv);
+  EXPECT_EQ(a.max_dvdv, b.max_dvdv);
+  EXPECT_EQ(a.sum_dvdvrr, b.sum_dvdvrr);
+  EXPECT_EQ(a.max_dvdvrr, b.max_dvdvrr);
+  EXPECT_EQ(a.sum_dvor, b.sum_dvor);
+  EXPECT_EQ(a.sum_wrr, b.sum_wrr);
+  EXPECT_EQ(a.sum_wrwr, b.sum_wrwr);
+  EXPECT_EQ(a.active, b.active);
+}
+
 TEST(LocalSolve, GaussSeidelStepIsTheClosedForm) {
   OneContact o = approaching(-1.0, 0.3);
   CheckSums sums;
@@ -49,19 +60,44 @@ TEST(LocalSolve, GaussSeidelStepIsTheClosedForm) {
   EXPECT_EQ(sums.active, 1u);
 }
 
-TEST(LocalSolve, RelaxedStepIsChecked) {
-  OneContact plain = approaching(-1.0, 0.3);
-  OneContact relaxed = approaching(-1.0, 0.3);
+// The same contact solved once plainly and once at ω = 1.8, with the check sums of each.
+struct BothWays {
+  OneContact plain, relaxed;
   CheckSums s1, s18;
-  solve_contact<true>(plain.c, plain.s, 1.0, s1);
-  solve_contact<true>(relaxed.c, relaxed.s, 1.8, s18);
+};
+
+BothWays solved_both_ways(double vz, double vx) {
+  BothWays b{approaching(vz, vx), approaching(vz, vx), {}, {}};
+  solve_contact<true>(b.plain.c, b.plain.s, 1.0, b.s1);
+  solve_contact<true>(b.relaxed.c, b.relaxed.s, 1.8, b.s18);
+  return b;
+}
+
+TEST(LocalSolve, RelaxedStepIsChecked) {
+  const BothWays b = solved_both_ways(-1.0, 0.3);
+  const OneContact& relaxed = b.relaxed;
   // The impulse takes the longer step: r_n = 0.1 + 1.8 × 1.
   EXPECT_DOUBLE_EQ(relaxed.c.rn, 0.1 + 1.8);
+  // The grain's velocity took the relaxed step too: v_z = -1 + 1.8 (1/m = 1).
+  EXPECT_NEAR(relaxed.s.g[0].v.z, 0.8, 1e-15);
   // The check sees the Gauss–Seidel update in both cases.
-  EXPECT_EQ(s18.sum_dvdv, s1.sum_dvdv);
-  EXPECT_EQ(s18.sum_wrr, s1.sum_wrr);
-  EXPECT_EQ(s18.sum_dvor, s1.sum_dvor);
-  EXPECT_GT(s18.sum_dvdv, 0.0);
+  expect_same_check(b.s18, b.s1);
+  EXPECT_GT(b.s18.sum_dvdv, 0.0);
+}
+
+TEST(LocalSolve, SlidingAndSeparatingContactsAreCheckedUnrelaxed) {
+  // Sliding: a fast slip exceeds the Coulomb bound, r_t = -μ r_n along the slip.
+  const BothWays slide = solved_both_ways(-1.0, 5.0);
+  EXPECT_DOUBLE_EQ(slide.plain.c.rt.x, -0.5 * 1.1);
+  EXPECT_DOUBLE_EQ(slide.relaxed.c.rt.x, -0.5 * 1.9);
+  expect_same_check(slide.s18, slide.s1);
+  // Separating: the contact opens, both steps give r = 0; the warm-start impulse was nonzero,
+  // so the check still counts the contact.
+  const BothWays open = solved_both_ways(2.0, 0.0);
+  EXPECT_EQ(open.plain.c.rn, 0.0);
+  EXPECT_EQ(open.relaxed.c.rn, 0.0);
+  expect_same_check(open.s18, open.s1);
+  EXPECT_EQ(open.s18.active, 1u);
 }
 
 }  // namespace

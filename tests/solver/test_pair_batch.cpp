@@ -94,7 +94,7 @@ void check_batches(const ContactModel& law) {
       cs.push_back(random_contact(rng, 0.05));
       put(b, cs.back());
     }
-    evaluate(b, law, dt);
+    apply_contact_law(b, law, dt);
     ASSERT_EQ(b.count, length);
     for (std::size_t m = 0; m < length; ++m) {
       const Expected e = one_by_one(law, cs[m], dt);

@@ -31,7 +31,7 @@ struct TangentialSpring {
     const Vec3 rotated = select(p2 > 0.0, proj * std::sqrt(len2 / p2), Vec3{});
     xi = select(len2 > 0.0, rotated, xi);
     xi += v_t * dt;
-    // Compared squared: a sticking contact keeps its xi exactly (a factor of 1 is exact).
+    // A sticking contact is scaled by exactly 1, so its xi is kept bit for bit.
     const double f_trial2 = kt * kt * norm2(xi);
     const double f_max = mu * fn_abs;
     xi *= f_trial2 > f_max * f_max ? f_max / std::sqrt(f_trial2) : 1.0;

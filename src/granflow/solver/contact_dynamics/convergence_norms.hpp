@@ -16,9 +16,9 @@
 // |MeanDVoR| < 1, MaxmDV < 1 and MaxmDVR < 1 (norm Maxm). DVoR/WRR is dimensionless
 // (velocity change over mean velocity scale W r). LMGC90 computes them in a separate pass
 // that does not update; here they are gathered in the checking sweep itself, which updates
-// as usual (one pass saved per check; the quantities are those of that sweep's updates); with
+// as usual (one pass saved per check; the quantities are those of that sweep's updates). With
 // relaxation ω ≠ 1, r_a is the plain Gauss–Seidel update of local_solve.hpp, not the relaxed
-// step the sweep applies).
+// step the sweep applies.
 #include <cstdint>
 
 #include "granflow/core/vec3.hpp"

@@ -40,6 +40,23 @@
 
 namespace granflow {
 
+struct LocalImpulse {
+  double rn = 0;
+  Vec3 rt;
+};
+
+// The projected step of relaxation ω from c's impulse, for the relative velocity (u_n, u_t)
+// of the contact point (the local solve above; ω = 1 is plain Gauss–Seidel).
+inline LocalImpulse projected_step(const CdContact& c, double un, const Vec3& ut, double relax) {
+  LocalImpulse r;
+  r.rn = std::max(0.0, c.rn - relax * (un + c.bias) * c.inv_wnn);
+  r.rt = c.rt - (relax * c.inv_wtt) * ut;
+  const double bound = c.mu * r.rn;
+  const double rt2 = norm2(r.rt);
+  if (rt2 > bound * bound) r.rt *= bound / std::sqrt(rt2);  // rt2 > 0 here
+  return r;
+}
+
 // Solves contact c given the current velocities, updates its impulse and the velocities.
 // With kCheck, adds the contact's LMGC90 check quantities to `sums`.
 template <bool kCheck>
@@ -54,29 +71,17 @@ inline void solve_contact(CdContact& c, SolverVelocities& s, double relax, Check
   const double un = dot(u, n);
   const Vec3 ut = u - un * n;
 
-  const double rn = std::max(0.0, c.rn - relax * (un + c.bias) * c.inv_wnn);
-  Vec3 rt = c.rt - (relax * c.inv_wtt) * ut;
-  const double bound = c.mu * rn;
-  const double rt2 = norm2(rt);
-  if (rt2 > bound * bound) rt *= bound / std::sqrt(rt2);  // rt2 > 0 here
-  const double drn = rn - c.rn;
-  const Vec3 drt = rt - c.rt;
+  const LocalImpulse r = projected_step(c, un, ut, relax);
   if constexpr (kCheck) {
-    if (relax == 1.0) {
-      add_check(sums, c, rn, rt, drn, drt);
-    } else {
-      // The check measures the plain Gauss–Seidel update at this iterate (LMGC90's
-      // quantity), not the relaxed step, which is ω times longer near the fixed point.
-      const double rn1 = std::max(0.0, c.rn - (un + c.bias) * c.inv_wnn);
-      Vec3 rt1 = c.rt - c.inv_wtt * ut;
-      const double bound1 = c.mu * rn1;
-      const double rt1_2 = norm2(rt1);
-      if (rt1_2 > bound1 * bound1) rt1 *= bound1 / std::sqrt(rt1_2);
-      add_check(sums, c, rn1, rt1, rn1 - c.rn, rt1 - c.rt);
-    }
+    // The check measures the plain Gauss–Seidel update at this iterate (LMGC90's
+    // quantity), not the relaxed step, which is ω times longer near the fixed point.
+    const LocalImpulse g = relax == 1.0 ? r : projected_step(c, un, ut, 1.0);
+    add_check(sums, c, g.rn, g.rt, g.rn - c.rn, g.rt - c.rt);
   }
-  c.rn = rn;
-  c.rt = rt;
+  const double drn = r.rn - c.rn;
+  const Vec3 drt = r.rt - c.rt;
+  c.rn = r.rn;
+  c.rt = r.rt;
 
   const Vec3 dr = drn * n + drt;
   const Vec3 n_x_dr = cross(n, dr);

@@ -5,9 +5,9 @@
 namespace granflow {
 
 // Two clones, chosen once at load time by the CPU: AVX2 (4 lanes) where the CPU has it,
-// else the x86-64 baseline (SSE2, 2 lanes). "avx2" does not enable FMA, so both clones
-// round every operation alike (see pair_batch.hpp).
-[[gnu::target_clones("avx2", "default")]] void evaluate(PairBatch& b, const ContactModel& law, double dt) {
+// else the x86-64 baseline (SSE2, 2 lanes). Neither contracts to FMA, so both round every
+// operation alike (see pair_batch.hpp). Only the clone of the machine's CPU is tested here.
+[[gnu::target_clones("avx2", "default")]] void apply_contact_law(PairBatch& b, const ContactModel& law, double dt) {
   const ContactModel lw = law;  // a local copy: stores to the batch cannot alias it
   const double lever = lw.lever_overlap_fraction;
   // A plain loop: g++ vectorises it by itself (-fopt-info-vec); `omp simd` stops it here.

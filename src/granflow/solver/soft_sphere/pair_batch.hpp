@@ -3,12 +3,11 @@
 // runs on several contacts at once (SIMD lanes: 2 doubles with SSE2, 4 with AVX2).
 //
 // The pair loop (force_stage.cpp) walks the Verlet list; each entry in contact copies what
-// the law needs into the next slot of the batch. When the batch is full, `evaluate` applies
+// the law needs into the next slot of the batch. When the batch is full, `apply_contact_law` applies
 // the law to every slot, then the loop adds the forces to the grains in the order the
 // contacts were found. Each lane does the same operations in the same order as one contact
-// alone (no reassociation, no FMA contraction: the clones are built for AVX2 without FMA),
-// so the forces and their sums are bit-identical to a contact-by-contact loop, whatever
-// the CPU runs.
+// alone (no reassociation; no FMA contraction: -ffp-contract=off, CMakeLists.txt), so the
+// forces and their sums are bit-identical to a contact-by-contact loop, whatever the CPU.
 //
 // Per slot, with d = x_i - x_j and n = d/|d| the unit normal towards i:
 //   delta = r_i + r_j - |d|,   a_i = r_i - f delta,   a_j = r_j - f delta,
@@ -24,7 +23,7 @@
 namespace granflow {
 
 struct PairBatch {
-  // 64 slots × 30 doubles ≈ 15 KB: the batch stays in the L1 cache between gather and use.
+  // 64 slots × (29 doubles + 3 indices) ≈ 15.6 KB: the batch stays in the L1 cache.
   static constexpr std::size_t kSlots = 64;
   std::size_t count = 0;
 
@@ -51,6 +50,6 @@ struct PairBatch {
 };
 
 // Applies the contact law to slots [0, count).
-void evaluate(PairBatch& b, const ContactModel& law, double dt);
+void apply_contact_law(PairBatch& b, const ContactModel& law, double dt);
 
 }  // namespace granflow

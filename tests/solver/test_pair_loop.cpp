@@ -1,0 +1,108 @@
+// The soft-sphere pair loop as a whole (solver/soft_sphere/force_stage.cpp with the batched
+// law of pair_batch.hpp): on a dense periodic packing with tangential springs built up,
+// ghosts across the period and, on two threads, spill buffers, one force evaluation must
+// give every grain the forces and torques of a plain loop over the Verlet list that applies
+// contact/contact_model.hpp to one contact at a time, and every list entry the spring that
+// loop leaves. Gathering, scattering, the spill and ghost slots and the batch flushes are
+// all on the path; a slot written to the wrong grain or a lost flush fails.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <omp.h>
+
+#include "../support/dense_world.hpp"
+#include "granflow/solver/soft_sphere/force_stage.hpp"
+#include "granflow/solver/soft_sphere/pair_batch.hpp"
+#include "granflow/solver/soft_sphere/step.hpp"
+#include "granflow/solver/soft_sphere/threading.hpp"
+
+namespace granflow {
+namespace {
+
+struct Reference {
+  std::vector<Vec3> force, torque, shear;
+  std::uint64_t contacts = 0;
+  double max_overlap = 0;
+};
+
+// Gravity plus every list pair, one contact at a time, reactions on the ghosts' owners.
+Reference one_contact_at_a_time(const World& w) {
+  const Particles& p = w.particles;
+  const ContactModel& law = w.contact;
+  Reference ref;
+  ref.force.resize(p.n_real);
+  ref.torque.assign(p.n_real, Vec3{});
+  ref.shear = w.list.shear;
+  for (std::size_t i = 0; i < p.n_real; ++i) ref.force[i] = p.mass[i] * w.gravity;
+  const auto owner = [&](std::uint32_t j) { return j < p.n_real ? j : p.ghost_owner[j - p.n_real]; };
+  for (std::uint32_t i = 0; i < p.n_real; ++i)
+    for (std::uint32_t k = w.list.row_start[i]; k < w.list.row_start[i + 1]; ++k) {
+      const std::uint32_t j = w.list.neighbor[k];
+      const Vec3 d = p.pos[i] - p.pos[j];
+      const double rsum = p.radius[i] + p.radius[j];
+      if (norm2(d) >= rsum * rsum) {
+        ref.shear[k] = {};
+        continue;
+      }
+      const double dist = std::sqrt(norm2(d));
+      const Vec3 n = d * (1.0 / dist);
+      const double delta = rsum - dist;
+      const double arm_i = p.radius[i] - law.lever_overlap_fraction * delta;
+      const double arm_j = p.radius[j] - law.lever_overlap_fraction * delta;
+      const Vec3 v_rel = p.vel[i] - p.vel[j] - cross(arm_i * p.omega[i] + arm_j * p.omega[j], n);
+      const ContactForce f = contact_force(law, n, delta, v_rel, 1.0 / (p.inv_mass[i] + p.inv_mass[j]), law.mu_pp,
+                                           w.dt, ref.shear[k]);
+      const Vec3 n_x_ft = cross(n, f.tangential);
+      ref.force[i] += f.total;
+      ref.torque[i] -= arm_i * n_x_ft;
+      ref.force[owner(j)] -= f.total;
+      ref.torque[owner(j)] -= arm_j * n_x_ft;
+      ++ref.contacts;
+      ref.max_overlap = std::max(ref.max_overlap, delta);
+    }
+  return ref;
+}
+
+void check_on(int threads) {
+  omp_set_num_threads(threads);
+  World w = test::dense_world();
+  ASSERT_GE(w.particles.n_real, kMinGrainsForThreads);
+  prepare(w);
+  for (int s = 0; s < 200; ++s) step(w, SafetyLimits{});
+  w.walls.clear();  // the pair loop alone (walls have their own loop)
+  w.wall_shear.clear();
+  w.wall_contact_force.clear();
+  const Reference ref = one_contact_at_a_time(w);
+  compute_forces(w);
+  const Particles& p = w.particles;
+  double f_scale = 0.0, t_scale = 0.0, df = 0.0, dt = 0.0;
+  for (std::size_t i = 0; i < p.n_real; ++i) {
+    f_scale = std::max(f_scale, norm(ref.force[i]));
+    t_scale = std::max(t_scale, norm(ref.torque[i]));
+    df = std::max(df, norm(p.force[i] - ref.force[i]));
+    dt = std::max(dt, norm(p.torque[i] - ref.torque[i]));
+  }
+  // Sums over a grain's contacts run in another order (direct rows, spills, ghost folds):
+  // round-off only.
+  EXPECT_LT(df, 1e-12 * f_scale) << threads << " threads";
+  EXPECT_LT(dt, 1e-12 * t_scale) << threads << " threads";
+  std::size_t springs = 0;
+  for (std::size_t k = 0; k < ref.shear.size(); ++k) {
+    ASSERT_EQ(w.list.shear[k], ref.shear[k]) << "entry " << k;  // each spring alone: bit for bit
+    springs += norm2(ref.shear[k]) > 0.0 ? 1 : 0;
+  }
+  EXPECT_GT(springs, 300u);
+  EXPECT_GT(ref.contacts, 2u * PairBatch::kSlots);  // several batches per thread range
+  EXPECT_EQ(w.stats.contacts, ref.contacts);
+  EXPECT_EQ(w.stats.max_overlap, ref.max_overlap);
+  EXPECT_GT(p.size(), p.n_real);  // ghosts were on the path
+}
+
+TEST(PairLoop, OneThreadEqualsOneContactAtATime) { check_on(1); }
+TEST(PairLoop, TwoThreadsEqualOneContactAtATime) { check_on(2); }
+
+}  // namespace
+}  // namespace granflow
