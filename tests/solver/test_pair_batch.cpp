@@ -11,20 +11,23 @@
 #include <random>
 #include <vector>
 
+#include "../support/one_pair.hpp"
 #include "granflow/solver/soft_sphere/pair_batch.hpp"
 
 namespace granflow {
 namespace {
 
+// A pair in contact and its spring.
 struct OneContact {
-  Vec3 d, dv, wi, wj, xi;
-  double ri = 0, rj = 0, im_i = 0, im_j = 0;
+  test::GrainPair pair;
+  Vec3 xi;
 };
 
 OneContact random_contact(std::mt19937_64& rng, double kt_scale) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::uniform_real_distribution<double> radius(0.4, 0.6);
-  OneContact c;
+  OneContact o;
+  test::GrainPair& c = o.pair;
   c.ri = radius(rng);
   c.rj = radius(rng);
   const Vec3 dir{u(rng), u(rng), u(rng)};
@@ -35,37 +38,14 @@ OneContact random_contact(std::mt19937_64& rng, double kt_scale) {
   c.wj = Vec3{u(rng), u(rng), u(rng)};
   // Histories from none (a new contact) to far beyond the Coulomb bound (sliding).
   const int kind = static_cast<int>(rng() % 3);
-  c.xi = kind == 0 ? Vec3{} : Vec3{u(rng), u(rng), u(rng)} * (kind == 1 ? 1e-4 : kt_scale);
+  o.xi = kind == 0 ? Vec3{} : Vec3{u(rng), u(rng), u(rng)} * (kind == 1 ? 1e-4 : kt_scale);
   c.im_i = 1.0 / (c.ri * c.ri * c.ri * 8.0);
   c.im_j = rng() % 4 == 0 ? 0.0 : 1.0 / (c.rj * c.rj * c.rj * 8.0);
-  return c;
+  return o;
 }
 
-// The law applied to one contact, as the pre-batch pair loop did it.
-struct Expected {
-  Vec3 f, ti, tj, xi;
-  double delta = 0;
-};
-
-Expected one_by_one(const ContactModel& law, const OneContact& c, double dt) {
-  const double dist = std::sqrt(norm2(c.d));
-  const Vec3 n = c.d * (1.0 / dist);
-  const double delta = (c.ri + c.rj) - dist;
-  const double arm_i = c.ri - law.lever_overlap_fraction * delta;
-  const double arm_j = c.rj - law.lever_overlap_fraction * delta;
-  const Vec3 v_rel = c.dv - cross(arm_i * c.wi + arm_j * c.wj, n);
-  Expected e;
-  e.xi = c.xi;
-  const ContactForce f = contact_force(law, n, delta, v_rel, 1.0 / (c.im_i + c.im_j), law.mu_pp, dt, e.xi);
-  const Vec3 n_x_ft = cross(n, f.tangential);
-  e.f = f.total;
-  e.ti = arm_i * n_x_ft;
-  e.tj = arm_j * n_x_ft;
-  e.delta = delta;
-  return e;
-}
-
-void put(PairBatch& b, const OneContact& c) {
+void put(PairBatch& b, const OneContact& o) {
+  const test::GrainPair& c = o.pair;
   const std::size_t m = b.count++;
   b.dx[m] = c.d.x; b.dy[m] = c.d.y; b.dz[m] = c.d.z;
   b.dist2[m] = norm2(c.d);
@@ -74,7 +54,7 @@ void put(PairBatch& b, const OneContact& c) {
   b.wix[m] = c.wi.x; b.wiy[m] = c.wi.y; b.wiz[m] = c.wi.z;
   b.wjx[m] = c.wj.x; b.wjy[m] = c.wj.y; b.wjz[m] = c.wj.z;
   b.im_sum[m] = c.im_i + c.im_j;
-  b.xix[m] = c.xi.x; b.xiy[m] = c.xi.y; b.xiz[m] = c.xi.z;
+  b.xix[m] = o.xi.x; b.xiy[m] = o.xi.y; b.xiz[m] = o.xi.z;
 }
 
 void expect_bitwise(const Vec3& got, const Vec3& want, std::size_t slot, const char* what) {
@@ -97,14 +77,15 @@ void check_batches(const ContactModel& law) {
     apply_contact_law(b, law, dt);
     ASSERT_EQ(b.count, length);
     for (std::size_t m = 0; m < length; ++m) {
-      const Expected e = one_by_one(law, cs[m], dt);
+      Vec3 xi = cs[m].xi;
+      const test::PairForce e = test::one_pair(law, cs[m].pair, dt, xi);
       expect_bitwise({b.fx[m], b.fy[m], b.fz[m]}, e.f, m, "force");
       expect_bitwise({b.tix[m], b.tiy[m], b.tiz[m]}, e.ti, m, "torque arm i");
       expect_bitwise({b.tjx[m], b.tjy[m], b.tjz[m]}, e.tj, m, "torque arm j");
-      expect_bitwise({b.xix[m], b.xiy[m], b.xiz[m]}, e.xi, m, "history");
+      expect_bitwise({b.xix[m], b.xiy[m], b.xiz[m]}, xi, m, "history");
       EXPECT_EQ(b.delta[m], e.delta) << "slot " << m;
-      const double ft = law.tangential.kt * norm(e.xi);
-      const double fn = std::abs(dot(e.f, cs[m].d)) / norm(cs[m].d);
+      const double ft = law.tangential.kt * norm(xi);
+      const double fn = std::abs(dot(e.f, cs[m].pair.d)) / norm(cs[m].pair.d);
       (ft >= law.mu_pp * fn * (1 - 1e-12) ? sliding : sticking) += 1;
     }
   }

@@ -14,6 +14,7 @@
 #include <omp.h>
 
 #include "../support/dense_world.hpp"
+#include "../support/one_pair.hpp"
 #include "granflow/solver/soft_sphere/force_stage.hpp"
 #include "granflow/solver/soft_sphere/pair_batch.hpp"
 #include "granflow/solver/soft_sphere/step.hpp"
@@ -31,7 +32,6 @@ struct Reference {
 // Gravity plus every list pair, one contact at a time, reactions on the ghosts' owners.
 Reference one_contact_at_a_time(const World& w) {
   const Particles& p = w.particles;
-  const ContactModel& law = w.contact;
   Reference ref;
   ref.force.resize(p.n_real);
   ref.torque.assign(p.n_real, Vec3{});
@@ -47,21 +47,15 @@ Reference one_contact_at_a_time(const World& w) {
         ref.shear[k] = {};
         continue;
       }
-      const double dist = std::sqrt(norm2(d));
-      const Vec3 n = d * (1.0 / dist);
-      const double delta = rsum - dist;
-      const double arm_i = p.radius[i] - law.lever_overlap_fraction * delta;
-      const double arm_j = p.radius[j] - law.lever_overlap_fraction * delta;
-      const Vec3 v_rel = p.vel[i] - p.vel[j] - cross(arm_i * p.omega[i] + arm_j * p.omega[j], n);
-      const ContactForce f = contact_force(law, n, delta, v_rel, 1.0 / (p.inv_mass[i] + p.inv_mass[j]), law.mu_pp,
-                                           w.dt, ref.shear[k]);
-      const Vec3 n_x_ft = cross(n, f.tangential);
-      ref.force[i] += f.total;
-      ref.torque[i] -= arm_i * n_x_ft;
-      ref.force[owner(j)] -= f.total;
-      ref.torque[owner(j)] -= arm_j * n_x_ft;
+      const test::GrainPair pair{d, p.vel[i] - p.vel[j], p.omega[i], p.omega[j],
+                                 p.radius[i], p.radius[j], p.inv_mass[i], p.inv_mass[j]};
+      const test::PairForce f = test::one_pair(w.contact, pair, w.dt, ref.shear[k]);
+      ref.force[i] += f.f;
+      ref.torque[i] -= f.ti;
+      ref.force[owner(j)] -= f.f;
+      ref.torque[owner(j)] -= f.tj;
+      ref.max_overlap = std::max(ref.max_overlap, f.delta);
       ++ref.contacts;
-      ref.max_overlap = std::max(ref.max_overlap, delta);
     }
   return ref;
 }

@@ -65,7 +65,7 @@ struct ReactionSink {
 
 // Evaluates the batch and adds its forces in the order its contacts were found (the order
 // of a contact-by-contact loop, so the sums round alike), then empties it.
-void flush(PairBatch& b, World& w, const ReactionSink& sink, Vec3* shear, ContactStats& stats) {
+void flush(PairBatch& b, const World& w, const ReactionSink& sink, Vec3* shear, ContactStats& stats) {
   apply_contact_law(b, w.contact, w.dt);
   for (std::size_t m = 0; m < b.count; ++m) {
     const std::uint32_t i = b.i[m];
