@@ -28,7 +28,22 @@ struct BenchArgs {
   double skin = 0;  // 0: the state's own
   int tile = 1;     // copies of the state along x (scene/tile_along_x.hpp)
   std::string save_file;  // the measured state (tiled) as a checkpoint, for export
+  std::string simd = "auto";  // vector kernels of the pair loop (core/simd_level.hpp)
 };
+
+// The --simd choice: "auto" is the CPU's best; a level the CPU lacks is refused.
+SimdLevel simd_level_of(const std::string& name) {
+  const SimdLevel best = detect_simd_level();
+  if (name == "auto") return best;
+  if (name == "scalar") return SimdLevel::scalar;
+  if (name == "avx512") {
+    if (best != SimdLevel::avx512) throw InputError("bench --simd", "this CPU has no AVX-512 (F, VL and BMI2)");
+    return SimdLevel::avx512;
+  }
+  throw InputError("bench --simd", fmt::format("must be auto, scalar or avx512, got \"{}\"", name));
+}
+
+const char* simd_name(SimdLevel s) { return s == SimdLevel::avx512 ? "avx512" : "scalar"; }
 
 // A bench state is a checkpoint with an empty run record in the current format (the
 // literal written before was a run record of granflow before the append-only logs).
@@ -61,11 +76,15 @@ Command add_bench_command(CLI::App& app) {
   sub->add_option("--state", args->state_file, "Prepared state (made once, then reused)")->capture_default_str();
   sub->add_option("--threads", args->threads, "OpenMP threads (default: OMP_NUM_THREADS, else all cores)");
   sub->add_option("--skin", args->skin, "Verlet skin, <d> (default: the state's; the list is rebuilt with it)");
+  sub->add_option("--simd", args->simd, "Vector kernels of the pair loop: auto, scalar or avx512 (same results)")
+      ->capture_default_str();
   return [args]() {
     if (args->threads > 0) omp_set_num_threads(args->threads);
     if (args->skin < 0.0) throw InputError("bench --skin", fmt::format("must be >= 0 (0: the state's own), got {}", args->skin));
+    const SimdLevel simd = simd_level_of(args->simd);
     World w = load_or_make_state(*args);
     if (args->tile != 1) w = tile_along_x(w, args->tile);
+    w.scratch.simd = simd;
     if (!args->save_file.empty()) save_state(args->save_file, w);
     if (args->skin > 0.0) {
       w.skin = args->skin;
@@ -79,9 +98,9 @@ Command add_bench_command(CLI::App& app) {
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double rate = static_cast<double>(n * args->steps) / secs;
     std::cout << fmt::format(
-        "bench: {} grains (glued included), {} threads, {} steps, {} contacts, skin {}, {:.2f} list entries per grain, "
-        "{} list rebuilds, {:.3f} s: {:.4g} grain-steps/s\n",
-        n, omp_get_max_threads(), args->steps, w.stats.contacts, skin,
+        "bench: {} grains (glued included), {} threads, simd {}, {} steps, {} contacts, skin {}, {:.2f} list entries "
+        "per grain, {} list rebuilds, {:.3f} s: {:.4g} grain-steps/s\n",
+        n, omp_get_max_threads(), simd_name(simd), args->steps, w.stats.contacts, skin,
         static_cast<double>(w.list.num_entries()) / static_cast<double>(n), w.rebuilds - rebuilds0, secs, rate);
     const MemoryFootprint m = memory_footprint(w);
     const auto per_grain = [n](std::size_t b) { return static_cast<double>(b) / static_cast<double>(n); };

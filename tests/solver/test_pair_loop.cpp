@@ -60,9 +60,10 @@ Reference one_contact_at_a_time(const World& w) {
   return ref;
 }
 
-void check_on(int threads) {
+void check_on(int threads, SimdLevel simd) {
   omp_set_num_threads(threads);
   World w = test::dense_world();
+  w.scratch.simd = simd;
   ASSERT_GE(w.particles.n_real, kMinGrainsForThreads);
   prepare(w);
   for (int s = 0; s < 200; ++s) step(w, SafetyLimits{});
@@ -95,8 +96,37 @@ void check_on(int threads) {
   EXPECT_GT(p.size(), p.n_real);  // ghosts were on the path
 }
 
-TEST(PairLoop, OneThreadEqualsOneContactAtATime) { check_on(1); }
-TEST(PairLoop, TwoThreadsEqualOneContactAtATime) { check_on(2); }
+TEST(PairLoop, OneThreadEqualsOneContactAtATime) { check_on(1, SimdLevel::scalar); }
+TEST(PairLoop, TwoThreadsEqualOneContactAtATime) { check_on(2, SimdLevel::scalar); }
+
+TEST(PairLoop, VectorCheckEqualsOneContactAtATime) {
+  if (detect_simd_level() != SimdLevel::avx512) GTEST_SKIP() << "this CPU has no AVX-512";
+  check_on(1, SimdLevel::avx512);
+  check_on(2, SimdLevel::avx512);
+}
+
+// The vector overlap check must leave the run bit for bit where the scalar one does.
+TEST(PairLoop, VectorAndScalarCheckRunBitIdentical) {
+  if (detect_simd_level() != SimdLevel::avx512) GTEST_SKIP() << "this CPU has no AVX-512";
+  omp_set_num_threads(1);
+  const auto run = [](SimdLevel simd) {
+    World w = test::dense_world();
+    w.scratch.simd = simd;
+    prepare(w);
+    for (int s = 0; s < 300; ++s) step(w, SafetyLimits{});
+    return w;
+  };
+  const World a = run(SimdLevel::scalar);
+  const World b = run(SimdLevel::avx512);
+  ASSERT_GT(a.rebuilds, 1u);  // the list was rebuilt on the way: history carried over too
+  for (std::size_t i = 0; i < a.particles.n_real; ++i) {
+    ASSERT_EQ(a.particles.pos[i], b.particles.pos[i]) << "grain " << i;
+    ASSERT_EQ(a.particles.vel[i], b.particles.vel[i]) << "grain " << i;
+    ASSERT_EQ(a.particles.omega[i], b.particles.omega[i]) << "grain " << i;
+  }
+  ASSERT_EQ(a.list.shear.size(), b.list.shear.size());
+  for (std::size_t k = 0; k < a.list.shear.size(); ++k) ASSERT_EQ(a.list.shear[k], b.list.shear[k]) << "entry " << k;
+}
 
 }  // namespace
 }  // namespace granflow

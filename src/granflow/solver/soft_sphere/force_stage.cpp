@@ -1,9 +1,11 @@
 #include "granflow/solver/soft_sphere/force_stage.hpp"
 
 #include <algorithm>
+#include <cassert>
 
 #include <omp.h>
 
+#include "granflow/solver/soft_sphere/overlap_check.hpp"
 #include "granflow/solver/soft_sphere/pair_batch.hpp"
 #include "granflow/solver/soft_sphere/threading.hpp"
 
@@ -79,54 +81,28 @@ void flush(PairBatch& b, const World& w, const ReactionSink& sink, Vec3* shear, 
   b.count = 0;
 }
 
-// Copies list entry k (grains i, j) into the next slot of the batch.
-void gather(PairBatch& b, const Particles& p, std::uint32_t i, std::uint32_t j, std::uint32_t k, const Vec3& d,
-            double dist2, const Vec3& xi) {
-  const std::size_t m = b.count++;
-  const Vec3 dv = p.vel[i] - p.vel[j];
-  b.dx[m] = d.x; b.dy[m] = d.y; b.dz[m] = d.z;
-  b.dist2[m] = dist2;
-  b.ri[m] = p.radius[i]; b.rj[m] = p.radius[j];
-  b.dvx[m] = dv.x; b.dvy[m] = dv.y; b.dvz[m] = dv.z;
-  b.wix[m] = p.omega[i].x; b.wiy[m] = p.omega[i].y; b.wiz[m] = p.omega[i].z;
-  b.wjx[m] = p.omega[j].x; b.wjy[m] = p.omega[j].y; b.wjz[m] = p.omega[j].z;
-  b.im_sum[m] = p.inv_mass[i] + p.inv_mass[j];
-  b.xix[m] = xi.x; b.xiy[m] = xi.y; b.xiz[m] = xi.z;
-  b.i[m] = i; b.j[m] = j; b.entry[m] = k;
-}
-
 // Grain–grain contacts of the rows of range r: forces on grains [r.begin, r.end) summed
 // straight into the particle arrays, on other real grains and on ghosts into the spill.
-// The overlap check runs entry by entry; the contact law runs on batches of contacts
-// (pair_batch.hpp), 66 % of a step before batching.
+// Each row is checked in chunks of up to kCheckChunk entries (overlap_check.hpp); the
+// contact law runs on batches of contacts (pair_batch.hpp).
 void pair_rows(World& w, const RowRange& r, ThreadSpill& spill, ContactStats& stats_out) {
   ContactStats stats;  // on the stack: adjacent per-thread slots would share a cache line
   PairBatch batch;     // on the stack, ~15 KB: nothing allocated per step
-  Particles& p = w.particles;
-  const Vec3* pos = p.pos.data();
-  const double* radius = p.radius.data();
+  const Particles& p = w.particles;
+  assert(3 * p.size() < (std::size_t{1} << 31));  // the vector check's 32-bit gather indices
+  const SimdLevel simd = w.scratch.simd;
   const std::uint32_t* row_start = w.list.row_start.data();
-  const std::uint32_t* neighbor = w.list.neighbor.data();
-  Vec3* shear = w.list.shear.data();
-  const ReactionSink sink{p.force.data(), p.torque.data(), spill.force.data(), spill.torque.data(),
-                          r, static_cast<std::uint32_t>(p.n_real)};
+  const ListColumns list{w.list.neighbor.data(), w.list.shear.data()};
+  const ReactionSink sink{w.particles.force.data(), w.particles.torque.data(), spill.force.data(),
+                          spill.torque.data(), r, static_cast<std::uint32_t>(p.n_real)};
   for (std::uint32_t i = r.begin; i < r.end; ++i) {
-    const Vec3 x_i = pos[i];
-    const double r_i = radius[i];
-    for (std::uint32_t k = row_start[i]; k < row_start[i + 1]; ++k) {
-      const std::uint32_t j = neighbor[k];
-      const Vec3 d = x_i - pos[j];
-      const double rsum = r_i + radius[j];
-      const double dist2 = norm2(d);
-      if (dist2 >= rsum * rsum) {
-        shear[k] = {};
-        continue;
-      }
-      gather(batch, p, i, j, k, d, dist2, shear[k]);
-      if (batch.full()) flush(batch, w, sink, shear, stats);
+    const std::uint32_t end = row_start[i + 1];
+    for (std::uint32_t k = row_start[i]; k < end; k += kCheckChunk) {
+      if (batch.count > PairBatch::kSlots - kCheckChunk) flush(batch, w, sink, list.shear, stats);
+      check_chunk(simd, batch, p, list, i, k, std::min(kCheckChunk, end - k));
     }
   }
-  flush(batch, w, sink, shear, stats);
+  flush(batch, w, sink, list.shear, stats);
   merge(stats_out, stats);
 }
 

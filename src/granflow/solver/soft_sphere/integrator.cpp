@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <vector>
 
 #include <omp.h>
 
@@ -66,9 +65,8 @@ KinematicsCheck half_kick(World& w) {
   const double h = 0.5 * w.dt;
   kick_bodies(w, h);
   const auto n = static_cast<std::ptrdiff_t>(p.n_real);
-  const int threads = stage_threads(p.n_real);
-  std::vector<KinematicsCheck> checks(static_cast<std::size_t>(threads));
-#pragma omp parallel num_threads(threads)
+  KinematicsCheck all;
+#pragma omp parallel num_threads(stage_threads(p.n_real))
   {
     KinematicsCheck c;  // thread-local: adjacent slots would share a cache line
 #pragma omp for schedule(static)
@@ -77,10 +75,15 @@ KinematicsCheck half_kick(World& w) {
       p.omega[i] += (h * p.inv_inertia[i]) * p.torque[i];
       inspect(c, p, static_cast<std::size_t>(i));
     }
-    checks[static_cast<std::size_t>(omp_get_thread_num())] = c;
+    // Merged in thread order (iteration t is thread t's, run in order): deterministic,
+    // and no per-step buffer of the threads' checks.
+    const int team = omp_get_num_threads();
+#pragma omp for ordered schedule(static, 1)
+    for (int t = 0; t < team; ++t) {
+#pragma omp ordered
+      merge(all, c);
+    }
   }
-  KinematicsCheck all;
-  for (const KinematicsCheck& c : checks) merge(all, c);
   return all;
 }
 

@@ -1,7 +1,6 @@
 #include "granflow/solver/soft_sphere/loaded_body_motion.hpp"
 
 #include <cassert>
-#include <vector>
 
 namespace granflow {
 
@@ -24,18 +23,18 @@ void impose_member_velocities(World& w) {
 void sum_body_forces(World& w) {
   if (w.bodies.empty()) return;
   const Particles& p = w.particles;
-  std::vector<double> sums(w.bodies.size(), 0.0);
+  // Summed straight into each body (grains in index order, then its plane): no per-step buffer.
+  for (LoadedBody& body : w.bodies) body.contact_force = 0.0;
   for (std::size_t i = 0; i < p.n_real; ++i) {
     const int b = body_of_flag(p.glued[i]);
     if (b < 0) continue;
     const auto k = static_cast<std::size_t>(b);
     assert(k < w.bodies.size());
-    sums[k] += dot(w.bodies[k].axis, p.force[i] - p.mass[i] * w.gravity);
+    w.bodies[k].contact_force += dot(w.bodies[k].axis, p.force[i] - p.mass[i] * w.gravity);
   }
   for (std::size_t b = 0; b < w.bodies.size(); ++b) {
     const std::size_t q = body_wall(w, b);
-    if (q < w.wall_force.size()) sums[b] += dot(w.bodies[b].axis, w.wall_force[q]);
-    w.bodies[b].contact_force = sums[b];
+    if (q < w.wall_force.size()) w.bodies[b].contact_force += dot(w.bodies[b].axis, w.wall_force[q]);
   }
 }
 

@@ -4,10 +4,11 @@
 
 namespace granflow {
 
-// Two clones, chosen once at load time by the CPU: AVX2 (4 lanes) where the CPU has it,
-// else the x86-64 baseline (SSE2, 2 lanes). Neither contracts to FMA, so both round every
-// operation alike (see pair_batch.hpp). Only the clone of the machine's CPU is tested here.
-[[gnu::target_clones("avx2", "default")]] void apply_contact_law(PairBatch& b, const ContactModel& law, double dt) {
+// Three clones, chosen once at load time by the CPU: AVX-512 (8 lanes, mask registers for
+// the selects), AVX2 (4 lanes), else the x86-64 baseline (SSE2, 2 lanes). None contracts
+// to FMA, so all round every operation alike (see pair_batch.hpp). Only the clone of the
+// machine's CPU is tested here.
+[[gnu::target_clones("avx512f", "avx2", "default")]] void apply_contact_law(PairBatch& b, const ContactModel& law, double dt) {
   const ContactModel lw = law;  // a local copy: stores to the batch cannot alias it
   const double lever = lw.lever_overlap_fraction;
   // A plain loop: g++ vectorises it by itself (-fopt-info-vec); `omp simd` stops it here.

@@ -1,6 +1,6 @@
 #pragma once
 // A batch of grain–grain contacts, gathered structure-of-arrays so that the contact law
-// runs on several contacts at once (SIMD lanes: 2 doubles with SSE2, 4 with AVX2).
+// runs on several contacts at once (SIMD lanes: 2 doubles with SSE2, 4 with AVX2, 8 with AVX-512).
 //
 // The pair loop (force_stage.cpp) walks the Verlet list; each entry in contact copies what
 // the law needs into the next slot of the batch. When the batch is full, `apply_contact_law` applies

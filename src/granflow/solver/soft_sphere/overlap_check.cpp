@@ -1,0 +1,109 @@
+#include "granflow/solver/soft_sphere/overlap_check.hpp"
+
+#include <immintrin.h>
+
+namespace granflow {
+
+namespace {
+
+// Entry by entry: d, |d|², the radii and the indices of each touching entry.
+void check_scalar(PairBatch& b, const Particles& p, ListColumns list, std::uint32_t i, std::uint32_t k,
+                  std::uint32_t n) {
+  const Vec3 x_i = p.pos[i];
+  const double r_i = p.radius[i];
+  for (std::uint32_t e = k; e < k + n; ++e) {
+    const std::uint32_t j = list.neighbor[e];
+    const Vec3 d = x_i - p.pos[j];
+    const double r_j = p.radius[j];
+    const double rsum = r_i + r_j;
+    const double dist2 = norm2(d);
+    if (dist2 >= rsum * rsum) {
+      list.shear[e] = {};
+      continue;
+    }
+    const std::size_t m = b.count++;
+    b.dx[m] = d.x; b.dy[m] = d.y; b.dz[m] = d.z;
+    b.dist2[m] = dist2;
+    b.ri[m] = r_i; b.rj[m] = r_j;
+    b.i[m] = i; b.j[m] = j; b.entry[m] = e;
+  }
+}
+
+[[gnu::target("avx512f,avx512vl")]] inline void put(double* slots, __mmask8 touch, __m512d v) {
+  _mm512_storeu_pd(slots, _mm512_maskz_compress_pd(touch, v));
+}
+
+// The same for the chunk's 8 entries at once. Lane l is entry k + l; the positions are
+// gathered as doubles 3 j, 3 j + 1, 3 j + 2 of the Vec3 array. The touching lanes go to
+// slots [count, count + 8) by a register compress and a plain store (the memory form of
+// compress is slow on some CPUs); only the first popcount(touch) of them are kept.
+[[gnu::target("avx512f,avx512vl,bmi2,popcnt")]] void check_avx512(PairBatch& b, const Particles& p, ListColumns list,
+                                                                   std::uint32_t i, std::uint32_t k, std::uint32_t n) {
+  const auto valid = static_cast<__mmask8>((1u << n) - 1u);
+  const __m512d none = _mm512_setzero_pd();
+  const __m256i j = _mm256_maskz_loadu_epi32(valid, list.neighbor + k);
+  const __m256i j3 = _mm256_add_epi32(j, _mm256_add_epi32(j, j));
+  const Vec3 x_i = p.pos[i];
+  const double r_i = p.radius[i];
+  const auto* xyz = reinterpret_cast<const double*>(p.pos.data());
+  const __m512d dx = _mm512_sub_pd(_mm512_set1_pd(x_i.x), _mm512_mask_i32gather_pd(none, valid, j3, xyz, 8));
+  const __m512d dy = _mm512_sub_pd(_mm512_set1_pd(x_i.y), _mm512_mask_i32gather_pd(none, valid, j3, xyz + 1, 8));
+  const __m512d dz = _mm512_sub_pd(_mm512_set1_pd(x_i.z), _mm512_mask_i32gather_pd(none, valid, j3, xyz + 2, 8));
+  const __m512d r_j = _mm512_mask_i32gather_pd(none, valid, j, p.radius.data(), 8);
+  const __m512d rsum = _mm512_add_pd(_mm512_set1_pd(r_i), r_j);
+  const __m512d dist2 =
+      _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
+  // Not (|d|² >= rsum²), unordered true: the scalar test's complement, NaN included.
+  const __mmask8 touch = _mm512_mask_cmp_pd_mask(valid, dist2, _mm512_mul_pd(rsum, rsum), _CMP_NGE_UQ);
+
+  const std::size_t m = b.count;
+  put(b.dx + m, touch, dx);
+  put(b.dy + m, touch, dy);
+  put(b.dz + m, touch, dz);
+  put(b.dist2 + m, touch, dist2);
+  put(b.rj + m, touch, r_j);
+  _mm512_storeu_pd(b.ri + m, _mm512_set1_pd(r_i));
+  const __m256i entry = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(k)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.j + m), _mm256_maskz_compress_epi32(touch, j));
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.entry + m), _mm256_maskz_compress_epi32(touch, entry));
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.i + m), _mm256_set1_epi32(static_cast<int>(i)));
+  b.count = m + static_cast<std::size_t>(_mm_popcnt_u32(touch));
+
+  // Springs of the lanes out of contact, lane l being doubles 3l..3l+2 of the chunk's 24:
+  // bit 3l of `first` for each broken lane l, then its three doubles.
+  const unsigned broken = static_cast<unsigned>(valid) & ~static_cast<unsigned>(touch);
+  const unsigned first = _pdep_u32(broken, 0x249249u);
+  const unsigned words = first | (first << 1) | (first << 2);
+  auto* spring = reinterpret_cast<double*>(list.shear + k);
+  _mm512_mask_storeu_pd(spring, static_cast<__mmask8>(words), none);
+  _mm512_mask_storeu_pd(spring + 8, static_cast<__mmask8>(words >> 8), none);
+  _mm512_mask_storeu_pd(spring + 16, static_cast<__mmask8>(words >> 16), none);
+}
+
+// The rest of slots [first, count): velocities, spins, masses and springs. Scalar on every
+// level: gathering these too (11 more gathers a chunk for ~1.5 contacts) was slower.
+void fill_motion(PairBatch& b, const Particles& p, const Vec3* shear, std::size_t first) {
+  for (std::size_t m = first; m < b.count; ++m) {
+    const std::uint32_t i = b.i[m];
+    const std::uint32_t j = b.j[m];
+    const Vec3 dv = p.vel[i] - p.vel[j];
+    const Vec3& xi = shear[b.entry[m]];
+    b.dvx[m] = dv.x; b.dvy[m] = dv.y; b.dvz[m] = dv.z;
+    b.wix[m] = p.omega[i].x; b.wiy[m] = p.omega[i].y; b.wiz[m] = p.omega[i].z;
+    b.wjx[m] = p.omega[j].x; b.wjy[m] = p.omega[j].y; b.wjz[m] = p.omega[j].z;
+    b.im_sum[m] = p.inv_mass[i] + p.inv_mass[j];
+    b.xix[m] = xi.x; b.xiy[m] = xi.y; b.xiz[m] = xi.z;
+  }
+}
+
+}  // namespace
+
+void check_chunk(SimdLevel level, PairBatch& b, const Particles& p, ListColumns list, std::uint32_t i,
+                 std::uint32_t k, std::uint32_t n) {
+  const std::size_t first = b.count;
+  if (level == SimdLevel::avx512) check_avx512(b, p, list, i, k, n);
+  else check_scalar(b, p, list, i, k, n);
+  fill_motion(b, p, list.shear, first);
+}
+
+}  // namespace granflow

@@ -1,0 +1,44 @@
+#pragma once
+// The overlap check of the pair loop, and the gather of the contacts it finds.
+//
+// Entry e of list row i touches when |d|² < (r_i + r_j)², d = x_i - x_j. Each touching
+// entry gets the next slot of the batch (pair_batch.hpp), in list order, with everything
+// the contact law reads: d, |d|², the radii, v_i - v_j, ω_i, ω_j, 1/m_i + 1/m_j, its
+// spring, and i, j, e. Every entry out of contact has its spring zeroed (a broken contact
+// forgets its history).
+//
+// A chunk is at most kCheckChunk consecutive entries of one row. The two versions decide
+// alike for every entry and compute every slot value with the same operations (the same
+// subtractions, |d|² = (dx dx + dy dy) + dz dz, no FMA, a NaN distance counted as
+// touching), so the batch, hence every force, is bit-identical:
+// - scalar: entry by entry, a branch per entry;
+// - avx512: the chunk's 8 entries at once: masked gathers of x_j and r_j, one compare into
+//   a lane mask, the touching lanes' d, |d|², r_j, j and e compressed into the batch, the
+//   broken springs zeroed by masked stores.
+// The motion part of each slot (velocities, spins, masses, spring) is then copied entry
+// by entry on both levels.
+// The caller keeps kCheckChunk slots free before each chunk (the vector version writes 8).
+#include <cstddef>
+#include <cstdint>
+
+#include "granflow/core/simd_level.hpp"
+#include "granflow/core/vec3.hpp"
+#include "granflow/solver/soft_sphere/pair_batch.hpp"
+#include "granflow/state/particles.hpp"
+
+namespace granflow {
+
+inline constexpr std::uint32_t kCheckChunk = 8;
+
+// The list columns the check reads and writes.
+struct ListColumns {
+  const std::uint32_t* neighbor;
+  Vec3* shear;
+};
+
+// Checks entries [k, k + n) of row i (1 <= n <= kCheckChunk) and gathers the touching ones.
+// Grain indices must satisfy 3 × p.size() < 2³¹ (the vector gathers use 32-bit indices).
+void check_chunk(SimdLevel level, PairBatch& b, const Particles& p, ListColumns list, std::uint32_t i,
+                 std::uint32_t k, std::uint32_t n);
+
+}  // namespace granflow
