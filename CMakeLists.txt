@@ -12,10 +12,10 @@ endif()
 option(GRANFLOW_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GRANFLOW_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GRANFLOW_BUILD_BENCH "Build the Google Benchmark suite" ON)
-# For this machine's CPU only (AVX2 and FMA here): ~17 % more grain-steps/s in
-# `granflow bench` (docs/performance.md). Off by default: the binary would not run on an
-# older CPU, and FMA contraction changes round-off against a default build (each build is
-# still deterministic and restarts bit-identically).
+# For this machine's CPU only (AVX2, FMA and AVX-512 here): ~17 % more grain-steps/s in
+# `granflow bench` when measured, before the pair loop had its own AVX2/AVX-512 clones
+# (docs/performance.md). Off by default: the binary would not run on an older CPU.
+# Results stay bit-identical to a default build: FMA contraction is off in every build.
 option(GRANFLOW_NATIVE "Compile for the building machine's CPU (-march=native)" OFF)
 
 # Every dependency is a Debian package (README: "Dependencies").

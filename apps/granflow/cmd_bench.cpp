@@ -12,6 +12,7 @@
 #include "granflow/run/dense_chute_state.hpp"
 #include "granflow/run/run_record.hpp"
 #include "granflow/core/error.hpp"
+#include "granflow/core/simd_level.hpp"
 #include "granflow/scene/tile_along_x.hpp"
 #include "granflow/state/memory_footprint.hpp"
 #include "granflow/solver/soft_sphere/neighbor_update.hpp"
@@ -28,7 +29,7 @@ struct BenchArgs {
   double skin = 0;  // 0: the state's own
   int tile = 1;     // copies of the state along x (scene/tile_along_x.hpp)
   std::string save_file;  // the measured state (tiled) as a checkpoint, for export
-  std::string simd = "auto";  // vector kernels of the pair loop (core/simd_level.hpp)
+  std::string simd = "auto";  // level of the overlap check (core/simd_level.hpp)
 };
 
 // The --simd choice: "auto" is the CPU's best; a level the CPU lacks is refused.
@@ -76,7 +77,7 @@ Command add_bench_command(CLI::App& app) {
   sub->add_option("--state", args->state_file, "Prepared state (made once, then reused)")->capture_default_str();
   sub->add_option("--threads", args->threads, "OpenMP threads (default: OMP_NUM_THREADS, else all cores)");
   sub->add_option("--skin", args->skin, "Verlet skin, <d> (default: the state's; the list is rebuilt with it)");
-  sub->add_option("--simd", args->simd, "Vector kernels of the pair loop: auto, scalar or avx512 (same results)")
+  sub->add_option("--simd", args->simd, "Level of the overlap check: auto, scalar or avx512 (same results; the contact law always takes the CPU's best clone)")
       ->capture_default_str();
   return [args]() {
     if (args->threads > 0) omp_set_num_threads(args->threads);
@@ -84,7 +85,7 @@ Command add_bench_command(CLI::App& app) {
     const SimdLevel simd = simd_level_of(args->simd);
     World w = load_or_make_state(*args);
     if (args->tile != 1) w = tile_along_x(w, args->tile);
-    w.scratch.simd = simd;
+    w.simd = simd;
     if (!args->save_file.empty()) save_state(args->save_file, w);
     if (args->skin > 0.0) {
       w.skin = args->skin;

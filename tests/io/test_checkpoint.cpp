@@ -20,6 +20,7 @@
 
 #include "granflow/core/error.hpp"
 #include "granflow/core/rng.hpp"
+#include "../support/small_shear_cell.hpp"
 #include "granflow/scene/shear_cell.hpp"
 #include "granflow/solver/soft_sphere/step.hpp"
 #include "granflow/solver/soft_sphere/time_step.hpp"
@@ -208,19 +209,11 @@ TEST_F(CheckpointTest, RestartIsBitIdentical) {
 
 // A small shear cell (bottom moving at V, loaded top body) warmed up for a while.
 World warmed_shear_cell() {
-  SimulationSpec s;
-  s.run.scene = SceneKind::shear_cell;
-  s.contact.kn = 1.0e4;
+  SimulationSpec s = test::small_shear_cell();
   s.neighbor.sort_every = 2;
-  ShearCellSpec& c = s.shear_cell;
-  c.n_grains = 60;
-  c.lx = 6.0;
-  c.width = 4.0;
-  c.top_mass = 0.5;
-  c.initial_speed = 2.0;
-  c.top_gap = 0.0;
-  c.walls.pour_layers = 1.5;
-  c.walls.pour_time = 2.0;
+  s.shear_cell.n_grains = 60;
+  s.shear_cell.top_gap = 0.0;
+  s.shear_cell.walls.pour_time = 2.0;
   World w = build_shear_cell(s);
   prepare(w);
   run(w, 6000);

@@ -8,28 +8,14 @@
 #include <cmath>
 #include <map>
 
+#include "../support/small_shear_cell.hpp"
 #include "granflow/scene/shear_cell.hpp"
 #include "granflow/solver/soft_sphere/step.hpp"
 
 namespace granflow {
 namespace {
 
-SimulationSpec small_cell() {
-  SimulationSpec s;
-  s.run.scene = SceneKind::shear_cell;
-  s.contact.kn = 1.0e4;
-  s.contact.mu_pw = 0.3;
-  ShearCellSpec& c = s.shear_cell;
-  c.n_grains = 150;
-  c.lx = 6.0;
-  c.width = 4.0;
-  c.wall_velocity = 1.5;
-  c.top_mass = 0.5;
-  c.initial_speed = 2.0;
-  c.walls.pour_layers = 1.5;
-  c.walls.pour_time = 4.0;
-  return s;
-}
+SimulationSpec small_cell() { return test::small_shear_cell(); }
 
 struct Counts {
   std::size_t free = 0, bottom = 0, top = 0;

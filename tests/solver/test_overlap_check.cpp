@@ -17,19 +17,24 @@
 namespace granflow {
 namespace {
 
+// Entries of an earlier row sit before the chunk, and two more after it: the check must
+// leave their springs alone.
+constexpr std::uint32_t kBefore = 3;
+
 struct Row {
-  World w;  // grain 0 and its neighbours
-  std::vector<std::uint32_t> neighbor;
+  World w;                 // the neighbours, then the row's own grain
+  std::uint32_t centre;    // the row's grain index (not 0, so a stored 0 shows)
+  std::vector<std::uint32_t> neighbor;  // kBefore other entries, then the chunk's n
   std::vector<Vec3> shear;
 };
 
-// Grain 0 at the origin (radius 0.5), neighbours g = 1..n at x by g mod 4: apart (1.2),
-// exactly at contact (x = 1.0 on the axis, radius 0.5), touching (0.6), touching (0.9).
-// Velocities, spins and masses differ per grain; grain 3 (touching) is glued (1/m = 0). With
-// with_nan, grain 1 (apart) gets a NaN coordinate. Entry e refers to grain n - e.
+// Neighbours g = 1..n at x by g mod 4 from the centre (radius 0.5, at the origin):
+// apart (1.2), exactly at contact (x = 1.0 on the axis, radius 0.5), touching (0.6),
+// touching (0.9). Velocities, spins and masses differ per grain; grain 3 (touching) is
+// glued (1/m = 0). With with_nan, grain 1 (apart) gets a NaN coordinate. Neighbour g has
+// index g - 1; chunk entry e (0-based) refers to grain n - e.
 Row make_row(std::uint32_t n, bool with_nan) {
   Row r;
-  test::add_grain(r.w, 0.5, {}, {0.1, -0.2, 0.3}, {1.0, 2.0, -3.0});
   const double gaps[4] = {0.9, 1.2, 1.0, 0.6};
   for (std::uint32_t g = 1; g <= n; ++g) {
     const bool on_axis = g % 4 == 2;
@@ -37,20 +42,23 @@ Row make_row(std::uint32_t n, bool with_nan) {
     const double radius = on_axis ? 0.5 : 0.45 + 0.01 * g;
     test::add_grain(r.w, radius, at, {0.3 * g, -0.1 * g, 0.05}, {-0.5 * g, 0.25, 0.125 * g}, g == 3);
   }
-  if (with_nan) r.w.particles.pos[1].y = std::numeric_limits<double>::quiet_NaN();
-  for (std::uint32_t e = 0; e < n; ++e) r.neighbor.push_back(n - e);
-  for (std::uint32_t e = 0; e < n + 2; ++e) r.shear.push_back({1.0 + e, 2.0, 3.0});  // 2 past the chunk
+  r.centre = test::add_grain(r.w, 0.5, {}, {0.1, -0.2, 0.3}, {1.0, 2.0, -3.0});
+  if (with_nan) r.w.particles.pos[0].y = std::numeric_limits<double>::quiet_NaN();
+  for (std::uint32_t e = 0; e < kBefore; ++e) r.neighbor.push_back(0);
+  for (std::uint32_t e = 0; e < n; ++e) r.neighbor.push_back(n - e - 1);
+  for (std::uint32_t e = 0; e < kBefore + n + 2; ++e) r.shear.push_back({1.0 + e, 2.0, 3.0});
   return r;
 }
 
-// The entries that touch, by the definition.
+// The list entries of the chunk that touch, by the definition.
 std::vector<std::uint32_t> touching(const Row& r, std::uint32_t n) {
   const Particles& p = r.w.particles;
+  const Vec3& c = p.pos[r.centre];
   std::vector<std::uint32_t> t;
-  for (std::uint32_t e = 0; e < n; ++e) {
+  for (std::uint32_t e = kBefore; e < kBefore + n; ++e) {
     const std::uint32_t j = r.neighbor[e];
-    const double dx = p.pos[0].x - p.pos[j].x, dy = p.pos[0].y - p.pos[j].y, dz = p.pos[0].z - p.pos[j].z;
-    const double rs = p.radius[0] + p.radius[j];
+    const double dx = c.x - p.pos[j].x, dy = c.y - p.pos[j].y, dz = c.z - p.pos[j].z;
+    const double rs = p.radius[r.centre] + p.radius[j];
     if (!(dx * dx + dy * dy + dz * dz >= rs * rs)) t.push_back(e);
   }
   return t;
@@ -62,23 +70,24 @@ void expect_same(double a, double b) {
   else EXPECT_EQ(a, b);
 }
 
-void check_level(SimdLevel level, std::uint32_t n, bool with_nan) {
+// The chunk checked into a batch already holding `taken` slots (up to 56: 8 stay free).
+void check_level(SimdLevel level, std::uint32_t n, bool with_nan, std::size_t taken) {
   Row r = make_row(n, with_nan);
   const std::vector<Vec3> springs_before = r.shear;
   const std::vector<std::uint32_t> x = touching(r, n);
   const Particles& p = r.w.particles;
   PairBatch b;
-  b.count = 3;  // slots already taken by an earlier row are kept
-  check_chunk(level, b, p, ListColumns{r.neighbor.data(), r.shear.data()}, 0, 0, n);
-  ASSERT_EQ(b.count, 3 + x.size()) << "n = " << n;
+  b.count = taken;  // slots of earlier rows are kept
+  check_chunk(level, b, p, ListColumns{r.neighbor.data(), r.shear.data()}, r.centre, kBefore, n);
+  ASSERT_EQ(b.count, taken + x.size()) << "n = " << n;
   for (std::size_t s = 0; s < x.size(); ++s) {
-    const std::size_t m = 3 + s;
+    const std::size_t m = taken + s;
     const std::uint32_t e = x[s];
     const std::uint32_t j = r.neighbor[e];
     SCOPED_TRACE(testing::Message() << "n = " << n << ", slot " << m << ", grain " << j);
     EXPECT_EQ(b.entry[m], e);
     EXPECT_EQ(b.j[m], j);
-    EXPECT_EQ(b.i[m], 0u);
+    EXPECT_EQ(b.i[m], r.centre);
     EXPECT_EQ(b.ri[m], 0.5);
     EXPECT_EQ(b.rj[m], p.radius[j]);
     const double dx = -p.pos[j].x, dy = -p.pos[j].y, dz = -p.pos[j].z;
@@ -95,37 +104,41 @@ void check_level(SimdLevel level, std::uint32_t n, bool with_nan) {
     EXPECT_EQ(b.wjx[m], p.omega[j].x);
     EXPECT_EQ(b.wjy[m], p.omega[j].y);
     EXPECT_EQ(b.wjz[m], p.omega[j].z);
-    EXPECT_EQ(b.im_sum[m], p.inv_mass[0] + p.inv_mass[j]);
+    EXPECT_EQ(b.im_sum[m], p.inv_mass[r.centre] + p.inv_mass[j]);
     EXPECT_EQ(b.xix[m], springs_before[e].x);
     EXPECT_EQ(b.xiy[m], springs_before[e].y);
     EXPECT_EQ(b.xiz[m], springs_before[e].z);
   }
-  for (std::uint32_t e = 0; e < n + 2; ++e) {
+  for (std::uint32_t e = 0; e < r.shear.size(); ++e) {
     bool in_contact = false;
     for (std::uint32_t t : x) in_contact = in_contact || t == e;
-    if (e >= n || in_contact) EXPECT_EQ(r.shear[e], springs_before[e]) << "entry " << e << ", n = " << n;
+    const bool in_chunk = e >= kBefore && e < kBefore + n;
+    if (!in_chunk || in_contact) EXPECT_EQ(r.shear[e], springs_before[e]) << "entry " << e << ", n = " << n;
     else EXPECT_EQ(r.shear[e], Vec3{}) << "entry " << e << ", n = " << n;
   }
 }
 
+void check_level(SimdLevel level) {
+  for (std::uint32_t n = 1; n <= kCheckChunk; ++n)
+    for (const std::size_t taken : {std::size_t{3}, PairBatch::kSlots - kCheckChunk}) {
+      check_level(level, n, false, taken);
+      check_level(level, n, true, taken);
+    }
+}
+
 TEST(OverlapCheck, ScalarGathersTheTouchingEntries) {
-  for (std::uint32_t n = 1; n <= kCheckChunk; ++n) {
-    check_level(SimdLevel::scalar, n, false);
-    check_level(SimdLevel::scalar, n, true);
-  }
+  check_level(SimdLevel::scalar);
   // The row has touching, separated and exactly-at-contact entries, and a glued grain.
   const Row r = make_row(8, false);
   EXPECT_EQ(touching(r, 8).size(), 4u);
   EXPECT_EQ(touching(make_row(8, true), 8).size(), 5u);
-  EXPECT_EQ(r.w.particles.inv_mass[3], 0.0);
+  EXPECT_EQ(r.w.particles.inv_mass[2], 0.0);
+  EXPECT_EQ(r.centre, 8u);
 }
 
 TEST(OverlapCheck, VectorGathersTheSameEntries) {
   if (detect_simd_level() != SimdLevel::avx512) GTEST_SKIP() << "this CPU has no AVX-512";
-  for (std::uint32_t n = 1; n <= kCheckChunk; ++n) {
-    check_level(SimdLevel::avx512, n, false);
-    check_level(SimdLevel::avx512, n, true);
-  }
+  check_level(SimdLevel::avx512);
 }
 
 }  // namespace

@@ -4,6 +4,9 @@
 // sticking and sliding springs, fresh contacts (ξ = 0), glued partners (1/m_j = 0) and
 // both lever conventions, in batches of every length from 1 to full, so a lane that
 // rounds differently (FMA contraction, reassociation) or a tail handled apart fails.
+// The loop is checked as dispatched (apply_contact_law) and compiled here for each
+// instruction set it is cloned for, so a CPU with AVX-512 still tests the AVX2 and SSE2
+// code that other CPUs run.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -63,7 +66,17 @@ void expect_bitwise(const Vec3& got, const Vec3& want, std::size_t slot, const c
   EXPECT_EQ(got.z, want.z) << what << " z, slot " << slot;
 }
 
-void check_batches(const ContactModel& law) {
+using LawLoop = void (*)(PairBatch&, const ContactModel&, double);
+
+void baseline_lanes(PairBatch& b, const ContactModel& law, double dt) { contact_law_lanes(b, law, dt); }
+[[gnu::target("avx2")]] void avx2_lanes(PairBatch& b, const ContactModel& law, double dt) {
+  contact_law_lanes(b, law, dt);
+}
+[[gnu::target("avx512f")]] void avx512_lanes(PairBatch& b, const ContactModel& law, double dt) {
+  contact_law_lanes(b, law, dt);
+}
+
+void check_batches(const ContactModel& law, LawLoop apply = apply_contact_law) {
   const double dt = 1.0e-4;
   std::mt19937_64 rng(17);
   int sliding = 0, sticking = 0;
@@ -74,7 +87,7 @@ void check_batches(const ContactModel& law) {
       cs.push_back(random_contact(rng, 0.05));
       put(b, cs.back());
     }
-    apply_contact_law(b, law, dt);
+    apply(b, law, dt);
     ASSERT_EQ(b.count, length);
     for (std::size_t m = 0; m < length; ++m) {
       Vec3 xi = cs[m].xi;
@@ -96,6 +109,13 @@ void check_batches(const ContactModel& law) {
 
 TEST(PairBatch, EveryLaneEqualsTheContactLawBitForBit) {
   check_batches(ContactModel::make(1.0e5, 0.88, 2.0 / 7.0, 0.5));
+}
+
+TEST(PairBatch, EveryCloneEqualsTheContactLawBitForBit) {
+  const ContactModel law = ContactModel::make(1.0e5, 0.88, 2.0 / 7.0, 0.5);
+  check_batches(law, baseline_lanes);
+  if (__builtin_cpu_supports("avx2")) check_batches(law, avx2_lanes);
+  if (__builtin_cpu_supports("avx512f")) check_batches(law, avx512_lanes);
 }
 
 TEST(PairBatch, FullRadiusLeverArmsToo) {

@@ -15,7 +15,9 @@
 
 #include "../support/dense_world.hpp"
 #include "../support/one_pair.hpp"
+#include "granflow/core/simd_level.hpp"
 #include "granflow/solver/soft_sphere/force_stage.hpp"
+#include "granflow/solver/soft_sphere/overlap_check.hpp"
 #include "granflow/solver/soft_sphere/pair_batch.hpp"
 #include "granflow/solver/soft_sphere/step.hpp"
 #include "granflow/solver/soft_sphere/threading.hpp"
@@ -60,10 +62,20 @@ Reference one_contact_at_a_time(const World& w) {
   return ref;
 }
 
-void check_on(int threads, SimdLevel simd) {
+// Rows longer than a check chunk (8 entries) need a wide skin: the dense lattice's half
+// rows hold ~3 entries at the default 0.2.
+std::uint32_t longest_row(const VerletList& list) {
+  std::uint32_t longest = 0;
+  for (std::size_t i = 0; i + 1 < list.row_start.size(); ++i)
+    longest = std::max(longest, list.row_start[i + 1] - list.row_start[i]);
+  return longest;
+}
+
+void check_on(int threads, SimdLevel simd, double skin = 0.2) {
   omp_set_num_threads(threads);
   World w = test::dense_world();
-  w.scratch.simd = simd;
+  w.simd = simd;
+  w.skin = skin;
   ASSERT_GE(w.particles.n_real, kMinGrainsForThreads);
   prepare(w);
   for (int s = 0; s < 200; ++s) step(w, SafetyLimits{});
@@ -94,6 +106,9 @@ void check_on(int threads, SimdLevel simd) {
   EXPECT_EQ(w.stats.contacts, ref.contacts);
   EXPECT_EQ(w.stats.max_overlap, ref.max_overlap);
   EXPECT_GT(p.size(), p.n_real);  // ghosts were on the path
+  if (skin > 0.5) {
+    EXPECT_GT(longest_row(w.list), 2 * kCheckChunk) << "rows of several chunks";
+  }
 }
 
 TEST(PairLoop, OneThreadEqualsOneContactAtATime) { check_on(1, SimdLevel::scalar); }
@@ -105,13 +120,18 @@ TEST(PairLoop, VectorCheckEqualsOneContactAtATime) {
   check_on(2, SimdLevel::avx512);
 }
 
+TEST(PairLoop, RowsOfSeveralChunksEqualOneContactAtATime) {
+  check_on(1, SimdLevel::scalar, 1.0);
+  if (detect_simd_level() == SimdLevel::avx512) check_on(2, SimdLevel::avx512, 1.0);
+}
+
 // The vector overlap check must leave the run bit for bit where the scalar one does.
 TEST(PairLoop, VectorAndScalarCheckRunBitIdentical) {
   if (detect_simd_level() != SimdLevel::avx512) GTEST_SKIP() << "this CPU has no AVX-512";
   omp_set_num_threads(1);
   const auto run = [](SimdLevel simd) {
     World w = test::dense_world();
-    w.scratch.simd = simd;
+    w.simd = simd;
     prepare(w);
     for (int s = 0; s < 300; ++s) step(w, SafetyLimits{});
     return w;

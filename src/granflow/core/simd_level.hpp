@@ -7,7 +7,7 @@ namespace granflow {
 
 enum class SimdLevel {
   scalar,  // plain C++, any x86-64
-  avx512,  // AVX-512 F + VL with BMI2: 8 double lanes, masked gathers, compress
+  avx512,  // AVX-512 F + VL with BMI2 (and POPCNT, which every AVX-512 CPU has): 8 double lanes
 };
 
 // The best level this CPU runs.

@@ -12,7 +12,6 @@
 #include <cstdint>
 #include <vector>
 
-#include "granflow/core/simd_level.hpp"
 #include "granflow/core/vec3.hpp"
 #include "granflow/neighbor/wall_candidates.hpp"
 
@@ -36,7 +35,6 @@ struct ThreadScratch {
   std::vector<Vec3> wall_partial;                   // [thread][wall] force of the grains on the walls
   std::vector<ContactStats> pair_stats;             // [thread range]
   std::vector<ContactStats> wall_stats;             // [thread]
-  SimdLevel simd = detect_simd_level();             // vector kernels of the pair loop (core/simd_level.hpp)
 };
 
 }  // namespace granflow

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "granflow/contact/contact_model.hpp"
+#include "granflow/core/simd_level.hpp"
 #include "granflow/core/vec3.hpp"
 #include "granflow/neighbor/cell_grid.hpp"
 #include "granflow/neighbor/verlet_list.hpp"
@@ -35,6 +36,7 @@ struct World {
   // neighbour search
   double skin = 0.2;          // Verlet skin, <d>
   int sort_every = 20;        // reorder grains by cell every this many rebuilds (0: never)
+  SimdLevel simd = detect_simd_level();  // level of the overlap check (core/simd_level.hpp): any gives the same results
   VerletList list;
   CellGrid grid;
   std::vector<Vec3> ref_pos;  // real grains' positions at the last build

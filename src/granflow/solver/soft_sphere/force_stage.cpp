@@ -90,7 +90,9 @@ void pair_rows(World& w, const RowRange& r, ThreadSpill& spill, ContactStats& st
   PairBatch batch;     // on the stack, ~15 KB: nothing allocated per step
   const Particles& p = w.particles;
   assert(3 * p.size() < (std::size_t{1} << 31));  // the vector check's 32-bit gather indices
-  const SimdLevel simd = w.scratch.simd;
+  // The vector check gathers with 32-bit indices 3 j: beyond that (~700 M grains) it is scalar.
+  const bool small = 3 * p.size() < (std::size_t{1} << 31);
+  const SimdLevel simd = small ? w.simd : SimdLevel::scalar;
   const std::uint32_t* row_start = w.list.row_start.data();
   const ListColumns list{w.list.neighbor.data(), w.list.shear.data()};
   const ReactionSink sink{w.particles.force.data(), w.particles.torque.data(), spill.force.data(),

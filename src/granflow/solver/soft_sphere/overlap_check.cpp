@@ -1,5 +1,7 @@
 #include "granflow/solver/soft_sphere/overlap_check.hpp"
 
+#include <cassert>
+
 #include <immintrin.h>
 
 namespace granflow {
@@ -70,10 +72,10 @@ void check_scalar(PairBatch& b, const Particles& p, ListColumns list, std::uint3
   b.count = m + static_cast<std::size_t>(_mm_popcnt_u32(touch));
 
   // Springs of the lanes out of contact, lane l being doubles 3l..3l+2 of the chunk's 24:
-  // bit 3l of `first` for each broken lane l, then its three doubles.
+  // bit 3l of `lane_x` for each broken lane l, then its three doubles.
   const unsigned broken = static_cast<unsigned>(valid) & ~static_cast<unsigned>(touch);
-  const unsigned first = _pdep_u32(broken, 0x249249u);
-  const unsigned words = first | (first << 1) | (first << 2);
+  const unsigned lane_x = _pdep_u32(broken, 0x249249u);
+  const unsigned words = lane_x | (lane_x << 1) | (lane_x << 2);
   auto* spring = reinterpret_cast<double*>(list.shear + k);
   _mm512_mask_storeu_pd(spring, static_cast<__mmask8>(words), none);
   _mm512_mask_storeu_pd(spring + 8, static_cast<__mmask8>(words >> 8), none);
@@ -100,6 +102,10 @@ void fill_motion(PairBatch& b, const Particles& p, const Vec3* shear, std::size_
 
 void check_chunk(SimdLevel level, PairBatch& b, const Particles& p, ListColumns list, std::uint32_t i,
                  std::uint32_t k, std::uint32_t n) {
+  assert(n >= 1 && n <= kCheckChunk);
+  // The vector version writes 8 slots; an overrun would land in the batch's next array,
+  // where ASan cannot see it.
+  assert(b.count + kCheckChunk <= PairBatch::kSlots);
   const std::size_t first = b.count;
   if (level == SimdLevel::avx512) check_avx512(b, p, list, i, k, n);
   else check_scalar(b, p, list, i, k, n);
