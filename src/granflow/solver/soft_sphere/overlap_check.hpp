@@ -37,7 +37,8 @@ struct ListColumns {
 };
 
 // Checks entries [k, k + n) of row i (1 <= n <= kCheckChunk) and gathers the touching ones.
-// Grain indices must satisfy 3 × p.size() < 2³¹ (the vector gathers use 32-bit indices).
+// The avx512 level needs 3 × p.size() < 2³¹ (its gathers use 32-bit indices); pair_rows
+// uses the scalar level beyond.
 void check_chunk(SimdLevel level, PairBatch& b, const Particles& p, ListColumns list, std::uint32_t i,
                  std::uint32_t k, std::uint32_t n);
 
