@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <set>
 
+#include "../support/same_motion.hpp"
 #include "cd_scenes.hpp"
 #include "granflow/solver/contact_dynamics/slab_order.hpp"
 
@@ -128,11 +129,7 @@ TEST(CdSlabOrder, OneAndTwoThreadsAreBitIdentical) {
   const World a = run_slabs(1, 8, c1, contacts);
   const World b = run_slabs(2, 8, c2, contacts);
   ASSERT_GT(contacts, 1024u);  // else the sweep would not use the second thread
-  for (std::size_t i = 0; i < a.particles.n_real; ++i) {
-    ASSERT_EQ(a.particles.pos[i], b.particles.pos[i]);
-    ASSERT_EQ(a.particles.vel[i], b.particles.vel[i]);
-    ASSERT_EQ(a.particles.omega[i], b.particles.omega[i]);
-  }
+  test::expect_same_motion(a, b);
   EXPECT_EQ(c1.total_iterations, c2.total_iterations);
   EXPECT_GT(c1.total_iterations, 8u * 5u);  // the sweeps did work
 }

@@ -15,6 +15,7 @@
 
 #include "../support/dense_world.hpp"
 #include "../support/one_pair.hpp"
+#include "../support/same_motion.hpp"
 #include "granflow/core/simd_level.hpp"
 #include "granflow/solver/soft_sphere/force_stage.hpp"
 #include "granflow/solver/soft_sphere/overlap_check.hpp"
@@ -139,11 +140,7 @@ TEST(PairLoop, VectorAndScalarCheckRunBitIdentical) {
   const World a = run(SimdLevel::scalar);
   const World b = run(SimdLevel::avx512);
   ASSERT_GT(a.rebuilds, 1u);  // the list was rebuilt on the way: history carried over too
-  for (std::size_t i = 0; i < a.particles.n_real; ++i) {
-    ASSERT_EQ(a.particles.pos[i], b.particles.pos[i]) << "grain " << i;
-    ASSERT_EQ(a.particles.vel[i], b.particles.vel[i]) << "grain " << i;
-    ASSERT_EQ(a.particles.omega[i], b.particles.omega[i]) << "grain " << i;
-  }
+  test::expect_same_motion(a, b);
   ASSERT_EQ(a.list.shear.size(), b.list.shear.size());
   for (std::size_t k = 0; k < a.list.shear.size(); ++k) ASSERT_EQ(a.list.shear[k], b.list.shear[k]) << "entry " << k;
 }

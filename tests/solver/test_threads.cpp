@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 
 #include <omp.h>
@@ -14,6 +13,7 @@
 #include "granflow/solver/soft_sphere/threading.hpp"
 #include "granflow/solver/soft_sphere/time_step.hpp"
 #include "../support/dense_world.hpp"
+#include "../support/same_motion.hpp"
 
 namespace granflow {
 namespace {
@@ -35,9 +35,7 @@ TEST(Threads, TwoThreadsAreBitIdenticalRunToRunAndMatchOneThread) {
   omp_set_num_threads(1);
   ASSERT_GT(a.stats.contacts, 500u);
   const std::size_t n = a.particles.n_real;
-  EXPECT_EQ(std::memcmp(a.particles.pos.data(), b.particles.pos.data(), n * sizeof(Vec3)), 0);
-  EXPECT_EQ(std::memcmp(a.particles.vel.data(), b.particles.vel.data(), n * sizeof(Vec3)), 0);
-  EXPECT_EQ(std::memcmp(a.particles.omega.data(), b.particles.omega.data(), n * sizeof(Vec3)), 0);
+  test::expect_same_motion(a, b);
   double max_dv = 0.0;
   double max_v = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -59,11 +57,8 @@ TEST(Threads, RestartOnTwoThreadsIsBitIdentical) {
   World c = read_checkpoint(file).world;
   for (int s = 0; s < 150; ++s) step(c, SafetyLimits{});
   omp_set_num_threads(1);
-  const std::size_t n = a.particles.n_real;
   ASSERT_EQ(c.step, a.step);
-  EXPECT_EQ(std::memcmp(a.particles.pos.data(), c.particles.pos.data(), n * sizeof(Vec3)), 0);
-  EXPECT_EQ(std::memcmp(a.particles.vel.data(), c.particles.vel.data(), n * sizeof(Vec3)), 0);
-  EXPECT_EQ(std::memcmp(a.particles.omega.data(), c.particles.omega.data(), n * sizeof(Vec3)), 0);
+  test::expect_same_motion(a, c);
 }
 
 }  // namespace
