@@ -107,7 +107,7 @@ void print_histogram(const char* name, const CdRunCounters& c) {
 void run_case(benchmark::State& state, const ContactDynamicsSettings& s, bool warm_start, const char* name) {
   Case c = sheared_case();
   c.state.counters = {};
-  double updates = 0.0, contacts = 0.0, sweeps = 0.0;
+  double updates = 0.0, contacts = 0.0, sweeps = 0.0, occupancy = 0.0;
   std::int64_t steps = 0;
   for (auto _ : state) {
     if (!warm_start) {
@@ -118,11 +118,13 @@ void run_case(benchmark::State& state, const ContactDynamicsSettings& s, bool wa
     updates += static_cast<double>(r.contacts) * r.iterations;
     contacts += static_cast<double>(r.contacts);
     sweeps += r.iterations;
+    occupancy += c.state.lanes.occupancy();
     ++steps;
   }
   const auto n = static_cast<double>(steps);
   state.counters["contacts"] = contacts / n;
   state.counters["sweeps"] = sweeps / n;
+  state.counters["lanes"] = occupancy / n;  // fraction of the 8 vector lanes in use
   state.counters["updates/s"] = benchmark::Counter(updates, benchmark::Counter::kIsRate);
   state.counters["ns/update"] = benchmark::Counter(updates, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["top_z"] = c.world.bodies[0].displacement;

@@ -51,6 +51,24 @@ inline void make_member(World& w, std::uint32_t id, std::size_t b) {
   p.inv_inertia[i] = 0.0;
 }
 
+// A periodic box (L_x = 7.5 for 7 columns) of random grains settling on a floor between
+// sidewalls.
+inline World periodic_heap(std::uint64_t seed, int columns = 7, int layers = 6) {
+  World w = cd_world(0.5);
+  w.domain.lx = 7.5 * columns / 7.0;
+  add_wall(w, "floor", {0, 0, 1}, 0.0, 0.5);
+  add_wall(w, "y_low", {0, 1, 0}, 0.0, 0.5);
+  add_wall(w, "y_high", {0, -1, 0}, -4.0, 0.5);
+  Rng rng(seed);
+  for (int k = 0; k < layers; ++k)
+    for (int a = 0; a < columns; ++a)
+      for (int b = 0; b < 4; ++b) {
+        const double r = 0.5 * rng.uniform(0.9, 1.1);
+        add_grain(w, r, {a * 1.07 + 0.5, b + 0.5, 0.56 + 1.02 * k}, {0.3 * rng.normal(), 0.3 * rng.normal(), 0.0});
+      }
+  return w;
+}
+
 inline Vec3 total_momentum(const Particles& p) {
   Vec3 m;
   for (std::size_t i = 0; i < p.n_real; ++i) m += p.mass[i] * p.vel[i];

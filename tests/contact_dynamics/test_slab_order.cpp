@@ -31,24 +31,6 @@ TEST(CdSlabOrder, SlabCountKeepsSlabsWiderThanAGrainsReach) {
   }
 }
 
-// A periodic box (L_x = 7.5 for 7 columns) of random grains settling on a floor between
-// sidewalls.
-World periodic_heap(std::uint64_t seed, int columns = 7, int layers = 6) {
-  World w = cd_world(0.5);
-  w.domain.lx = 7.5 * columns / 7.0;
-  add_wall(w, "floor", {0, 0, 1}, 0.0, 0.5);
-  add_wall(w, "y_low", {0, 1, 0}, 0.0, 0.5);
-  add_wall(w, "y_high", {0, -1, 0}, -4.0, 0.5);
-  Rng rng(seed);
-  for (int k = 0; k < layers; ++k)
-    for (int a = 0; a < columns; ++a)
-      for (int b = 0; b < 4; ++b) {
-        const double r = 0.5 * rng.uniform(0.9, 1.1);
-        add_grain(w, r, {a * 1.07 + 0.5, b + 0.5, 0.56 + 1.02 * k}, {0.3 * rng.normal(), 0.3 * rng.normal(), 0.0});
-      }
-  return w;
-}
-
 TEST(CdSlabOrder, BlocksOfAGroupShareNoMobileGrainAndAreSortedByHeight) {
   World w = periodic_heap(3);
   w.sort_every = 0;  // keep indices: heights are taken from the positions before the step

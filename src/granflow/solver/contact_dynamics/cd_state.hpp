@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "granflow/core/vec3.hpp"
+#include "granflow/solver/contact_dynamics/contact_lanes.hpp"
 #include "granflow/solver/contact_dynamics/contact_set.hpp"
 
 namespace granflow {
@@ -49,6 +50,7 @@ struct ContactDynamicsState {
   CdRunCounters counters;
   // scratch of the step (rebuilt every step, not part of the state)
   ContactSet contacts;
+  ContactLanes lanes;  // the blocks of `contacts` packed for the sweep (contact_lanes.hpp)
   SolverVelocities velocities;
   std::vector<Vec3> v_start;  // v^n of the real grains
 };

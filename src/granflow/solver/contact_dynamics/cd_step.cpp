@@ -207,7 +207,9 @@ CdStepReport cd_step(World& w, ContactDynamicsState& st, const ContactDynamicsSe
   if (s.order == CdOrder::Slabs) order_in_slabs(set, w, s.alert_distance);
   else colour_contacts(set, st.velocities, s.order == CdOrder::RandomColours ? seed : 0);
   apply_impulses(set, st.velocities);
-  const NlgsResult solved = run_nlgs(set, st.velocities, s, seed);
+  pack_lanes(set, st.velocities, st.lanes);
+  const NlgsResult solved = run_nlgs(set, st.lanes, st.velocities, s, seed, w.simd);
+  unpack_impulses(st.lanes, set);
   integrate(w, s, st);
 
   CdStepReport report;

@@ -7,6 +7,7 @@
 #include <omp.h>
 
 #include "granflow/core/rng.hpp"
+#include "granflow/solver/contact_dynamics/lane_solve.hpp"
 #include "granflow/solver/contact_dynamics/local_solve.hpp"
 
 namespace granflow {
@@ -57,7 +58,8 @@ void apply_impulses(const ContactSet& set, SolverVelocities& vel) {
   }
 }
 
-NlgsResult run_nlgs(ContactSet& set, SolverVelocities& vel, const ContactDynamicsSettings& s, std::uint64_t step_seed) {
+NlgsResult run_nlgs(ContactSet& set, ContactLanes& lanes, SolverVelocities& vel, const ContactDynamicsSettings& s,
+                    std::uint64_t step_seed, SimdLevel level) {
   NlgsResult result;
   if (set.size() == 0) {
     result.converged = true;
@@ -99,7 +101,8 @@ NlgsResult run_nlgs(ContactSet& set, SolverVelocities& vel, const ContactDynamic
         for (std::ptrdiff_t b = first; b < last; ++b) {
           CheckSums local;
           const auto k = static_cast<std::size_t>(b);
-          sweep_range(set, vel, set.block_start[k], set.block_start[k + 1], relax, check, local);
+          CdLanes* batches = lanes.batch.data();
+          sweep_lanes(level, batches + lanes.batch_start[k], batches + lanes.batch_start[k + 1], vel, relax, check, local);
           block_sums[k] = local;
         }
       }

@@ -12,7 +12,9 @@
 // ω > 1 backs off within the step while the norm grows between checks.
 #include <cstdint>
 
+#include "granflow/core/simd_level.hpp"
 #include "granflow/solver/contact_dynamics/cd_settings.hpp"
+#include "granflow/solver/contact_dynamics/contact_lanes.hpp"
 #include "granflow/solver/contact_dynamics/contact_set.hpp"
 #include "granflow/solver/contact_dynamics/convergence_norms.hpp"
 
@@ -26,7 +28,10 @@ struct NlgsResult {
 
 // Adds M^-1 H r of the contacts' (warm-start) impulses to the velocities.
 void apply_impulses(const ContactSet& set, SolverVelocities& vel);
-// Solves the contact problem; set and vel hold the impulses and velocities v^{n+1} after.
-NlgsResult run_nlgs(ContactSet& set, SolverVelocities& vel, const ContactDynamicsSettings& s, std::uint64_t step_seed);
+// Solves the contact problem. The blocks are swept as `lanes` (pack_lanes of `set`, at the
+// vector level `level`: any level gives the same bits), the serial group contact by contact
+// in `set`; lanes, set's serial group and vel hold the impulses and velocities v^{n+1} after.
+NlgsResult run_nlgs(ContactSet& set, ContactLanes& lanes, SolverVelocities& vel, const ContactDynamicsSettings& s,
+                    std::uint64_t step_seed, SimdLevel level);
 
 }  // namespace granflow

@@ -1,0 +1,96 @@
+#include "granflow/solver/contact_dynamics/contact_lanes.hpp"
+
+#include <algorithm>
+#include <bit>
+
+namespace granflow {
+
+namespace {
+
+// The first batch at or after b with a free lane: next_open is a union–find forest
+// (path halving) whose roots are the open batches; next_open.size() stands for a batch
+// still to be appended.
+std::uint32_t find_open(std::vector<std::uint32_t>& next_open, std::uint32_t b) {
+  const auto n = static_cast<std::uint32_t>(next_open.size());
+  while (b < n && next_open[b] != b) {
+    const std::uint32_t up = next_open[b];
+    const std::uint32_t skip = up < n ? next_open[up] : n;
+    next_open[b] = skip;
+    b = skip;
+  }
+  return b;
+}
+
+void put(CdLanes& b, int l, const CdContact& c, std::uint32_t k, bool j_mobile) {
+  b.nx[l] = c.n.x; b.ny[l] = c.n.y; b.nz[l] = c.n.z;
+  b.rtx[l] = c.rt.x; b.rty[l] = c.rt.y; b.rtz[l] = c.rt.z;
+  b.rn[l] = c.rn;
+  b.arm_i[l] = c.arm_i; b.arm_j[l] = c.arm_j;
+  b.inv_wnn[l] = c.inv_wnn; b.inv_wtt[l] = c.inv_wtt;
+  b.mu[l] = c.mu; b.bias[l] = c.bias;
+  b.i[l] = c.i; b.j[l] = c.j;
+  b.contact[l] = k;
+  b.active = static_cast<std::uint8_t>(b.active | (1u << l));
+  if (j_mobile) b.write_j = static_cast<std::uint8_t>(b.write_j | (1u << l));
+}
+
+// Unused lanes read lane 0's grains (always in range) and are never written back.
+void pad(CdLanes& b) {
+  for (int l = std::popcount(b.active); l < kLanes; ++l) {
+    b.i[l] = b.i[0];
+    b.j[l] = b.j[0];
+  }
+}
+
+void pack_block(const ContactSet& set, const SolverVelocities& vel, std::uint32_t begin, std::uint32_t end,
+                ContactLanes& out) {
+  const auto first = static_cast<std::uint32_t>(out.batch.size());
+  for (std::uint32_t k = begin; k < end; ++k) {
+    const CdContact& c = set.hot[k];
+    const bool j_mobile = vel.g[c.j].im > 0.0;
+    const std::uint32_t after = std::max({first, out.after[c.i], j_mobile ? out.after[c.j] : 0u});
+    const std::uint32_t b = find_open(out.next_open, after);
+    if (b == out.batch.size()) {
+      out.batch.emplace_back();
+      out.next_open.push_back(b);
+      out.fill.push_back(0);
+    }
+    put(out.batch[b], out.fill[b], c, k, j_mobile);
+    if (++out.fill[b] == kLanes) out.next_open[b] = b + 1;
+    out.after[c.i] = b + 1;
+    if (j_mobile) out.after[c.j] = b + 1;
+  }
+  for (std::size_t b = first; b < out.batch.size(); ++b) pad(out.batch[b]);
+}
+
+}  // namespace
+
+double ContactLanes::occupancy() const {
+  std::size_t used = 0;
+  for (const CdLanes& b : batch) used += static_cast<std::size_t>(std::popcount(b.active));
+  return batch.empty() ? 1.0 : static_cast<double>(used) / static_cast<double>(kLanes * batch.size());
+}
+
+void pack_lanes(const ContactSet& set, const SolverVelocities& vel, ContactLanes& out) {
+  out.batch.clear();
+  out.next_open.clear();
+  out.fill.clear();
+  out.after.assign(vel.g.size(), 0);
+  const std::size_t blocks = set.block_start.empty() ? 0 : set.block_start.size() - 1;
+  out.batch_start.assign(1, 0);
+  for (std::size_t b = 0; b < blocks; ++b) {
+    pack_block(set, vel, set.block_start[b], set.block_start[b + 1], out);
+    out.batch_start.push_back(static_cast<std::uint32_t>(out.batch.size()));
+  }
+}
+
+void unpack_impulses(const ContactLanes& lanes, ContactSet& set) {
+  for (const CdLanes& b : lanes.batch)
+    for (int l = 0; l < std::popcount(b.active); ++l) {
+      CdContact& c = set.hot[b.contact[l]];
+      c.rn = b.rn[l];
+      c.rt = {b.rtx[l], b.rty[l], b.rtz[l]};
+    }
+}
+
+}  // namespace granflow

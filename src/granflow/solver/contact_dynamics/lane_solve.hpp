@@ -1,0 +1,24 @@
+#pragma once
+// The local solve of local_solve.hpp on a batch of up to eight independent contacts
+// (contact_lanes.hpp): with AVX-512, one contact per vector lane; otherwise lane by lane
+// with solve_contact itself.
+//
+// Both levels give the same bits. The vector code does each lane's operations in the
+// scalar code's order, nothing is contracted to FMA (-ffp-contract=off), and the check
+// sums are kept per lane in both: lane l of a block sums its contacts' quantities in batch
+// order, and the block's sums are the lanes' merged in lane order (convergence_norms.hpp).
+// A lane's grain records (SolverGrain, 64 bytes: v, ω, 1/m, 1/I) are loaded whole and
+// transposed, eight records into eight field vectors, and stored back the same way; a
+// glued grain or a wall (1/m = 0) is read but never written.
+#include "granflow/core/simd_level.hpp"
+#include "granflow/solver/contact_dynamics/contact_lanes.hpp"
+#include "granflow/solver/contact_dynamics/convergence_norms.hpp"
+
+namespace granflow {
+
+// Sweeps batches [first, last) in order with relaxation ω; with `check`, adds the block's
+// LMGC90 check quantities (lane sums merged in lane order) to `sums`.
+void sweep_lanes(SimdLevel level, CdLanes* first, CdLanes* last, SolverVelocities& vel, double relax, bool check,
+                 CheckSums& sums);
+
+}  // namespace granflow
