@@ -8,6 +8,7 @@
 //   build/release/bench/bench_contact_dynamics [--benchmark_filter=Cd]
 // GRANFLOW_CD_BENCH_STATE=file.gfc caches the prepared packing (a checkpoint with the
 // solver's records): the first run writes it, later runs start from it.
+// GRANFLOW_CD_BENCH_STEADY=T prepares T more time units of shear (prepare_case).
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -71,12 +72,22 @@ ContactDynamicsSettings base_settings() {
   return s;
 }
 
-// Compaction under the top's weight and shear for 3 time units.
+// Compaction under the top's weight and shear for 3 time units; then, with
+// GRANFLOW_CD_BENCH_STEADY=T, T more time units of shear with the fast setting (slabs,
+// ω = 1.8) towards the steady state.
 Case prepare_case() {
   Case out{sheared_packing(), {}};
   cd_prepare(out.world, out.state);
-  const ContactDynamicsSettings s = base_settings();
+  ContactDynamicsSettings s = base_settings();
   for (int k = 0; k < 3000; ++k) cd_step(out.world, out.state, s);
+  const char* steady = std::getenv("GRANFLOW_CD_BENCH_STEADY");
+  const double more = steady != nullptr ? std::atof(steady) : 0.0;
+  s.order = CdOrder::Slabs;
+  s.relaxation = 1.8;
+  for (int k = 0; k < static_cast<int>(more / s.dt); ++k) {
+    cd_step(out.world, out.state, s);
+    if (k % 1000 == 999) std::fprintf(stderr, "t = %.0f: top at %.4f\n", out.world.time, out.world.bodies[0].displacement);
+  }
   return out;
 }
 

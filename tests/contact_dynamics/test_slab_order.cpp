@@ -92,10 +92,11 @@ World run_slabs(int threads, int steps, CdRunCounters& counters, std::size_t& co
   for (int k = 0; k < steps; ++k) {
     cd_step(w, st, s);
     const ContactSet& set = st.contacts;
-    for (std::size_t g = 0; g < 2; ++g) {  // round-robin: even and odd block ranks, two threads
+    for (std::size_t g = 0; g < 2; ++g) {  // contiguous halves of each group's blocks, two threads
       std::size_t on[2] = {0, 0};
+      const std::size_t n = set.group_block[g + 1] - set.group_block[g];
       for (std::size_t b = set.group_block[g]; b < set.group_block[g + 1]; ++b)
-        on[(b - set.group_block[g]) % 2] += set.block_start[b + 1] - set.block_start[b];
+        on[2 * (b - set.group_block[g]) < n ? 0 : 1] += set.block_start[b + 1] - set.block_start[b];
       EXPECT_GT(on[0], 0u);
       EXPECT_GT(on[1], 0u);
     }

@@ -95,9 +95,11 @@ NlgsResult run_nlgs(ContactSet& set, ContactLanes& lanes, SolverVelocities& vel,
         }
         const auto first = static_cast<std::ptrdiff_t>(set.group_block[g]);
         const auto last = static_cast<std::ptrdiff_t>(set.group_block[g + 1]);
-        // Blocks dealt round-robin: a group's few slabs (or a packing filling part of the
-        // cell) then fall on every thread; blocks are independent, so the result is the same.
-#pragma omp for schedule(static, 1)
+        // Blocks dealt in contiguous halves: with slabs, each thread keeps one stretch of x,
+        // so only the grains at the two ends of its stretch move between the cores' caches
+        // (dealt round-robin, every slab border was a thread border: 25 ms per step against
+        // 20.6, docs/performance.md). Blocks are independent: the result is the same.
+#pragma omp for schedule(static)
         for (std::ptrdiff_t b = first; b < last; ++b) {
           CheckSums local;
           const auto k = static_cast<std::size_t>(b);
