@@ -6,6 +6,7 @@
 // - sweeps of the batches give bit for bit the velocities and impulses of solve_contact
 //   over the blocks in order, at both vector levels, with and without relaxation, and the
 //   two levels give the same check sums; the plain-order sums agree to round-off;
+// - a period so short that a grain would touch its own image is refused;
 // - whole runs at the scalar and the AVX-512 level are bit-identical.
 #include <gtest/gtest.h>
 
@@ -14,6 +15,7 @@
 #include <set>
 
 #include "../support/same_motion.hpp"
+#include "granflow/core/error.hpp"
 #include "cd_scenes.hpp"
 #include "granflow/solver/contact_dynamics/lane_solve.hpp"
 #include "granflow/solver/contact_dynamics/local_solve.hpp"
@@ -178,7 +180,10 @@ TEST(CdContactLanes, SweepEqualsTheContactByContactSweep) {
       expect_close_sums(plain.sums, scalar.sums);
       EXPECT_GT(scalar.sums.active, 200u);
       EXPECT_GT(scalar.sums.sum_dvdv, 0.0);  // the disturbance left work to do
-      if (detect_simd_level() != SimdLevel::avx512) continue;
+      if (detect_simd_level() != SimdLevel::avx512) {
+        std::printf("this CPU has no AVX-512: the vector level is not checked\n");
+        continue;
+      }
       const Swept vector = sweep_in_lanes(st, relax, SimdLevel::avx512);
       expect_same_bits(scalar, vector);
       expect_same_sums(scalar.sums, vector.sums);
@@ -207,6 +212,24 @@ TEST(CdContactLanes, RunsAtBothLevelsAreBitIdentical) {
     EXPECT_EQ(sweeps_a, sweeps_b);
     EXPECT_GT(sweeps_a, 10u * 5u);
   }
+}
+
+// A grain would be both sides of a contact with its own image: refused, naming the key.
+TEST(CdContactLanes, APeriodShorterThanAGrainsReachIsRefused) {
+  World w = cd_world(0.5);
+  w.domain.lx = 1.05;  // needs > 2 (0.5 + 0.05) = 1.1
+  add_wall(w, "floor", {0, 0, 1}, 0.0, 0.5);
+  add_grain(w, 0.5, {0.5, 0.5, 0.5});
+  ContactDynamicsState st;
+  cd_prepare(w, st);
+  try {
+    cd_step(w, st, ContactDynamicsSettings{});
+    FAIL() << "a period of 1.05 was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("domain.lx"), std::string::npos) << e.what();
+  }
+  w.domain.lx = 1.15;
+  EXPECT_NO_THROW(cd_step(w, st, ContactDynamicsSettings{}));
 }
 
 }  // namespace

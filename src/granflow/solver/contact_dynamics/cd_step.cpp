@@ -21,6 +21,14 @@ void check_fit(const World& w, const ContactDynamicsSettings& s) {
   if (!(s.alert_distance < w.skin))
     throw InputError("contact_dynamics.alert_distance",
                      fmt::format("must be below the neighbour skin ({}), else the list misses candidates", w.skin));
+  // A grain touching its own periodic image would be both sides of one contact, which the
+  // batched sweep (contact_lanes.hpp) cannot hold: such a period is refused.
+  double r_max = 0.0;
+  for (std::size_t i = 0; i < w.particles.n_real; ++i) r_max = std::max(r_max, w.particles.radius[i]);
+  if (!(w.domain.lx > 2.0 * (r_max + s.alert_distance)))
+    throw InputError("domain.lx", fmt::format("the period {} is too short for contact dynamics: a grain of radius {} "
+                                              "would touch its own image (needs > {})",
+                                              w.domain.lx, r_max, 2.0 * (r_max + s.alert_distance)));
   for (const LoadedBody& b : w.bodies) {
     if (!(b.mass > 0.0) || !std::isfinite(b.mass))
       throw InputError("bodies." + b.name + ".mass", "a loaded body needs a positive finite mass");

@@ -34,11 +34,19 @@ void put(CdLanes& b, int l, const CdContact& c, std::uint32_t k, bool j_mobile) 
   if (j_mobile) b.write_j = static_cast<std::uint8_t>(b.write_j | (1u << l));
 }
 
-// Unused lanes read lane 0's grains (always in range) and are never written back.
+// Unused lanes repeat lane 0's contact, so they compute finite numbers (no 1/0 from a zero
+// Delassus entry), and are never written back or counted.
 void pad(CdLanes& b) {
   for (int l = std::popcount(b.active); l < kLanes; ++l) {
+    b.nx[l] = b.nx[0]; b.ny[l] = b.ny[0]; b.nz[l] = b.nz[0];
+    b.rtx[l] = b.rtx[0]; b.rty[l] = b.rty[0]; b.rtz[l] = b.rtz[0];
+    b.rn[l] = b.rn[0];
+    b.arm_i[l] = b.arm_i[0]; b.arm_j[l] = b.arm_j[0];
+    b.inv_wnn[l] = b.inv_wnn[0]; b.inv_wtt[l] = b.inv_wtt[0];
+    b.mu[l] = b.mu[0]; b.bias[l] = b.bias[0];
     b.i[l] = b.i[0];
     b.j[l] = b.j[0];
+    b.contact[l] = b.contact[0];
   }
 }
 

@@ -31,6 +31,7 @@ void apply_impulses(const ContactSet& set, SolverVelocities& vel);
 // Solves the contact problem. The blocks are swept as `lanes` (pack_lanes of `set`, at the
 // vector level `level`: any level gives the same bits), the serial group contact by contact
 // in `set`; lanes, set's serial group and vel hold the impulses and velocities v^{n+1} after.
+// The blocks' impulses in set.hot stay those before the sweeps until unpack_impulses.
 NlgsResult run_nlgs(ContactSet& set, ContactLanes& lanes, SolverVelocities& vel, const ContactDynamicsSettings& s,
                     std::uint64_t step_seed, SimdLevel level);
 
