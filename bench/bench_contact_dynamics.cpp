@@ -8,9 +8,11 @@
 //   build/release/bench/bench_contact_dynamics [--benchmark_filter=Cd]
 // GRANFLOW_CD_BENCH_STATE=file.gfc caches the prepared packing (a checkpoint with the
 // solver's records): the first run writes it, later runs start from it.
-// GRANFLOW_CD_BENCH_STEADY=T prepares T more time units of shear (prepare_case).
+// GRANFLOW_CD_BENCH_STEADY=T prepares T more time units of shear (prepare_case);
+// GRANFLOW_CD_BENCH_NX=n builds a cell n long (10 by default; name its own state file).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -23,9 +25,16 @@
 namespace granflow {
 namespace {
 
-constexpr int kNx = 10, kNy = 10, kLayers = 19;
+constexpr int kNy = 10, kLayers = 19;
+
+// Cells along x (the period L_x): 10, or GRANFLOW_CD_BENCH_NX.
+int cells_along_x() {
+  const char* nx = std::getenv("GRANFLOW_CD_BENCH_NX");
+  return nx != nullptr ? std::max(4, std::atoi(nx)) : 10;
+}
 
 World sheared_packing() {
+  const int kNx = cells_along_x();
   World w;
   w.contact = ContactModel::make(1.0e4, 0.5, 2.0 / 7.0, 0.5);  // only mu_pp is used by CD
   w.domain.lx = kNx;
@@ -72,13 +81,17 @@ ContactDynamicsSettings base_settings() {
   return s;
 }
 
-// Compaction under the top's weight and shear for 3 time units; then, with
-// GRANFLOW_CD_BENCH_STEADY=T, T more time units of shear with the fast setting (slabs,
-// ω = 1.8) towards the steady state.
+// Compaction under the top's weight and shear for 3 time units (with the fast setting,
+// slabs at ω = 1.8, in a cell wider than 10); then, with GRANFLOW_CD_BENCH_STEADY=T, T more
+// time units of shear with the fast setting towards the steady state.
 Case prepare_case() {
   Case out{sheared_packing(), {}};
   cd_prepare(out.world, out.state);
   ContactDynamicsSettings s = base_settings();
+  if (cells_along_x() != 10) {
+    s.order = CdOrder::Slabs;
+    s.relaxation = 1.8;
+  }
   for (int k = 0; k < 3000; ++k) cd_step(out.world, out.state, s);
   const char* steady = std::getenv("GRANFLOW_CD_BENCH_STEADY");
   const double more = steady != nullptr ? std::atof(steady) : 0.0;

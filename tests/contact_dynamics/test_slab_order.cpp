@@ -7,10 +7,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+
+#include <omp.h>
 #include <set>
 
 #include "../support/same_motion.hpp"
 #include "cd_scenes.hpp"
+#include "granflow/solver/contact_dynamics/nlgs.hpp"
 #include "granflow/solver/contact_dynamics/slab_order.hpp"
 
 namespace granflow::test {
@@ -104,6 +107,24 @@ World run_slabs(int threads, int steps, CdRunCounters& counters, std::size_t& co
   counters = st.counters;
   contacts = st.contacts.size();
   return w;
+}
+
+// An explicit thread count is kept (from 1 024 contacts); the default takes one thread per
+// 5 000 contacts with slabs and per 12 000 with colours, up to all OpenMP threads.
+TEST(CdSlabOrder, TheDefaultThreadCountFollowsTheContacts) {
+  ContactDynamicsSettings s;
+  s.threads = 2;
+  EXPECT_EQ(sweep_threads(1000, s), 1);
+  EXPECT_EQ(sweep_threads(2000, s), 2);
+  s.threads = 0;
+  const int most = omp_get_max_threads();
+  s.order = CdOrder::Slabs;
+  EXPECT_EQ(sweep_threads(6325, s), 1);   // 2 threads measured slower here
+  EXPECT_EQ(sweep_threads(11854, s), std::min(2, most));  // and faster here
+  EXPECT_EQ(sweep_threads(1000000, s), most);
+  s.order = CdOrder::RandomColours;
+  EXPECT_EQ(sweep_threads(11854, s), 1);
+  EXPECT_EQ(sweep_threads(24000, s), std::min(2, most));
 }
 
 TEST(CdSlabOrder, OneAndTwoThreadsAreBitIdentical) {

@@ -30,7 +30,8 @@ struct ContactDynamicsSettings {
   std::uint64_t seed = 12345;    // of the RandomColours shuffle: (seed, step, sweep) fix the order
   double alert_distance = 0.05;  // candidate contacts: gap below this, <d> (< World::skin)
   double max_penetration = 0.1;  // blow-up guard on the interpenetration, <d>
-  int threads = 0;               // OpenMP threads of the sweep; 0: omp_get_max_threads()
+  int threads = 0;               // OpenMP threads of the sweep; 0: up to omp_get_max_threads(), one per
+                                 // 5 000 (slabs) or 12 000 (colours) contacts (nlgs.cpp)
 };
 
 // Throws InputError naming the first bad field ("contact_dynamics.<field>").

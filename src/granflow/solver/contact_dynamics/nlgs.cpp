@@ -1,5 +1,6 @@
 #include "granflow/solver/contact_dynamics/nlgs.hpp"
 
+#include <algorithm>
 #include <limits>
 #include <numeric>
 #include <vector>
@@ -15,6 +16,14 @@ namespace granflow {
 namespace {
 
 constexpr std::size_t kMinContactsForThreads = 1024;  // below: fork/join costs more than it saves
+
+// With threads = 0 (all OpenMP threads), at most one thread per so many contacts: below it
+// a thread costs more in barriers and in grains moving between the cores' caches than its
+// share of the sweep saves. Measured on a 2-core machine (docs/performance.md, "Threads
+// against the cell's size"): slabs lose on 2 threads at 6 300 contacts (22.3 ms against
+// 19.4) and gain at 11 800 (32.3 against 39.8); random colours, one barrier per colour, lose
+// at 11 800 (145 against 87) and break even at 23 700.
+constexpr std::size_t contacts_per_thread(CdOrder order) { return order == CdOrder::Slabs ? 5000 : 12000; }
 
 template <bool kCheck>
 void sweep_range(ContactSet& set, SolverVelocities& vel, std::uint32_t begin, std::uint32_t end, double relax,
@@ -38,6 +47,13 @@ void group_sequence(std::vector<std::uint32_t>& seq, CdOrder order, std::uint64_
 }
 
 }  // namespace
+
+int sweep_threads(std::size_t contacts, const ContactDynamicsSettings& s) {
+  if (contacts < kMinContactsForThreads) return 1;
+  if (s.threads > 0) return s.threads;
+  const auto most = static_cast<std::size_t>(omp_get_max_threads());
+  return static_cast<int>(std::clamp<std::size_t>(contacts / contacts_per_thread(s.order), 1, most));
+}
 
 void apply_impulses(const ContactSet& set, SolverVelocities& vel) {
   for (const CdContact& c : set.hot) {
@@ -70,8 +86,7 @@ NlgsResult run_nlgs(ContactSet& set, ContactLanes& lanes, SolverVelocities& vel,
   CheckSums serial_sums;
   const std::uint32_t groups = static_cast<std::uint32_t>(set.groups());
   const std::uint32_t serial = groups - 1;
-  const int wanted = s.threads > 0 ? s.threads : omp_get_max_threads();
-  const int threads = set.size() < kMinContactsForThreads ? 1 : wanted;
+  const int threads = sweep_threads(set.size(), s);
   bool stop = false;
   // Over-relaxation backs off while it overshoots: when the norm at a check is above the
   // last check's, ω ← 1 + (ω − 1)/2 for the rest of the step (shared; changed in a single).

@@ -10,6 +10,7 @@
 // for bit on any thread count. The group sequence is reshuffled every sweep from (seed,
 // step, sweep) for the RandomColours order (cd_settings.hpp), fixed otherwise. Relaxation
 // ω > 1 backs off within the step while the norm grows between checks.
+#include <cstddef>
 #include <cstdint>
 
 #include "granflow/core/simd_level.hpp"
@@ -26,6 +27,9 @@ struct NlgsResult {
   CheckNorms norms;        // of the last check
 };
 
+// Threads of a sweep over `contacts` contacts: one below 1 024; else s.threads if set; else
+// up to omp_get_max_threads(), one per 5 000 (slabs) or 12 000 (colours) contacts.
+int sweep_threads(std::size_t contacts, const ContactDynamicsSettings& s);
 // Adds M^-1 H r of the contacts' (warm-start) impulses to the velocities.
 void apply_impulses(const ContactSet& set, SolverVelocities& vel);
 // Solves the contact problem. The blocks are swept as `lanes` (pack_lanes of `set`, at the
