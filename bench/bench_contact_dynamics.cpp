@@ -1,7 +1,7 @@
 // Micro-benchmarks of the contact dynamics step (solver/contact_dynamics/) on a dense
 // sheared packing: ~1 900 grains U[0.9, 1.1] in a cell periodic in x (L_x = 10), between
 // flat frictional sidewalls (W = 10), a glued bottom layer moving at v_x = 1 and a
-// LoadedBody top layer (M = 0.1 N m) pressing with its weight; μ = 0.5, θ = 0.5, dt = 1e-3,
+// LoadedBody top layer (M = 0.1 N m, or GRANFLOW_CD_BENCH_TOP) pressing with its weight; μ = 0.5, θ = 0.5, dt = 1e-3,
 // tolerance 1.666e-4 (Quad). Reported: contact updates per second (local solves), sweeps
 // and contacts per step, ns per contact update, and the effect of warm start, random order
 // and relaxation (docs/contact_dynamics.md, "Performance").
@@ -9,7 +9,8 @@
 // GRANFLOW_CD_BENCH_STATE=file.gfc caches the prepared packing (a checkpoint with the
 // solver's records): the first run writes it, later runs start from it.
 // GRANFLOW_CD_BENCH_STEADY=T prepares T more time units of shear (prepare_case);
-// GRANFLOW_CD_BENCH_NX=n builds a cell n long (10 by default; name its own state file).
+// GRANFLOW_CD_BENCH_NX=n builds a cell n long (10 by default), GRANFLOW_CD_BENCH_TOP=M~ a
+// top of M~ times the free grains' mass (0.1 by default); name each case its own state file.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -57,8 +58,11 @@ World sheared_packing() {
         w.particles.vel.back() = {0.3 * rng.normal(), 0.3 * rng.normal(), 0.3 * rng.normal()};
       }
   const std::size_t n_free = static_cast<std::size_t>(kNx * kNy * kLayers);
+  // the top's mass over the free grains' (M~): 0.1, or GRANFLOW_CD_BENCH_TOP
+  const char* top_env = std::getenv("GRANFLOW_CD_BENCH_TOP");
+  const double top_ratio = top_env != nullptr ? std::atof(top_env) : 0.1;
   LoadedBody top;
-  top.mass = 0.1 * static_cast<double>(n_free);
+  top.mass = top_ratio * static_cast<double>(n_free);
   top.applied_force = -top.mass;
   w.bodies.push_back(top);
   for (int a = 0; a < kNx; ++a)
