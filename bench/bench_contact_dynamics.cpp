@@ -91,18 +91,15 @@ ContactDynamicsSettings base_settings() {
 Case prepare_case() {
   Case out{sheared_packing(), {}};
   cd_prepare(out.world, out.state);
-  ContactDynamicsSettings s = base_settings();
-  if (cells_along_x() != 10) {
-    s.order = CdOrder::Slabs;
-    s.relaxation = 1.8;
-  }
+  ContactDynamicsSettings fast = base_settings();
+  fast.order = CdOrder::Slabs;
+  fast.relaxation = 1.8;
+  const ContactDynamicsSettings s = cells_along_x() != 10 ? fast : base_settings();
   for (int k = 0; k < 3000; ++k) cd_step(out.world, out.state, s);
   const char* steady = std::getenv("GRANFLOW_CD_BENCH_STEADY");
   const double more = steady != nullptr ? std::atof(steady) : 0.0;
-  s.order = CdOrder::Slabs;
-  s.relaxation = 1.8;
-  for (int k = 0; k < static_cast<int>(more / s.dt); ++k) {
-    cd_step(out.world, out.state, s);
+  for (int k = 0; k < static_cast<int>(more / fast.dt); ++k) {
+    cd_step(out.world, out.state, fast);
     if (k % 1000 == 999) std::fprintf(stderr, "t = %.0f: top at %.4f\n", out.world.time, out.world.bodies[0].displacement);
   }
   return out;

@@ -21,7 +21,8 @@ std::uint32_t find_open(std::vector<std::uint32_t>& next_open, std::uint32_t b) 
   return b;
 }
 
-void put(CdLanes& b, int l, const CdContact& c, std::uint32_t k, bool j_mobile) {
+// Lane l holds contact k (= c); the lane's mask bits are set by the caller.
+void put(CdLanes& b, int l, const CdContact& c, std::uint32_t k) {
   b.nx[l] = c.n.x; b.ny[l] = c.n.y; b.nz[l] = c.n.z;
   b.rtx[l] = c.rt.x; b.rty[l] = c.rt.y; b.rtz[l] = c.rt.z;
   b.rn[l] = c.rn;
@@ -30,24 +31,12 @@ void put(CdLanes& b, int l, const CdContact& c, std::uint32_t k, bool j_mobile) 
   b.mu[l] = c.mu; b.bias[l] = c.bias;
   b.i[l] = c.i; b.j[l] = c.j;
   b.contact[l] = k;
-  b.active = static_cast<std::uint8_t>(b.active | (1u << l));
-  if (j_mobile) b.write_j = static_cast<std::uint8_t>(b.write_j | (1u << l));
 }
 
 // Unused lanes repeat lane 0's contact, so they compute finite numbers (no 1/0 from a zero
-// Delassus entry), and are never written back or counted.
-void pad(CdLanes& b) {
-  for (int l = std::popcount(b.active); l < kLanes; ++l) {
-    b.nx[l] = b.nx[0]; b.ny[l] = b.ny[0]; b.nz[l] = b.nz[0];
-    b.rtx[l] = b.rtx[0]; b.rty[l] = b.rty[0]; b.rtz[l] = b.rtz[0];
-    b.rn[l] = b.rn[0];
-    b.arm_i[l] = b.arm_i[0]; b.arm_j[l] = b.arm_j[0];
-    b.inv_wnn[l] = b.inv_wnn[0]; b.inv_wtt[l] = b.inv_wtt[0];
-    b.mu[l] = b.mu[0]; b.bias[l] = b.bias[0];
-    b.i[l] = b.i[0];
-    b.j[l] = b.j[0];
-    b.contact[l] = b.contact[0];
-  }
+// Delassus entry), and are never written back or counted (their mask bits stay clear).
+void pad(CdLanes& b, const ContactSet& set) {
+  for (int l = std::popcount(b.active); l < kLanes; ++l) put(b, l, set.hot[b.contact[0]], b.contact[0]);
 }
 
 void pack_block(const ContactSet& set, const SolverVelocities& vel, std::uint32_t begin, std::uint32_t end,
@@ -63,12 +52,16 @@ void pack_block(const ContactSet& set, const SolverVelocities& vel, std::uint32_
       out.next_open.push_back(b);
       out.fill.push_back(0);
     }
-    put(out.batch[b], out.fill[b], c, k, j_mobile);
+    CdLanes& lanes = out.batch[b];
+    const unsigned bit = 1u << out.fill[b];
+    put(lanes, out.fill[b], c, k);
+    lanes.active = static_cast<std::uint8_t>(lanes.active | bit);
+    if (j_mobile) lanes.write_j = static_cast<std::uint8_t>(lanes.write_j | bit);
     if (++out.fill[b] == kLanes) out.next_open[b] = b + 1;
     out.after[c.i] = b + 1;
     if (j_mobile) out.after[c.j] = b + 1;
   }
-  for (std::size_t b = first; b < out.batch.size(); ++b) pad(out.batch[b]);
+  for (std::size_t b = first; b < out.batch.size(); ++b) pad(out.batch[b], set);
 }
 
 }  // namespace
