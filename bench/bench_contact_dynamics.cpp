@@ -179,22 +179,11 @@ void BM_CdStepRelaxed(benchmark::State& state) {
   s.relaxation = static_cast<double>(state.range(0)) / 10.0;
   run_case(state, s, true, "relaxation");
 }
-// The nonsmooth conjugate gradient between sweeps (nonsmooth_cg.hpp) on one thread;
-// range(0): 0 random colours, 1 slabs; range(1): 10 ω.
-void BM_CdStepNncg(benchmark::State& state) {
-  ContactDynamicsSettings s = base_settings();
-  if (state.range(0) == 1) s.order = CdOrder::Slabs;
-  s.relaxation = static_cast<double>(state.range(1)) / 10.0;
-  s.acceleration = CdAcceleration::Nncg;
-  s.threads = 1;
-  run_case(state, s, true, "nncg");
-}
 
 BENCHMARK(BM_CdStep)->Arg(1)->Arg(2)->Iterations(150)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CdStepNoWarmStart)->Iterations(100)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CdStepFixedOrder)->Iterations(100)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CdStepSlabs)->Args({1, 10})->Args({2, 10})->Args({1, 10})->Args({2, 10})->Args({1, 18})->Args({2, 18})->Iterations(150)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_CdStepNncg)->Args({0, 10})->Args({1, 10})->Args({1, 14})->Args({1, 18})->Iterations(150)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CdStepRelaxed)->Arg(8)->Arg(13)->Arg(16)->Arg(18)->Iterations(100)->Unit(benchmark::kMillisecond);
 
 }  // namespace

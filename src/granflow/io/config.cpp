@@ -239,12 +239,6 @@ constexpr std::pair<CdOrder, std::string_view> cd_order_names[] = {
     {CdOrder::RandomColours, "random_colours"}, {CdOrder::Colours, "colours"}, {CdOrder::Slabs, "slabs"}};
 void read_value(const toml::node& n, const std::string& path, CdOrder& out) { read_enum(n, path, out, cd_order_names); }
 std::string toml_value(CdOrder v) { return write_enum(v, cd_order_names); }
-constexpr std::pair<CdAcceleration, std::string_view> cd_acceleration_names[] = {{CdAcceleration::None, "none"},
-                                                                                {CdAcceleration::Nncg, "nncg"}};
-void read_value(const toml::node& n, const std::string& path, CdAcceleration& out) {
-  read_enum(n, path, out, cd_acceleration_names);
-}
-std::string toml_value(CdAcceleration v) { return write_enum(v, cd_acceleration_names); }
 std::string toml_value(SceneKind v) { return write_enum(v, scene_names); }
 std::string toml_value(Method v) { return write_enum(v, method_names); }
 std::string toml_value(LeverArm v) { return write_enum(v, lever_arm_names); }
@@ -395,8 +389,6 @@ const std::vector<Section>& schema() {
         field("relaxation", "omega of the projected SOR step, (0, 2); backs off while it overshoots", [](auto& s) -> auto& { return s.contact_dynamics.relaxation; }),
         field("order", "sweep order: \"random_colours\", \"colours\" or \"slabs\"",
               [](auto& s) -> auto& { return s.contact_dynamics.order; }),
-        field("acceleration", "between sweeps: \"none\" (NLGS) or \"nncg\" (nonsmooth conjugate gradient)",
-              [](auto& s) -> auto& { return s.contact_dynamics.acceleration; }),
         field("seed", "seed of the random_colours shuffle", [](auto& s) -> auto& { return s.contact_dynamics.seed; }),
         field("alert_distance", "candidate contacts: gap below this, <d>",
               [](auto& s) -> auto& { return s.contact_dynamics.alert_distance; }),

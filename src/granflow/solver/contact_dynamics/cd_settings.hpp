@@ -18,10 +18,6 @@ enum class CdNorm { Quad, Maxm };
 //   (slab_order.hpp): two parallel groups per sweep instead of one per colour.
 enum class CdOrder { RandomColours, Colours, Slabs };
 
-// What runs between two sweeps: None, plain NLGS (LMGC90); Nncg, the nonsmooth nonlinear
-// conjugate gradient's extrapolation of the impulses (nonsmooth_cg.hpp).
-enum class CdAcceleration { None, Nncg };
-
 struct ContactDynamicsSettings {
   double theta = 0.5;            // θ of x^{n+1} = x^n + dt((1-θ) v^n + θ v^{n+1}), in (0, 1]
   double dt = 1.0e-3;            // time step, sqrt(<d>/g)
@@ -31,7 +27,6 @@ struct ContactDynamicsSettings {
   int max_iterations = 2000;     // sweep cap; a step reaching it is counted, never silent
   double relaxation = 1.0;       // ω of the projected SOR step (local_solve.hpp), in (0, 2)
   CdOrder order = CdOrder::RandomColours;
-  CdAcceleration acceleration = CdAcceleration::None;
   std::uint64_t seed = 12345;    // of the RandomColours shuffle: (seed, step, sweep) fix the order
   double alert_distance = 0.05;  // candidate contacts: gap below this, <d> (< World::skin)
   double max_penetration = 0.1;  // blow-up guard on the interpenetration, <d>

@@ -13,7 +13,6 @@
 #include "granflow/core/vec3.hpp"
 #include "granflow/solver/contact_dynamics/contact_lanes.hpp"
 #include "granflow/solver/contact_dynamics/contact_set.hpp"
-#include "granflow/solver/contact_dynamics/nonsmooth_cg.hpp"
 
 namespace granflow {
 
@@ -53,7 +52,6 @@ struct ContactDynamicsState {
   ContactSet contacts;
   ContactLanes lanes;  // the blocks of `contacts` packed for the sweep (contact_lanes.hpp)
   SolverVelocities velocities;
-  NonsmoothCg cg;  // with acceleration = Nncg (nonsmooth_cg.hpp)
   std::vector<Vec3> v_start;  // v^n of the real grains
 };
 

@@ -1,8 +1,6 @@
 #include "granflow/solver/contact_dynamics/nlgs.hpp"
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <numeric>
 #include <vector>
@@ -12,7 +10,6 @@
 #include "granflow/core/rng.hpp"
 #include "granflow/solver/contact_dynamics/lane_solve.hpp"
 #include "granflow/solver/contact_dynamics/local_solve.hpp"
-#include "granflow/solver/contact_dynamics/nonsmooth_cg.hpp"
 
 namespace granflow {
 
@@ -78,7 +75,7 @@ void apply_impulses(const ContactSet& set, SolverVelocities& vel) {
 }
 
 NlgsResult run_nlgs(ContactSet& set, ContactLanes& lanes, SolverVelocities& vel, const ContactDynamicsSettings& s,
-                    std::uint64_t step_seed, SimdLevel level, NonsmoothCg& cg) {
+                    std::uint64_t step_seed, SimdLevel level) {
   NlgsResult result;
   if (set.size() == 0) {
     result.converged = true;
@@ -95,11 +92,9 @@ NlgsResult run_nlgs(ContactSet& set, ContactLanes& lanes, SolverVelocities& vel,
   // last check's, ω ← 1 + (ω − 1)/2 for the rest of the step (shared; changed in a single).
   double relax = s.relaxation;
   double last_error = std::numeric_limits<double>::infinity();
-  const bool accelerate = s.acceleration == CdAcceleration::Nncg;
 #pragma omp parallel num_threads(threads)
   {
     std::vector<std::uint32_t> seq(groups);
-    if (accelerate) cg_begin(cg, lanes, set, vel);
     for (int sweep = 1; sweep <= s.max_iterations; ++sweep) {
       const bool check = sweep % s.check_every == 0 || sweep == s.max_iterations;
       group_sequence(seq, s.order, step_seed, sweep);
@@ -128,27 +123,22 @@ NlgsResult run_nlgs(ContactSet& set, ContactLanes& lanes, SolverVelocities& vel,
           block_sums[k] = local;
         }
       }
-      if (check) {
+      if (!check) continue;
 #pragma omp single
-        {
-          CheckSums all;
-          for (const CheckSums& c : block_sums) merge(all, c);
-          merge(all, serial_sums);
-          result.norms = evaluate(all, s);
-          result.iterations = sweep;
-          result.converged = result.norms.converged;
-          stop = result.converged;
-          if (relax > 1.0 && result.norms.error > last_error) relax = 1.0 + 0.5 * (relax - 1.0);
-          last_error = result.norms.error;
-        }
+      {
+        CheckSums all;
+        for (const CheckSums& c : block_sums) merge(all, c);
+        merge(all, serial_sums);
+        result.norms = evaluate(all, s);
+        result.iterations = sweep;
+        result.converged = result.norms.converged;
+        stop = result.converged;
+        if (relax > 1.0 && result.norms.error > last_error) relax = 1.0 + 0.5 * (relax - 1.0);
+        last_error = result.norms.error;
       }
       if (stop) break;
-      // never after the last sweep: the result is always a plain sweep's (projected) iterate
-      if (accelerate && sweep < s.max_iterations) cg_extrapolate(cg, lanes, set, vel);
     }
   }
-  result.restarts = accelerate ? cg.restarts : 0;
-  if (accelerate && std::getenv("GF_CG_DEBUG")) std::fprintf(stderr, "cg %d %d %g\n", result.iterations, result.restarts, result.norms.error);
   return result;
 }
 

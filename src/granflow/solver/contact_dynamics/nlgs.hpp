@@ -18,7 +18,6 @@
 #include "granflow/solver/contact_dynamics/contact_lanes.hpp"
 #include "granflow/solver/contact_dynamics/contact_set.hpp"
 #include "granflow/solver/contact_dynamics/convergence_norms.hpp"
-#include "granflow/solver/contact_dynamics/nonsmooth_cg.hpp"
 
 namespace granflow {
 
@@ -26,7 +25,6 @@ struct NlgsResult {
   int iterations = 0;      // sweeps done
   bool converged = false;  // false: the cap was hit
   CheckNorms norms;        // of the last check
-  int restarts = 0;        // of the conjugate gradient (β > 1), with acceleration = Nncg
 };
 
 // Threads of a sweep over `contacts` contacts: one below 1 024; else s.threads if set; else
@@ -38,9 +36,7 @@ void apply_impulses(const ContactSet& set, SolverVelocities& vel);
 // vector level `level`: any level gives the same bits), the serial group contact by contact
 // in `set`; lanes, set's serial group and vel hold the impulses and velocities v^{n+1} after.
 // The blocks' impulses in set.hot stay those before the sweeps until unpack_impulses.
-// With s.acceleration = Nncg, every sweep that does not stop is followed by the conjugate
-// gradient's extrapolation (nonsmooth_cg.hpp), whose scratch is `cg`.
 NlgsResult run_nlgs(ContactSet& set, ContactLanes& lanes, SolverVelocities& vel, const ContactDynamicsSettings& s,
-                    std::uint64_t step_seed, SimdLevel level, NonsmoothCg& cg);
+                    std::uint64_t step_seed, SimdLevel level);
 
 }  // namespace granflow
