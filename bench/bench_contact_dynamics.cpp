@@ -132,7 +132,7 @@ void print_histogram(const char* name, const CdRunCounters& c) {
 void run_case(benchmark::State& state, const ContactDynamicsSettings& s, bool warm_start, const char* name) {
   Case c = sheared_case();
   c.state.counters = {};
-  double updates = 0.0, contacts = 0.0, sweeps = 0.0, occupancy = 0.0;
+  double updates = 0.0, contacts = 0.0, sweeps = 0.0, occupancy = 0.0, most = 0.0;
   std::int64_t steps = 0;
   for (auto _ : state) {
     if (!warm_start) {
@@ -143,12 +143,14 @@ void run_case(benchmark::State& state, const ContactDynamicsSettings& s, bool wa
     updates += static_cast<double>(r.contacts) * r.iterations;
     contacts += static_cast<double>(r.contacts);
     sweeps += r.iterations;
+    most = std::max(most, static_cast<double>(r.iterations));
     occupancy += c.state.lanes.occupancy();
     ++steps;
   }
   const auto n = static_cast<double>(steps);
   state.counters["contacts"] = contacts / n;
   state.counters["sweeps"] = sweeps / n;
+  state.counters["max_sweeps"] = most;  // the slowest step's
   state.counters["lanes"] = occupancy / n;  // fraction of the 8 vector lanes in use
   state.counters["updates/s"] = benchmark::Counter(updates, benchmark::Counter::kIsRate);
   state.counters["ns/update"] = benchmark::Counter(updates, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
@@ -179,11 +181,26 @@ void BM_CdStepRelaxed(benchmark::State& state) {
   s.relaxation = static_cast<double>(state.range(0)) / 10.0;
   run_case(state, s, true, "relaxation");
 }
+// The fast setting with focus sweeps (focus_sweeps.hpp), one thread; range(0): 1000 K/contacts,
+// range(1): M, range(2): 10 ω_f, range(3): 0 slabs ω = 1.8, 1 random colours ω = 1.
+void BM_CdStepFocus(benchmark::State& state) {
+  ContactDynamicsSettings s = base_settings();
+  if (state.range(3) == 0) {
+    s.order = CdOrder::Slabs;
+    s.relaxation = 1.8;
+  }
+  s.threads = 1;
+  s.focus_fraction = static_cast<double>(state.range(0)) / 1000.0;
+  s.focus_sweeps = static_cast<int>(state.range(1));
+  s.focus_relaxation = static_cast<double>(state.range(2)) / 10.0;
+  run_case(state, s, true, "focus");
+}
 
 BENCHMARK(BM_CdStep)->Arg(1)->Arg(2)->Iterations(150)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CdStepNoWarmStart)->Iterations(100)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CdStepFixedOrder)->Iterations(100)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CdStepSlabs)->Args({1, 10})->Args({2, 10})->Args({1, 10})->Args({2, 10})->Args({1, 18})->Args({2, 18})->Iterations(150)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CdStepFocus)->Args({0, 1, 18, 0})->Args({80, 2, 18, 0})->Args({0, 1, 18, 1})->Args({80, 2, 18, 1})->Iterations(150)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CdStepRelaxed)->Arg(8)->Arg(13)->Arg(16)->Arg(18)->Iterations(100)->Unit(benchmark::kMillisecond);
 
 }  // namespace

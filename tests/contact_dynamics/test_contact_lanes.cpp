@@ -5,11 +5,13 @@
 //   share no mobile grain; two contacts of one mobile grain keep their block order;
 // - sweeps of the batches give bit for bit the velocities and impulses of solve_contact
 //   over the blocks in order, at both vector levels, with and without relaxation, and the
-//   two levels give the same check sums; the plain-order sums agree to round-off;
+//   two levels give the same check sums and per-contact residuals (DVDVRR, equal to
+//   solve_contact's); the plain-order sums agree to round-off;
 // - a period so short that a grain would touch its own image is refused;
 // - whole runs at the scalar and the AVX-512 level are bit-identical.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <map>
 #include <set>
@@ -107,6 +109,7 @@ struct Swept {
   SolverVelocities vel;
   ContactSet set;
   CheckSums sums;
+  std::vector<double> residual;  // per contact of the blocks: its DVDVRR in the checking sweep
 };
 
 // Velocities disturbed so that every sweep changes the impulses.
@@ -123,24 +126,29 @@ SolverVelocities disturbed(const SolverVelocities& v) {
 
 // Three sweeps over the blocks in order, the last one checking.
 Swept sweep_in_block_order(const ContactDynamicsState& st, double relax) {
-  Swept out{disturbed(st.velocities), st.contacts, {}};
+  Swept out{disturbed(st.velocities), st.contacts, {}, {}};
   const std::uint32_t end = out.set.block_start.back();
+  out.residual.resize(end);
   for (int sweep = 0; sweep < 3; ++sweep)
     for (std::uint32_t k = 0; k < end; ++k)
       if (sweep < 2) solve_contact<false>(out.set.hot[k], out.vel, relax, out.sums);
-      else solve_contact<true>(out.set.hot[k], out.vel, relax, out.sums);
+      else out.residual[k] = solve_contact<true>(out.set.hot[k], out.vel, relax, out.sums);
   return out;
 }
 
 Swept sweep_in_lanes(const ContactDynamicsState& st, double relax, SimdLevel level) {
-  Swept out{disturbed(st.velocities), st.contacts, {}};
+  Swept out{disturbed(st.velocities), st.contacts, {}, {}};
   ContactLanes lanes;
   pack_lanes(out.set, out.vel, lanes);
   for (int sweep = 0; sweep < 3; ++sweep)
     for (std::size_t blk = 0; blk + 1 < lanes.batch_start.size(); ++blk)
       sweep_lanes(level, lanes.batch.data() + lanes.batch_start[blk], lanes.batch.data() + lanes.batch_start[blk + 1],
-                  out.vel, relax, sweep == 2, out.sums);
+                  lanes.residual.data() + kLanes * lanes.batch_start[blk], out.vel, relax, sweep == 2, out.sums);
   unpack_impulses(lanes, out.set);
+  out.residual.resize(out.set.block_start.back());
+  for (std::size_t b = 0; b < lanes.batch.size(); ++b)
+    for (int l = 0; l < std::popcount(lanes.batch[b].active); ++l)
+      out.residual[lanes.batch[b].contact[l]] = lanes.residual[b * kLanes + static_cast<std::size_t>(l)];
   return out;
 }
 
@@ -178,6 +186,10 @@ TEST(CdContactLanes, SweepEqualsTheContactByContactSweep) {
       const Swept scalar = sweep_in_lanes(st, relax, SimdLevel::scalar);
       expect_same_bits(plain, scalar);
       expect_close_sums(plain.sums, scalar.sums);
+      // each contact's DVDVRR, the focus sweeps' ranking, is its own check quantity
+      ASSERT_EQ(plain.residual.size(), scalar.residual.size());
+      EXPECT_EQ(std::memcmp(plain.residual.data(), scalar.residual.data(), plain.residual.size() * sizeof(double)), 0);
+      EXPECT_GT(*std::max_element(scalar.residual.begin(), scalar.residual.end()), 0.0);
       EXPECT_GT(scalar.sums.active, 200u);
       EXPECT_GT(scalar.sums.sum_dvdv, 0.0);  // the disturbance left work to do
       if (detect_simd_level() != SimdLevel::avx512) {
@@ -187,6 +199,7 @@ TEST(CdContactLanes, SweepEqualsTheContactByContactSweep) {
       const Swept vector = sweep_in_lanes(st, relax, SimdLevel::avx512);
       expect_same_bits(scalar, vector);
       expect_same_sums(scalar.sums, vector.sums);
+      EXPECT_EQ(std::memcmp(scalar.residual.data(), vector.residual.data(), scalar.residual.size() * sizeof(double)), 0);
     }
   }
 }

@@ -1,6 +1,7 @@
 // The NLGS solution of a random dense problem satisfies the contact laws at every contact,
 // checked here independently of the solver: the relative velocities are recomputed from
-// the grains' velocities after the step, the gaps and biases from the positions before it.
+// the grains' velocities after the step, the gaps and biases from the positions before it;
+// and each grain's momentum changed by its weight and its contacts' impulses only.
 //   Signorini (e = 0, gap-predicting): r_n >= 0, u_n + b >= 0, r_n (u_n + b) = 0
 //   Coulomb: |r_t| <= mu r_n; sticking (|r_t| < mu r_n) => u_t = 0; sliding => r_t = -|r_t| u_t/|u_t|
 #include <gtest/gtest.h>
@@ -39,8 +40,9 @@ World random_dense(std::uint64_t seed, int n) {
 }
 
 // Every sweep order, plain (ω = 1) and over-relaxed (ω = 1.8: the projected SOR step has
-// the same fixed points, and its back-off runs).
-class CdContactLaws : public ::testing::TestWithParam<std::tuple<CdOrder, double>> {};
+// the same fixed points, and its back-off runs), without and with focus sweeps (a third of
+// the contacts solved twice more after each sweep, focus_sweeps.hpp).
+class CdContactLaws : public ::testing::TestWithParam<std::tuple<CdOrder, double, double>> {};
 
 TEST_P(CdContactLaws, HoldAtEveryContactOfARandomDenseProblem) {
   World w = random_dense(7, 45);
@@ -49,6 +51,7 @@ TEST_P(CdContactLaws, HoldAtEveryContactOfARandomDenseProblem) {
   ContactDynamicsSettings s;
   s.order = std::get<0>(GetParam());
   s.relaxation = std::get<1>(GetParam());
+  s.focus_fraction = std::get<2>(GetParam());
   s.tolerance = 1e-12;
   s.max_iterations = 200000;
   s.alert_distance = 0.15;
@@ -103,11 +106,23 @@ TEST_P(CdContactLaws, HoldAtEveryContactOfARandomDenseProblem) {
   EXPECT_GT(active, 15u);
   EXPECT_GT(sliding, 3u);
   EXPECT_GT(sticking, 3u);
+  // Momentum: every grain's change of momentum over the step is its weight's impulse plus
+  // the impulses its contacts report, so no impulse went into the velocities unreported.
+  std::vector<Vec3> impulse(45);
+  for (const CdContact& c : st.contacts.hot) {
+    const Vec3 r = c.rn * c.n + c.rt;
+    impulse[c.i] += r;
+    if (c.j < p.n_real) impulse[c.j] -= r;
+  }
+  for (std::size_t i = 0; i < 45; ++i) {
+    const Vec3 dp = p.mass[i] * (p.vel[i] - v0[i] - s.dt * w.gravity);
+    EXPECT_NEAR(norm(dp - impulse[i]), 0.0, 1e-12 * (1.0 + norm(impulse[i]))) << "grain " << i;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryOrder, CdContactLaws,
                          ::testing::Combine(::testing::Values(CdOrder::RandomColours, CdOrder::Colours, CdOrder::Slabs),
-                                            ::testing::Values(1.0, 1.8)));
+                                            ::testing::Values(1.0, 1.8), ::testing::Values(0.0, 0.3)));
 
 TEST(CdSettings, BadFieldsAreNamed) {
   const auto where = [](ContactDynamicsSettings s) {
@@ -131,6 +146,15 @@ TEST(CdSettings, BadFieldsAreNamed) {
   s = {};
   s.tolerance = -1.0;
   EXPECT_EQ(where(s), "contact_dynamics.tolerance");
+  s = {};
+  s.focus_fraction = 1.5;
+  EXPECT_EQ(where(s), "contact_dynamics.focus_fraction");
+  s = {};
+  s.focus_sweeps = 0;
+  EXPECT_EQ(where(s), "contact_dynamics.focus_sweeps");
+  s = {};
+  s.focus_relaxation = 2.0;
+  EXPECT_EQ(where(s), "contact_dynamics.focus_relaxation");
 }
 
 TEST(CdSettings, AlertDistanceMustBeBelowTheSkin) {

@@ -22,6 +22,11 @@ void validate(const ContactDynamicsSettings& s) {
   require(s.check_every <= s.max_iterations, "check_every", "must not exceed max_iterations");
   require(std::isfinite(s.relaxation) && s.relaxation > 0.0 && s.relaxation < 2.0, "relaxation",
           "must be in (0, 2) (projected SOR diverges from 2 on)");
+  require(std::isfinite(s.focus_fraction) && s.focus_fraction >= 0.0 && s.focus_fraction <= 1.0, "focus_fraction",
+          "must be in [0, 1] (0: no focus sweeps)");
+  require(s.focus_sweeps >= 1, "focus_sweeps", "must be at least 1");
+  require(std::isfinite(s.focus_relaxation) && s.focus_relaxation > 0.0 && s.focus_relaxation < 2.0,
+          "focus_relaxation", "must be in (0, 2)");
   require(std::isfinite(s.alert_distance) && s.alert_distance >= 0.0, "alert_distance", "must be >= 0");
   require(std::isfinite(s.max_penetration) && s.max_penetration > 0.0, "max_penetration", "must be positive");
   require(s.threads >= 0, "threads", "must be >= 0 (0: all OpenMP threads)");

@@ -26,6 +26,9 @@ struct ContactDynamicsSettings {
   int check_every = 5;           // sweeps between two convergence checks (>= 1)
   int max_iterations = 2000;     // sweep cap; a step reaching it is counted, never silent
   double relaxation = 1.0;       // ω of the projected SOR step (local_solve.hpp), in (0, 2)
+  double focus_fraction = 0.0;   // K/contacts of the focus sweeps (focus_sweeps.hpp), in [0, 1]; 0: none
+  int focus_sweeps = 2;          // M: extra solves of the K contacts after each full sweep (>= 1)
+  double focus_relaxation = 1.8; // ω of the focus sweeps, in (0, 2)
   CdOrder order = CdOrder::RandomColours;
   std::uint64_t seed = 12345;    // of the RandomColours shuffle: (seed, step, sweep) fix the order
   double alert_distance = 0.05;  // candidate contacts: gap below this, <d> (< World::skin)

@@ -13,6 +13,7 @@
 #include "granflow/core/vec3.hpp"
 #include "granflow/solver/contact_dynamics/contact_lanes.hpp"
 #include "granflow/solver/contact_dynamics/contact_set.hpp"
+#include "granflow/solver/contact_dynamics/focus_sweeps.hpp"
 
 namespace granflow {
 
@@ -52,6 +53,7 @@ struct ContactDynamicsState {
   ContactSet contacts;
   ContactLanes lanes;  // the blocks of `contacts` packed for the sweep (contact_lanes.hpp)
   SolverVelocities velocities;
+  FocusSet focus;  // the focus sweeps' contacts (focus_sweeps.hpp)
   std::vector<Vec3> v_start;  // v^n of the real grains
 };
 

@@ -216,7 +216,7 @@ CdStepReport cd_step(World& w, ContactDynamicsState& st, const ContactDynamicsSe
   else colour_contacts(set, st.velocities, s.order == CdOrder::RandomColours ? seed : 0);
   apply_impulses(set, st.velocities);
   pack_lanes(set, st.velocities, st.lanes);
-  const NlgsResult solved = run_nlgs(set, st.lanes, st.velocities, s, seed, w.simd);
+  const NlgsResult solved = run_nlgs(set, st.lanes, st.velocities, s, seed, w.simd, st.focus);
   unpack_impulses(st.lanes, set);
   integrate(w, s, st);
 

@@ -83,6 +83,7 @@ void pack_lanes(const ContactSet& set, const SolverVelocities& vel, ContactLanes
     pack_block(set, vel, set.block_start[b], set.block_start[b + 1], out);
     out.batch_start.push_back(static_cast<std::uint32_t>(out.batch.size()));
   }
+  out.residual.assign(out.batch.size() * kLanes, 0.0);
 }
 
 void unpack_impulses(const ContactLanes& lanes, ContactSet& set) {

@@ -43,6 +43,9 @@ struct ContactLanes {
   // [batch_start[b], batch_start[b + 1])
   std::vector<CdLanes> batch;
   std::vector<std::uint32_t> batch_start;
+  // per lane (batch * 8 + lane): its DVDVRR at the last checking sweep (focus_sweeps.hpp);
+  // apart from the batches so that the focus choice reads one contiguous array
+  std::vector<double> residual;
   // scratch of the schedule, kept so that a step allocates only when the set grows
   std::vector<std::uint32_t> after;      // per grain: 1 + last batch holding one of its contacts
   std::vector<std::uint32_t> next_open;  // per batch: a batch at or after it that may have room
@@ -51,6 +54,31 @@ struct ContactLanes {
   // lanes in use over all batches / (8 × batches): how full the vectors run
   double occupancy() const;
 };
+
+// Lane l's contact as a CdContact (no LoadedBody: those contacts are never in a batch).
+inline CdContact lane_contact(const CdLanes& b, int l) {
+  CdContact c;
+  c.n = {b.nx[l], b.ny[l], b.nz[l]};
+  c.rt = {b.rtx[l], b.rty[l], b.rtz[l]};
+  c.rn = b.rn[l];
+  c.arm_i = b.arm_i[l];
+  c.arm_j = b.arm_j[l];
+  c.inv_wnn = b.inv_wnn[l];
+  c.inv_wtt = b.inv_wtt[l];
+  c.mu = b.mu[l];
+  c.bias = b.bias[l];
+  c.i = b.i[l];
+  c.j = b.j[l];
+  return c;
+}
+
+// Writes c's impulse back into lane l.
+inline void store_impulse(CdLanes& b, int l, const CdContact& c) {
+  b.rn[l] = c.rn;
+  b.rtx[l] = c.rt.x;
+  b.rty[l] = c.rt.y;
+  b.rtz[l] = c.rt.z;
+}
 
 // Packs the blocks of `set` (ordered by colouring.hpp or slab_order.hpp) into batches.
 void pack_lanes(const ContactSet& set, const SolverVelocities& vel, ContactLanes& out);

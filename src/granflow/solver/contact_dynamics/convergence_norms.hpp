@@ -39,8 +39,9 @@ struct CheckNorms {
   double error = 0;
 };
 
-// Adds contact c's quantities (impulses r_b = c's stored one, r_a = (rn, rt)).
-inline void add_check(CheckSums& s, const CdContact& c, double rn, const Vec3& rt, double drn, const Vec3& drt) {
+// Adds contact c's quantities (impulses r_b = c's stored one, r_a = (rn, rt)); returns its
+// DVDVRR (0 when its mean impulse is zero), the share of QuadDVR the focus sweeps rank by.
+inline double add_check(CheckSums& s, const CdContact& c, double rn, const Vec3& rt, double drn, const Vec3& drt) {
   const double wnn = 1.0 / c.inv_wnn;
   const double wtt = 1.0 / c.inv_wtt;
   const double mrn = 0.5 * (c.rn + rn);
@@ -48,7 +49,7 @@ inline void add_check(CheckSums& s, const CdContact& c, double rn, const Vec3& r
   const double dvn = -wnn * drn;
   const Vec3 dvt = -wtt * drt;
   const double rr = mrn * mrn + norm2(mrt);
-  if (rr == 0.0) return;
+  if (rr == 0.0) return 0.0;
   const double dvdv = dvn * dvn + norm2(dvt);
   s.sum_dvdv += dvdv;
   s.max_dvdv = dvdv > s.max_dvdv ? dvdv : s.max_dvdv;
@@ -59,6 +60,7 @@ inline void add_check(CheckSums& s, const CdContact& c, double rn, const Vec3& r
   s.sum_wrr += 0.5 * (wnn * (rb_n2 + ra_n2) + wtt * (rb_t2 + ra_t2));
   s.sum_wrwr += 0.5 * (wnn * wnn * (rb_n2 + ra_n2) + wtt * wtt * (rb_t2 + ra_t2));
   ++s.active;
+  return dvdv * rr;
 }
 
 // Sums b into a (sums add, maxima take the larger: order-independent up to the sums' rounding).

@@ -19,32 +19,15 @@ namespace {
 
 // ---- lane by lane: solve_contact on each lane's contact --------------------------------
 
-CdContact lane_contact(const CdLanes& b, int l) {
-  CdContact c;
-  c.n = {b.nx[l], b.ny[l], b.nz[l]};
-  c.rt = {b.rtx[l], b.rty[l], b.rtz[l]};
-  c.rn = b.rn[l];
-  c.arm_i = b.arm_i[l];
-  c.arm_j = b.arm_j[l];
-  c.inv_wnn = b.inv_wnn[l];
-  c.inv_wtt = b.inv_wtt[l];
-  c.mu = b.mu[l];
-  c.bias = b.bias[l];
-  c.i = b.i[l];
-  c.j = b.j[l];
-  return c;
-}
-
 template <bool kCheck>
-void sweep_scalar(CdLanes* first, CdLanes* last, SolverVelocities& vel, double relax, CheckSums (&lane)[kLanes]) {
-  for (CdLanes* b = first; b != last; ++b)
+void sweep_scalar(CdLanes* first, CdLanes* last, double* residual, SolverVelocities& vel, double relax,
+                  CheckSums (&lane)[kLanes]) {
+  for (CdLanes* b = first; b != last; ++b, residual += kLanes)
     for (int l = 0; l < std::popcount(b->active); ++l) {
       CdContact c = lane_contact(*b, l);
-      solve_contact<kCheck>(c, vel, relax, lane[l]);
-      b->rn[l] = c.rn;
-      b->rtx[l] = c.rt.x;
-      b->rty[l] = c.rt.y;
-      b->rtz[l] = c.rt.z;
+      const double r = solve_contact<kCheck>(c, vel, relax, lane[l]);
+      if constexpr (kCheck) residual[l] = r;
+      store_impulse(*b, l, c);
     }
 }
 
@@ -153,9 +136,10 @@ struct LaneSums {
   max = _mm512_mask_mov_pd(max, _mm512_mask_cmp_pd_mask(m, x, max, _CMP_GT_OQ), x);
 }
 
-// add_check() of convergence_norms.hpp on the lanes in `lanes`, for the update c → g.
-[[gnu::target("avx512f")]] inline void add_check(LaneSums& s, __mmask8 lanes, const LaneContacts& c,
-                                                 const LaneImpulse& g) {
+// add_check() of convergence_norms.hpp on the lanes in `lanes`, for the update c → g; returns
+// each lane's DVDVRR (0 in the lanes not counted).
+[[gnu::target("avx512f")]] inline __m512d add_check(LaneSums& s, __mmask8 lanes, const LaneContacts& c,
+                                                    const LaneImpulse& g) {
   const __m512d one = _mm512_set1_pd(1.0), half = _mm512_set1_pd(0.5);
   const __m512d wnn = _mm512_div_pd(one, c.inv_wnn), wtt = _mm512_div_pd(one, c.inv_wtt);
   const __m512d mrn = _mm512_mul_pd(half, _mm512_add_pd(c.rn, g.rn));
@@ -169,7 +153,8 @@ struct LaneSums {
   const __mmask8 m = _mm512_mask_cmp_pd_mask(lanes, rr, _mm512_setzero_pd(), _CMP_NEQ_UQ);  // skip rr == 0
   const __m512d dvdv = _mm512_add_pd(_mm512_mul_pd(dvn, dvn), dot(dvt, dvt));
   add_max(s.sum_dvdv, s.max_dvdv, m, dvdv);
-  add_max(s.sum_dvdvrr, s.max_dvdvrr, m, _mm512_mul_pd(dvdv, rr));
+  const __m512d dvdvrr = _mm512_mul_pd(dvdv, rr);
+  add_max(s.sum_dvdvrr, s.max_dvdvrr, m, dvdvrr);
   s.sum_dvor = _mm512_mask_add_pd(s.sum_dvor, m, s.sum_dvor, _mm512_add_pd(_mm512_mul_pd(mrn, dvn), dot(mrt, dvt)));
   const __m512d n2 = _mm512_add_pd(_mm512_mul_pd(c.rn, c.rn), _mm512_mul_pd(g.rn, g.rn));
   const __m512d t2 = _mm512_add_pd(dot(c.rt, c.rt), dot(g.rt, g.rt));
@@ -179,6 +164,7 @@ struct LaneSums {
   s.sum_wrr = _mm512_mask_add_pd(s.sum_wrr, m, s.sum_wrr, wrr);
   s.sum_wrwr = _mm512_mask_add_pd(s.sum_wrwr, m, s.sum_wrwr, wrwr);
   s.active = _mm512_mask_add_epi64(s.active, m, s.active, _mm512_set1_epi64(1));
+  return _mm512_maskz_mov_pd(m, dvdvrr);
 }
 
 // One side's update in solve_contact(): v ± (1/m) dr (+ for i, − for j), ω − k (n × dr)
@@ -195,7 +181,7 @@ template <bool kPlus>
 
 // solve_contact() of local_solve.hpp on the batch's lanes (no LoadedBody contact here).
 template <bool kCheck>
-[[gnu::target("avx512f")]] void solve_batch(CdLanes& b, SolverGrain* grains, __m512d relax, bool relaxed,
+[[gnu::target("avx512f")]] void solve_batch(CdLanes& b, double* residual, SolverGrain* grains, __m512d relax, bool relaxed,
                                             LaneSums& sums) {
   __m512d gi[kLanes], gj[kLanes];
   for (int l = 0; l < kLanes; ++l) {
@@ -217,7 +203,7 @@ template <bool kCheck>
   const LaneImpulse r = projected_step(c, un, ut, relax);
   if constexpr (kCheck) {
     const LaneImpulse g = relaxed ? projected_step(c, un, ut, _mm512_set1_pd(1.0)) : r;
-    add_check(sums, b.active, c, g);
+    _mm512_storeu_pd(residual, add_check(sums, b.active, c, g));
   }
   _mm512_store_pd(b.rn, r.rn);
   _mm512_store_pd(b.rtx, r.rt.x);
@@ -255,25 +241,26 @@ template <bool kCheck>
 }
 
 template <bool kCheck>
-[[gnu::target("avx512f")]] void sweep_avx512(CdLanes* first, CdLanes* last, SolverVelocities& vel, double relax,
+[[gnu::target("avx512f")]] void sweep_avx512(CdLanes* first, CdLanes* last, double* residual, SolverVelocities& vel, double relax,
                                              CheckSums (&lane)[kLanes]) {
   LaneSums sums = zero_sums();
   const __m512d w = _mm512_set1_pd(relax);
-  for (CdLanes* b = first; b != last; ++b) solve_batch<kCheck>(*b, vel.g.data(), w, relax != 1.0, sums);
+  for (CdLanes* b = first; b != last; ++b, residual += kLanes)
+    solve_batch<kCheck>(*b, residual, vel.g.data(), w, relax != 1.0, sums);
   if constexpr (kCheck) store_lanes(sums, lane);
 }
 
 }  // namespace
 
-void sweep_lanes(SimdLevel level, CdLanes* first, CdLanes* last, SolverVelocities& vel, double relax, bool check,
-                 CheckSums& sums) {
+void sweep_lanes(SimdLevel level, CdLanes* first, CdLanes* last, double* residual, SolverVelocities& vel, double relax,
+                 bool check, CheckSums& sums) {
   CheckSums lane[kLanes] = {};
   if (level == SimdLevel::avx512) {
-    if (check) sweep_avx512<true>(first, last, vel, relax, lane);
-    else sweep_avx512<false>(first, last, vel, relax, lane);
+    if (check) sweep_avx512<true>(first, last, residual, vel, relax, lane);
+    else sweep_avx512<false>(first, last, residual, vel, relax, lane);
   } else {
-    if (check) sweep_scalar<true>(first, last, vel, relax, lane);
-    else sweep_scalar<false>(first, last, vel, relax, lane);
+    if (check) sweep_scalar<true>(first, last, residual, vel, relax, lane);
+    else sweep_scalar<false>(first, last, residual, vel, relax, lane);
   }
   if (!check) return;
   CheckSums block;

@@ -17,8 +17,9 @@
 namespace granflow {
 
 // Sweeps batches [first, last) in order with relaxation ω; with `check`, adds the block's
-// LMGC90 check quantities (lane sums merged in lane order) to `sums`.
-void sweep_lanes(SimdLevel level, CdLanes* first, CdLanes* last, SolverVelocities& vel, double relax, bool check,
-                 CheckSums& sums);
+// LMGC90 check quantities (lane sums merged in lane order) to `sums` and writes each lane's
+// DVDVRR to `residual` (8 per batch, from the first batch's; 0 in the lanes not counted).
+void sweep_lanes(SimdLevel level, CdLanes* first, CdLanes* last, double* residual, SolverVelocities& vel, double relax,
+                 bool check, CheckSums& sums);
 
 }  // namespace granflow

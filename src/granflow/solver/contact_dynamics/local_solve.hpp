@@ -58,9 +58,10 @@ inline LocalImpulse projected_step(const CdContact& c, double un, const Vec3& ut
 }
 
 // Solves contact c given the current velocities, updates its impulse and the velocities.
-// With kCheck, adds the contact's LMGC90 check quantities to `sums`.
+// With kCheck, adds the contact's LMGC90 check quantities to `sums` and returns its DVDVRR
+// (add_check); returns 0 otherwise.
 template <bool kCheck>
-inline void solve_contact(CdContact& c, SolverVelocities& s, double relax, CheckSums& sums) {
+inline double solve_contact(CdContact& c, SolverVelocities& s, double relax, CheckSums& sums) {
   const Vec3& n = c.n;
   const bool on_body = c.body >= 0;
   const auto b = static_cast<std::size_t>(on_body ? c.body : 0);
@@ -72,11 +73,12 @@ inline void solve_contact(CdContact& c, SolverVelocities& s, double relax, Check
   const Vec3 ut = u - un * n;
 
   const LocalImpulse r = projected_step(c, un, ut, relax);
+  double residual = 0.0;
   if constexpr (kCheck) {
     // The check measures the plain Gauss–Seidel update at this iterate (LMGC90's
     // quantity), not the relaxed step, which is ω times longer near the fixed point.
     const LocalImpulse g = relax == 1.0 ? r : projected_step(c, un, ut, 1.0);
-    add_check(sums, c, g.rn, g.rt, g.rn - c.rn, g.rt - c.rt);
+    residual = add_check(sums, c, g.rn, g.rt, g.rn - c.rn, g.rt - c.rt);
   }
   const double drn = r.rn - c.rn;
   const Vec3 drt = r.rt - c.rt;
@@ -93,6 +95,7 @@ inline void solve_contact(CdContact& c, SolverVelocities& s, double relax, Check
     gj.v -= gj.im * dr;
     gj.w -= (c.arm_j * gj.ii) * n_x_dr;
   }
+  return residual;
 }
 
 }  // namespace granflow

@@ -1,6 +1,7 @@
 #include "granflow/solver/contact_dynamics/nlgs.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <numeric>
 #include <vector>
@@ -8,6 +9,7 @@
 #include <omp.h>
 
 #include "granflow/core/rng.hpp"
+#include "granflow/solver/contact_dynamics/focus_sweeps.hpp"
 #include "granflow/solver/contact_dynamics/lane_solve.hpp"
 #include "granflow/solver/contact_dynamics/local_solve.hpp"
 
@@ -75,7 +77,7 @@ void apply_impulses(const ContactSet& set, SolverVelocities& vel) {
 }
 
 NlgsResult run_nlgs(ContactSet& set, ContactLanes& lanes, SolverVelocities& vel, const ContactDynamicsSettings& s,
-                    std::uint64_t step_seed, SimdLevel level) {
+                    std::uint64_t step_seed, SimdLevel level, FocusSet& focus) {
   NlgsResult result;
   if (set.size() == 0) {
     result.converged = true;
@@ -92,6 +94,8 @@ NlgsResult run_nlgs(ContactSet& set, ContactLanes& lanes, SolverVelocities& vel,
   // last check's, ω ← 1 + (ω − 1)/2 for the rest of the step (shared; changed in a single).
   double relax = s.relaxation;
   double last_error = std::numeric_limits<double>::infinity();
+  focus.lanes.clear();  // chosen at the first check
+  const auto focus_k = static_cast<std::size_t>(std::ceil(s.focus_fraction * static_cast<double>(set.size())));
 #pragma omp parallel num_threads(threads)
   {
     std::vector<std::uint32_t> seq(groups);
@@ -119,7 +123,8 @@ NlgsResult run_nlgs(ContactSet& set, ContactLanes& lanes, SolverVelocities& vel,
           CheckSums local;
           const auto k = static_cast<std::size_t>(b);
           CdLanes* batches = lanes.batch.data();
-          sweep_lanes(level, batches + lanes.batch_start[k], batches + lanes.batch_start[k + 1], vel, relax, check, local);
+          sweep_lanes(level, batches + lanes.batch_start[k], batches + lanes.batch_start[k + 1],
+                      lanes.residual.data() + std::size_t{kLanes} * lanes.batch_start[k], vel, relax, check, local);
           block_sums[k] = local;
         }
       }
@@ -135,8 +140,13 @@ NlgsResult run_nlgs(ContactSet& set, ContactLanes& lanes, SolverVelocities& vel,
         stop = result.converged;
         if (relax > 1.0 && result.norms.error > last_error) relax = 1.0 + 0.5 * (relax - 1.0);
         last_error = result.norms.error;
+        if (!stop && focus_k > 0) choose_focus(lanes, focus_k, focus);
       }
       if (stop) break;
+      if (!focus.lanes.empty()) {
+#pragma omp single
+        sweep_focus(focus, lanes, vel, s.focus_sweeps, s.focus_relaxation);
+      }
     }
   }
   return result;

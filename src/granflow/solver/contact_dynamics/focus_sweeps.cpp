@@ -1,0 +1,78 @@
+#include "granflow/solver/contact_dynamics/focus_sweeps.hpp"
+
+#include <algorithm>
+#include <bit>
+
+#include "granflow/solver/contact_dynamics/local_solve.hpp"
+
+namespace granflow {
+
+namespace {
+
+// The biased binary exponent of r > 0 (0 for subnormals, 2047 for inf and NaN); -1 for
+// r = 0, which is never chosen (r >= 0: a product of squares).
+int exponent_class(double r) {
+  if (r == 0.0) return -1;
+  return static_cast<int>((std::bit_cast<std::uint64_t>(r) >> 52) & 0x7ff);
+}
+
+// The active lanes of a batch are 0 … used − 1 (contact_lanes.cpp fills from lane 0).
+int used_lanes(const CdLanes& b) { return std::bit_width(static_cast<unsigned>(b.active)); }
+
+}  // namespace
+
+void choose_focus(const ContactLanes& lanes, std::size_t k, FocusSet& out) {
+  out.lanes.clear();
+  out.contacts.clear();
+  std::fill(out.per_exponent.begin(), out.per_exponent.end(), 0u);
+  for (std::size_t b = 0; b < lanes.batch.size(); ++b) {
+    const double* r = lanes.residual.data() + b * kLanes;
+    for (int l = 0; l < used_lanes(lanes.batch[b]); ++l) {
+      const int e = exponent_class(r[l]);
+      if (e >= 0) ++out.per_exponent[static_cast<std::size_t>(e)];
+    }
+  }
+  // e*: the smallest exponent whose class and those above hold no more than k contacts
+  int lowest = 2048;
+  std::size_t taken = 0;
+  for (int e = 2047; e >= 0; --e) {
+    const std::size_t n = out.per_exponent[static_cast<std::size_t>(e)];
+    if (n == 0) continue;
+    if (taken + n > k) {
+      if (taken == 0) lowest = e;  // the top class alone is too many: its first k
+      break;
+    }
+    taken += n;
+    lowest = e;
+  }
+  for (std::size_t b = 0; b < lanes.batch.size() && out.lanes.size() < k; ++b) {
+    const CdLanes& batch = lanes.batch[b];
+    const double* r = lanes.residual.data() + b * kLanes;
+    for (int l = 0; l < used_lanes(batch) && out.lanes.size() < k; ++l) {
+      if (exponent_class(r[l]) < lowest) continue;
+      out.lanes.push_back(static_cast<std::uint32_t>(b * kLanes + static_cast<std::size_t>(l)));
+      out.contacts.push_back(lane_contact(batch, l));
+    }
+  }
+}
+
+void sweep_focus(FocusSet& focus, ContactLanes& lanes, SolverVelocities& vel, int sweeps, double relax) {
+  const std::size_t n = focus.lanes.size();
+  for (std::size_t q = 0; q < n; ++q) {
+    const std::uint32_t code = focus.lanes[q];
+    const CdLanes& batch = lanes.batch[code / kLanes];
+    const auto l = code % kLanes;
+    CdContact& c = focus.contacts[q];
+    c.rn = batch.rn[l];
+    c.rt = {batch.rtx[l], batch.rty[l], batch.rtz[l]};
+  }
+  CheckSums unused;
+  for (int s = 0; s < sweeps; ++s)
+    for (CdContact& c : focus.contacts) solve_contact<false>(c, vel, relax, unused);
+  for (std::size_t q = 0; q < n; ++q) {
+    const std::uint32_t code = focus.lanes[q];
+    store_impulse(lanes.batch[code / kLanes], static_cast<int>(code % kLanes), focus.contacts[q]);
+  }
+}
+
+}  // namespace granflow

@@ -1,0 +1,50 @@
+#pragma once
+// Extra Gauss–Seidel sweeps over the few contacts that hold the error ("focus sweeps").
+//
+// Why: on the slow steps of the benchmark's shear cell, 96–99.8 % of QuadDVR, the norm
+// that decides, sits in the ten largest contacts (docs/performance.md, "Where the slow
+// steps' error sits"). They are a short chain of heavily loaded contacts, wedged between
+// a bump of the moving bottom and a sidewall: each sweep moves its impulses a little, and
+// the rest of the packing waits for them. A sweep over all contacts costs the same for
+// every contact; sweeping those few again between two full sweeps costs a few per cent.
+//
+// What: at every check that does not stop, up to K = focus_fraction × contacts contacts
+// with the largest DVDVRR of that checking sweep are chosen, by binary exponent: every
+// contact whose DVDVRR has an exponent of at least e*, the smallest e* for which they are
+// no more than K (if the top exponent alone has more than K, its first K in storage order).
+// Whole exponent classes keep the choice a counting pass and a selecting pass in storage
+// order, with no sort; they may leave up to half of K unused. After each following full
+// sweep the chosen contacts are solved M more times in storage order, with their own
+// relaxation ω_f. They are exact local solves of local_solve.hpp on the same velocities,
+// so the fixed points are those of the plain sweep; the check is still on full sweeps, and
+// the loop stops only after one, so the verdict and the result are those of a nonlinear
+// Gauss–Seidel loop.
+//
+// The chosen contacts are copied into a compact list, so that a focus solve reads two
+// contiguous records rather than the fourteen cache lines of its batch.
+//
+// Determinism: the choice depends on the check's values and the storage order only, and
+// the focus sweeps run on one thread, so the iterates are the same on any thread count and
+// at any vector level (the residuals are the same bits at both, lane_solve.hpp).
+#include <cstdint>
+#include <vector>
+
+#include "granflow/solver/contact_dynamics/contact_lanes.hpp"
+#include "granflow/solver/contact_dynamics/contact_set.hpp"
+
+namespace granflow {
+
+struct FocusSet {
+  std::vector<std::uint32_t> lanes;  // chosen lanes as batch * 8 + lane, in storage order
+  std::vector<CdContact> contacts;   // their contacts (impulses loaded at each focus sweep)
+  // scratch of the choice: contacts per binary exponent of DVDVRR (2047: inf and NaN)
+  std::vector<std::uint32_t> per_exponent = std::vector<std::uint32_t>(2048);
+};
+
+// Chooses at most k active lanes of `lanes` with residual > 0 (or NaN) by exponent, as above.
+void choose_focus(const ContactLanes& lanes, std::size_t k, FocusSet& out);
+// Solves the chosen contacts `sweeps` times over, in order, with relaxation ω = relax, and
+// writes their impulses back into their lanes.
+void sweep_focus(FocusSet& focus, ContactLanes& lanes, SolverVelocities& vel, int sweeps, double relax);
+
+}  // namespace granflow

@@ -1,0 +1,212 @@
+// The focus sweeps (solver/contact_dynamics/focus_sweeps.hpp):
+// - the choice is by whole binary-exponent classes of the residual, from the top, as many
+//   as hold no more than k contacts (the first k of the top class if it alone holds more),
+//   NaN at the top, zeros never: recomputed here with std::frexp and a sort over hand-made
+//   batches;
+// - a focus sweep is solve_contact on the chosen contacts in storage order, M times over:
+//   the same bits as that loop written out on a contact copy of each lane;
+// - on a settled heap they cut the sweeps of a step (the reason they exist), and whole runs
+//   with them agree bit for bit at both vector levels and on 1 and 2 threads.
+// That their results satisfy Signorini and Coulomb is asserted in test_contact_laws.cpp.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <cstdint>
+#include <limits>
+#include <tuple>
+
+#include "../support/same_motion.hpp"
+#include "cd_scenes.hpp"
+#include "granflow/core/rng.hpp"
+#include "granflow/solver/contact_dynamics/focus_sweeps.hpp"
+#include "granflow/solver/contact_dynamics/local_solve.hpp"
+
+namespace granflow::test {
+namespace {
+
+ContactLanes random_lanes(std::uint64_t seed, std::size_t batches) {
+  Rng rng(seed);
+  ContactLanes lanes;
+  lanes.batch.resize(batches);
+  lanes.residual.resize(batches * kLanes);
+  for (std::size_t q = 0; q < batches; ++q) {
+    CdLanes& b = lanes.batch[q];
+    const int used = 1 + static_cast<int>(rng.next_u64() % kLanes);
+    b.active = static_cast<std::uint8_t>((1u << used) - 1u);
+    for (int l = 0; l < kLanes; ++l) {
+      // coarse values, so that ties occur; some zeros; padding lanes get large values
+      // that must never be chosen
+      const double r = static_cast<double>(rng.next_u64() % 20) * 0.25;
+      lanes.residual[q * kLanes + static_cast<std::size_t>(l)] = l < used ? r : 1e300;
+    }
+  }
+  lanes.residual[3 * kLanes] = std::numeric_limits<double>::quiet_NaN();
+  return lanes;
+}
+
+std::vector<std::uint32_t> brute_force_choice(const ContactLanes& lanes, std::size_t k) {
+  std::vector<std::pair<int, std::uint32_t>> all;  // (−class, code)
+  for (std::size_t b = 0; b < lanes.batch.size(); ++b)
+    for (int l = 0; l < std::popcount(lanes.batch[b].active); ++l) {
+      const double r = lanes.residual[b * kLanes + static_cast<std::size_t>(l)];
+      if (r == 0.0) continue;
+      int e = std::numeric_limits<int>::max();
+      if (std::isfinite(r)) std::frexp(r, &e);
+      all.emplace_back(e == std::numeric_limits<int>::max() ? std::numeric_limits<int>::min() : -e,
+                       static_cast<std::uint32_t>(b * kLanes + static_cast<std::size_t>(l)));
+    }
+  std::sort(all.begin(), all.end());
+  std::vector<std::uint32_t> out;
+  std::size_t q = 0;
+  while (q < all.size()) {
+    std::size_t end = q;
+    while (end < all.size() && all[end].first == all[q].first) ++end;
+    if (out.size() + (end - q) > k) {
+      if (out.empty())
+        for (std::size_t t = q; t < q + k; ++t) out.push_back(all[t].second);
+      break;
+    }
+    for (std::size_t t = q; t < end; ++t) out.push_back(all[t].second);
+    q = end;
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(CdFocusSweeps, ChoiceIsTheLargestResidualsByExponentClass) {
+  const ContactLanes lanes = random_lanes(11, 40);
+  FocusSet focus;
+  std::size_t most = 0;
+  for (const std::size_t k : {0, 1, 2, 7, 33, 60, 100, 1000}) {
+    SCOPED_TRACE(k);
+    choose_focus(lanes, k, focus);
+    EXPECT_EQ(focus.lanes, brute_force_choice(lanes, k));
+    EXPECT_LE(focus.lanes.size(), k);
+    ASSERT_EQ(focus.contacts.size(), focus.lanes.size());
+    for (std::size_t q = 0; q < focus.lanes.size(); ++q) {
+      const CdLanes& b = lanes.batch[focus.lanes[q] / kLanes];
+      EXPECT_EQ(focus.contacts[q].rn, b.rn[focus.lanes[q] % kLanes]);
+      EXPECT_EQ(focus.contacts[q].i, b.i[focus.lanes[q] % kLanes]);
+    }
+    most = std::max(most, focus.lanes.size());
+  }
+  choose_focus(lanes, 1, focus);
+  ASSERT_EQ(focus.lanes.size(), 1u);
+  EXPECT_EQ(focus.lanes[0], 3u * kLanes) << "a NaN residual ranks first";
+  choose_focus(lanes, 2, focus);
+  EXPECT_EQ(focus.lanes.size(), 1u) << "the next class (4.0-4.75) holds more than the one place left: not taken";
+  EXPECT_LT(most, 40u * kLanes) << "zeros and padding lanes are never chosen";
+}
+
+// A heap after a few steps: its last step's lanes and velocities, to sweep from.
+ContactDynamicsState heap_after(int steps) {
+  World w = periodic_heap(5, 14, 8);
+  ContactDynamicsState st;
+  cd_prepare(w, st);
+  ContactDynamicsSettings s;
+  s.order = CdOrder::Slabs;
+  s.max_iterations = 200;
+  for (int k = 0; k < steps; ++k) cd_step(w, st, s);
+  return st;
+}
+
+TEST(CdFocusSweeps, AFocusSweepIsSolveContactOnTheChosenContactsInOrder) {
+  const ContactDynamicsState st = heap_after(6);
+  ASSERT_GT(st.lanes.batch.size(), 20u);
+  // every other active lane of every third batch, in storage order
+  FocusSet focus;
+  for (std::size_t b = 0; b < st.lanes.batch.size(); b += 3)
+    for (int l = 0; l < std::popcount(st.lanes.batch[b].active); l += 2)
+    {
+      focus.lanes.push_back(static_cast<std::uint32_t>(b * kLanes + static_cast<std::size_t>(l)));
+      focus.contacts.push_back(lane_contact(st.lanes.batch[b], l));
+    }
+  ContactLanes lanes = st.lanes;
+  SolverVelocities vel = st.velocities;
+  sweep_focus(focus, lanes, vel, 3, 1.8);
+
+  ContactLanes ref_lanes = st.lanes;
+  SolverVelocities ref_vel = st.velocities;
+  CheckSums unused;
+  for (int m = 0; m < 3; ++m)
+    for (const std::uint32_t code : focus.lanes) {
+      CdLanes& b = ref_lanes.batch[code / kLanes];
+      const int l = static_cast<int>(code % kLanes);
+      CdContact c = lane_contact(b, l);
+      solve_contact<false>(c, ref_vel, 1.8, unused);
+      b.rn[l] = c.rn;
+      b.rtx[l] = c.rt.x;
+      b.rty[l] = c.rt.y;
+      b.rtz[l] = c.rt.z;
+    }
+  bool moved = false;
+  for (std::size_t g = 0; g < vel.g.size(); ++g) {
+    ASSERT_EQ(std::memcmp(&vel.g[g], &ref_vel.g[g], sizeof(SolverGrain)), 0) << "grain " << g;
+    moved = moved || std::memcmp(&vel.g[g], &st.velocities.g[g], sizeof(SolverGrain)) != 0;
+  }
+  for (std::size_t b = 0; b < lanes.batch.size(); ++b)
+    ASSERT_EQ(std::memcmp(&lanes.batch[b], &ref_lanes.batch[b], sizeof(CdLanes)), 0) << "batch " << b;
+  EXPECT_TRUE(moved) << "the sweep had work to do";
+}
+
+TEST(CdFocusSweeps, CutTheSweepsOfASettledHeapAndAgreeAtBothLevels) {
+  const auto run = [](double fraction, SimdLevel level) {
+    World w = periodic_heap(13, 14, 8);
+    w.simd = level;
+    ContactDynamicsState st;
+    cd_prepare(w, st);
+    ContactDynamicsSettings s;
+    s.order = CdOrder::Slabs;
+    s.relaxation = 1.8;
+    s.focus_fraction = fraction;
+    s.max_iterations = 2000;
+    for (int k = 0; k < 40; ++k) cd_step(w, st, s);
+    return std::make_pair(w, st.counters.total_iterations);
+  };
+  const auto [plain, plain_sweeps] = run(0.0, SimdLevel::scalar);
+  const auto [focus, focus_sweeps] = run(0.08, SimdLevel::scalar);
+  std::printf("40 steps: %llu sweeps without focus sweeps, %llu with\n", static_cast<unsigned long long>(plain_sweeps),
+              static_cast<unsigned long long>(focus_sweeps));
+  EXPECT_LT(focus_sweeps, plain_sweeps);
+  if (detect_simd_level() != SimdLevel::avx512) {
+    std::printf("this CPU has no AVX-512: the vector level is not checked\n");
+    return;
+  }
+  const auto [vector, vector_sweeps] = run(0.08, SimdLevel::avx512);
+  expect_same_motion(focus, vector);
+  EXPECT_EQ(focus_sweeps, vector_sweeps);
+}
+
+// The focus sweeps run on one thread between the threaded full sweeps: 1 and 2 threads
+// give the same bits (a heap with enough contacts for two threads, as in test_slab_order).
+TEST(CdFocusSweeps, OneAndTwoThreadsAreBitIdentical) {
+  const auto run = [](int threads) {
+    World w = periodic_heap(11, 14, 10);
+    ContactDynamicsState st;
+    cd_prepare(w, st);
+    ContactDynamicsSettings s;
+    s.order = CdOrder::Slabs;
+    s.relaxation = 1.8;
+    s.focus_fraction = 0.08;
+    s.threads = threads;
+    s.max_iterations = 300;
+    std::size_t fewest = SIZE_MAX;
+    for (int k = 0; k < 15; ++k) {
+      cd_step(w, st, s);
+      fewest = std::min(fewest, st.contacts.size());
+    }
+    return std::make_tuple(w, st.counters.total_iterations, fewest);
+  };
+  const auto [one, one_sweeps, contacts] = run(1);
+  const auto [two, two_sweeps, contacts_two] = run(2);
+  ASSERT_GE(contacts, 1024u) << "below 1 024 contacts a step uses one thread";
+  expect_same_motion(one, two);
+  EXPECT_EQ(one_sweeps, two_sweeps);
+  EXPECT_EQ(contacts, contacts_two);
+}
+
+}  // namespace
+}  // namespace granflow::test
