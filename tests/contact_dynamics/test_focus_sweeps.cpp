@@ -44,6 +44,9 @@ ContactLanes random_lanes(std::uint64_t seed, std::size_t batches) {
     }
   }
   lanes.residual[3 * kLanes] = std::numeric_limits<double>::quiet_NaN();
+  lanes.residual[5 * kLanes] = std::numeric_limits<double>::infinity();
+  lanes.residual[7 * kLanes] = std::numeric_limits<double>::denorm_min();  // subnormals: one class
+  lanes.residual[9 * kLanes] = 4.0 * std::numeric_limits<double>::denorm_min();
   return lanes;
 }
 
@@ -53,8 +56,9 @@ std::vector<std::uint32_t> brute_force_choice(const ContactLanes& lanes, std::si
     for (int l = 0; l < std::popcount(lanes.batch[b].active); ++l) {
       const double r = lanes.residual[b * kLanes + static_cast<std::size_t>(l)];
       if (r == 0.0) continue;
-      int e = std::numeric_limits<int>::max();
+      int e = std::numeric_limits<int>::max();  // inf and NaN: the top class
       if (std::isfinite(r)) std::frexp(r, &e);
+      if (r < std::numeric_limits<double>::min()) e = std::numeric_limits<int>::min() + 1;  // below every normal
       all.emplace_back(e == std::numeric_limits<int>::max() ? std::numeric_limits<int>::min() : -e,
                        static_cast<std::uint32_t>(b * kLanes + static_cast<std::size_t>(l)));
     }
@@ -93,11 +97,12 @@ TEST(CdFocusSweeps, ChoiceIsTheLargestResidualsByExponentClass) {
     }
     most = std::max(most, focus.lanes.size());
   }
-  choose_focus(lanes, 1, focus);
-  ASSERT_EQ(focus.lanes.size(), 1u);
-  EXPECT_EQ(focus.lanes[0], 3u * kLanes) << "a NaN residual ranks first";
   choose_focus(lanes, 2, focus);
-  EXPECT_EQ(focus.lanes.size(), 1u) << "the next class (4.0-4.75) holds more than the one place left: not taken";
+  EXPECT_EQ(focus.lanes, (std::vector<std::uint32_t>{3u * kLanes, 5u * kLanes})) << "NaN and inf rank first";
+  choose_focus(lanes, 1, focus);
+  EXPECT_EQ(focus.lanes, (std::vector<std::uint32_t>{3u * kLanes})) << "the top class alone overflows: its first";
+  choose_focus(lanes, 3, focus);
+  EXPECT_EQ(focus.lanes.size(), 2u) << "the next class (4.0-4.75) holds more than the one place left: not taken";
   EXPECT_LT(most, 40u * kLanes) << "zeros and padding lanes are never chosen";
 }
 
@@ -123,6 +128,7 @@ TEST(CdFocusSweeps, AFocusSweepIsSolveContactOnTheChosenContactsInOrder) {
     {
       focus.lanes.push_back(static_cast<std::uint32_t>(b * kLanes + static_cast<std::size_t>(l)));
       focus.contacts.push_back(lane_contact(st.lanes.batch[b], l));
+      focus.contacts.back().rn = 1e3;  // stale: a focus sweep starts from the lanes' impulses
     }
   ContactLanes lanes = st.lanes;
   SolverVelocities vel = st.velocities;
@@ -178,6 +184,28 @@ TEST(CdFocusSweeps, CutTheSweepsOfASettledHeapAndAgreeAtBothLevels) {
   const auto [vector, vector_sweeps] = run(0.08, SimdLevel::avx512);
   expect_same_motion(focus, vector);
   EXPECT_EQ(focus_sweeps, vector_sweeps);
+}
+
+// A step capped at its first check never runs focus sweeps (a capped step ends on a full
+// sweep too): the same bits as without them.
+TEST(CdFocusSweeps, NoneAfterTheLastSweep) {
+  const auto run = [](double fraction) {
+    World w = periodic_heap(13, 14, 8);
+    ContactDynamicsState st;
+    cd_prepare(w, st);
+    ContactDynamicsSettings s;
+    s.order = CdOrder::Slabs;
+    s.relaxation = 1.8;
+    s.focus_fraction = fraction;
+    s.max_iterations = s.check_every;
+    for (int k = 0; k < 10; ++k) cd_step(w, st, s);
+    return std::make_pair(w, st.counters.capped_steps);
+  };
+  const auto [plain, plain_capped] = run(0.0);
+  const auto [focus, focus_capped] = run(0.5);
+  EXPECT_GT(plain_capped, 5u) << "the cap was reached";
+  expect_same_motion(plain, focus);
+  EXPECT_EQ(plain_capped, focus_capped);
 }
 
 // The focus sweeps run on one thread between the threaded full sweeps: 1 and 2 threads

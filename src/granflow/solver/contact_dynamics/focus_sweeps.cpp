@@ -16,7 +16,8 @@ int exponent_class(double r) {
   return static_cast<int>((std::bit_cast<std::uint64_t>(r) >> 52) & 0x7ff);
 }
 
-// The active lanes of a batch are 0 … used − 1 (contact_lanes.cpp fills from lane 0).
+// The active lanes of a batch are 0 … used − 1: contact_lanes.cpp fills from lane 0
+// (test_contact_lanes checks it), so the mask's width is its count.
 int used_lanes(const CdLanes& b) { return std::bit_width(static_cast<unsigned>(b.active)); }
 
 }  // namespace

@@ -1,8 +1,8 @@
 #pragma once
 // Extra Gauss–Seidel sweeps over the few contacts that hold the error ("focus sweeps").
 //
-// Why: on the slow steps of the benchmark's shear cell, 96–99.8 % of QuadDVR, the norm
-// that decides, sits in the ten largest contacts (docs/performance.md, "Where the slow
+// Why: on most slow steps of the benchmark's shear cell, 96–99.8 % of ΣDVDVRR (behind
+// QuadDVR, the norm that decides) sits in the ten largest contacts (docs/performance.md, "Where the slow
 // steps' error sits"). They are a short chain of heavily loaded contacts, wedged between
 // a bump of the moving bottom and a sidewall: each sweep moves its impulses a little, and
 // the rest of the packing waits for them. A sweep over all contacts costs the same for
@@ -13,12 +13,13 @@
 // contact whose DVDVRR has an exponent of at least e*, the smallest e* for which they are
 // no more than K (if the top exponent alone has more than K, its first K in storage order).
 // Whole exponent classes keep the choice a counting pass and a selecting pass in storage
-// order, with no sort; they may leave up to half of K unused. After each following full
-// sweep the chosen contacts are solved M more times in storage order, with their own
-// relaxation ω_f. They are exact local solves of local_solve.hpp on the same velocities,
-// so the fixed points are those of the plain sweep; the check is still on full sweeps, and
-// the loop stops only after one, so the verdict and the result are those of a nonlinear
-// Gauss–Seidel loop.
+// order, with no sort; the class that would overflow K is left out whole, so fewer than K
+// may be chosen (as few as the top class). After each following full sweep, except the
+// last one a step may take, the chosen contacts are solved M more times in storage order
+// by the projected step of local_solve.hpp at their own relaxation ω_f, on the same
+// velocities, so the fixed points are those of the plain sweep. The check is still on full
+// sweeps, and the loop stops only after one (converged or at the cap), so the verdict and
+// the result are those of a nonlinear Gauss–Seidel loop.
 //
 // The chosen contacts are copied into a compact list, so that a focus solve reads two
 // contiguous records rather than the fourteen cache lines of its batch.

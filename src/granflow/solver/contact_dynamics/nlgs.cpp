@@ -95,6 +95,7 @@ NlgsResult run_nlgs(ContactSet& set, ContactLanes& lanes, SolverVelocities& vel,
   double relax = s.relaxation;
   double last_error = std::numeric_limits<double>::infinity();
   focus.lanes.clear();  // chosen at the first check
+  bool focus_on = false;  // shared: set in the checking single, read by every thread after its barrier
   const auto focus_k = static_cast<std::size_t>(std::ceil(s.focus_fraction * static_cast<double>(set.size())));
 #pragma omp parallel num_threads(threads)
   {
@@ -140,10 +141,12 @@ NlgsResult run_nlgs(ContactSet& set, ContactLanes& lanes, SolverVelocities& vel,
         stop = result.converged;
         if (relax > 1.0 && result.norms.error > last_error) relax = 1.0 + 0.5 * (relax - 1.0);
         last_error = result.norms.error;
-        if (!stop && focus_k > 0) choose_focus(lanes, focus_k, focus);
+        if (!stop && focus_k > 0 && sweep < s.max_iterations) choose_focus(lanes, focus_k, focus);
+        focus_on = !focus.lanes.empty();
       }
       if (stop) break;
-      if (!focus.lanes.empty()) {
+      // never after the last sweep: a capped step also ends on a full sweep
+      if (focus_on && sweep < s.max_iterations) {
 #pragma omp single
         sweep_focus(focus, lanes, vel, s.focus_sweeps, s.focus_relaxation);
       }
