@@ -16,7 +16,6 @@
 #include <cstring>
 #include <cstdint>
 #include <limits>
-#include <tuple>
 
 #include "../support/same_motion.hpp"
 #include "cd_scenes.hpp"
@@ -158,82 +157,77 @@ TEST(CdFocusSweeps, AFocusSweepIsSolveContactOnTheChosenContactsInOrder) {
   EXPECT_TRUE(moved) << "the sweep had work to do";
 }
 
+// A periodic heap run with slabs at ω = 1.8 and the given focus fraction.
+struct HeapRun {
+  int layers = 8;
+  double fraction = 0.08;
+  int max_iterations = 2000;
+  int threads = 1;
+  SimdLevel level = SimdLevel::scalar;
+  int steps = 40;
+};
+
+struct HeapResult {
+  World world;
+  CdRunCounters counters;
+  std::size_t fewest_contacts = SIZE_MAX;  // over the steps
+};
+
+HeapResult run_heap(const HeapRun& r) {
+  HeapResult out{periodic_heap(r.layers == 8 ? 13 : 11, 14, r.layers), {}, SIZE_MAX};
+  out.world.simd = r.level;
+  ContactDynamicsState st;
+  cd_prepare(out.world, st);
+  ContactDynamicsSettings s;
+  s.order = CdOrder::Slabs;
+  s.relaxation = 1.8;
+  s.focus_fraction = r.fraction;
+  s.max_iterations = r.max_iterations;
+  s.threads = r.threads;
+  for (int k = 0; k < r.steps; ++k) {
+    cd_step(out.world, st, s);
+    out.fewest_contacts = std::min(out.fewest_contacts, st.contacts.size());
+  }
+  out.counters = st.counters;
+  return out;
+}
+
 TEST(CdFocusSweeps, CutTheSweepsOfASettledHeapAndAgreeAtBothLevels) {
-  const auto run = [](double fraction, SimdLevel level) {
-    World w = periodic_heap(13, 14, 8);
-    w.simd = level;
-    ContactDynamicsState st;
-    cd_prepare(w, st);
-    ContactDynamicsSettings s;
-    s.order = CdOrder::Slabs;
-    s.relaxation = 1.8;
-    s.focus_fraction = fraction;
-    s.max_iterations = 2000;
-    for (int k = 0; k < 40; ++k) cd_step(w, st, s);
-    return std::make_pair(w, st.counters.total_iterations);
-  };
-  const auto [plain, plain_sweeps] = run(0.0, SimdLevel::scalar);
-  const auto [focus, focus_sweeps] = run(0.08, SimdLevel::scalar);
-  std::printf("40 steps: %llu sweeps without focus sweeps, %llu with\n", static_cast<unsigned long long>(plain_sweeps),
-              static_cast<unsigned long long>(focus_sweeps));
-  EXPECT_LT(focus_sweeps, plain_sweeps);
+  const HeapResult plain = run_heap({.fraction = 0.0});
+  const HeapResult focus = run_heap({});
+  std::printf("40 steps: %llu sweeps without focus sweeps, %llu with\n",
+              static_cast<unsigned long long>(plain.counters.total_iterations),
+              static_cast<unsigned long long>(focus.counters.total_iterations));
+  EXPECT_LT(focus.counters.total_iterations, plain.counters.total_iterations);
   if (detect_simd_level() != SimdLevel::avx512) {
     std::printf("this CPU has no AVX-512: the vector level is not checked\n");
     return;
   }
-  const auto [vector, vector_sweeps] = run(0.08, SimdLevel::avx512);
-  expect_same_motion(focus, vector);
-  EXPECT_EQ(focus_sweeps, vector_sweeps);
+  const HeapResult vector = run_heap({.level = SimdLevel::avx512});
+  expect_same_motion(focus.world, vector.world);
+  EXPECT_EQ(focus.counters.total_iterations, vector.counters.total_iterations);
 }
 
 // A step capped at its first check never runs focus sweeps (a capped step ends on a full
 // sweep too): the same bits as without them.
 TEST(CdFocusSweeps, NoneAfterTheLastSweep) {
-  const auto run = [](double fraction) {
-    World w = periodic_heap(13, 14, 8);
-    ContactDynamicsState st;
-    cd_prepare(w, st);
-    ContactDynamicsSettings s;
-    s.order = CdOrder::Slabs;
-    s.relaxation = 1.8;
-    s.focus_fraction = fraction;
-    s.max_iterations = s.check_every;
-    for (int k = 0; k < 10; ++k) cd_step(w, st, s);
-    return std::make_pair(w, st.counters.capped_steps);
-  };
-  const auto [plain, plain_capped] = run(0.0);
-  const auto [focus, focus_capped] = run(0.5);
-  EXPECT_GT(plain_capped, 5u) << "the cap was reached";
-  expect_same_motion(plain, focus);
-  EXPECT_EQ(plain_capped, focus_capped);
+  const int cap = ContactDynamicsSettings{}.check_every;
+  const HeapResult plain = run_heap({.fraction = 0.0, .max_iterations = cap, .steps = 10});
+  const HeapResult focus = run_heap({.fraction = 0.5, .max_iterations = cap, .steps = 10});
+  EXPECT_GT(plain.counters.capped_steps, 5u) << "the cap was reached";
+  expect_same_motion(plain.world, focus.world);
+  EXPECT_EQ(plain.counters.capped_steps, focus.counters.capped_steps);
 }
 
 // The focus sweeps run on one thread between the threaded full sweeps: 1 and 2 threads
 // give the same bits (a heap with enough contacts for two threads, as in test_slab_order).
 TEST(CdFocusSweeps, OneAndTwoThreadsAreBitIdentical) {
-  const auto run = [](int threads) {
-    World w = periodic_heap(11, 14, 10);
-    ContactDynamicsState st;
-    cd_prepare(w, st);
-    ContactDynamicsSettings s;
-    s.order = CdOrder::Slabs;
-    s.relaxation = 1.8;
-    s.focus_fraction = 0.08;
-    s.threads = threads;
-    s.max_iterations = 300;
-    std::size_t fewest = SIZE_MAX;
-    for (int k = 0; k < 15; ++k) {
-      cd_step(w, st, s);
-      fewest = std::min(fewest, st.contacts.size());
-    }
-    return std::make_tuple(w, st.counters.total_iterations, fewest);
-  };
-  const auto [one, one_sweeps, contacts] = run(1);
-  const auto [two, two_sweeps, contacts_two] = run(2);
-  ASSERT_GE(contacts, 1024u) << "below 1 024 contacts a step uses one thread";
-  expect_same_motion(one, two);
-  EXPECT_EQ(one_sweeps, two_sweeps);
-  EXPECT_EQ(contacts, contacts_two);
+  const HeapResult one = run_heap({.layers = 10, .max_iterations = 300, .threads = 1, .steps = 15});
+  const HeapResult two = run_heap({.layers = 10, .max_iterations = 300, .threads = 2, .steps = 15});
+  ASSERT_GE(one.fewest_contacts, 1024u) << "below 1 024 contacts a step uses one thread";
+  expect_same_motion(one.world, two.world);
+  EXPECT_EQ(one.counters.total_iterations, two.counters.total_iterations);
+  EXPECT_EQ(one.fewest_contacts, two.fewest_contacts);
 }
 
 }  // namespace
