@@ -85,15 +85,21 @@ ContactDynamicsSettings base_settings() {
   return s;
 }
 
+// The fast setting: slabs at ω = 1.8.
+ContactDynamicsSettings fast_settings() {
+  ContactDynamicsSettings s = base_settings();
+  s.order = CdOrder::Slabs;
+  s.relaxation = 1.8;
+  return s;
+}
+
 // Compaction under the top's weight and shear for 3 time units (with the fast setting,
 // slabs at ω = 1.8, in a cell wider than 10); then, with GRANFLOW_CD_BENCH_STEADY=T, T more
 // time units of shear with the fast setting towards the steady state.
 Case prepare_case() {
   Case out{sheared_packing(), {}};
   cd_prepare(out.world, out.state);
-  ContactDynamicsSettings fast = base_settings();
-  fast.order = CdOrder::Slabs;
-  fast.relaxation = 1.8;
+  const ContactDynamicsSettings fast = fast_settings();
   const ContactDynamicsSettings s = cells_along_x() != 10 ? fast : base_settings();
   for (int k = 0; k < 3000; ++k) cd_step(out.world, out.state, s);
   const char* steady = std::getenv("GRANFLOW_CD_BENCH_STEADY");
@@ -184,11 +190,7 @@ void BM_CdStepRelaxed(benchmark::State& state) {
 // The fast setting with focus sweeps (focus_sweeps.hpp), one thread; range(0): 1000 K/contacts,
 // range(1): M, range(2): 10 ω_f, range(3): 0 slabs ω = 1.8, 1 random colours ω = 1.
 void BM_CdStepFocus(benchmark::State& state) {
-  ContactDynamicsSettings s = base_settings();
-  if (state.range(3) == 0) {
-    s.order = CdOrder::Slabs;
-    s.relaxation = 1.8;
-  }
+  ContactDynamicsSettings s = state.range(3) == 0 ? fast_settings() : base_settings();
   s.threads = 1;
   s.focus_fraction = static_cast<double>(state.range(0)) / 1000.0;
   s.focus_sweeps = static_cast<int>(state.range(1));

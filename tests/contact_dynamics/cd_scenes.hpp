@@ -69,6 +69,19 @@ inline World periodic_heap(std::uint64_t seed, int columns = 7, int layers = 6) 
   return w;
 }
 
+// A heap (periodic_heap(5, 14, 8)) after a few steps of the given order: its last step's
+// contact set, lanes and solver velocities, to sweep from.
+inline ContactDynamicsState settled_heap(CdOrder order, int steps = 6) {
+  World w = periodic_heap(5, 14, 8);
+  ContactDynamicsState st;
+  cd_prepare(w, st);
+  ContactDynamicsSettings s;
+  s.order = order;
+  s.max_iterations = 200;
+  for (int k = 0; k < steps; ++k) cd_step(w, st, s);
+  return st;
+}
+
 inline Vec3 total_momentum(const Particles& p) {
   Vec3 m;
   for (std::size_t i = 0; i < p.n_real; ++i) m += p.mass[i] * p.vel[i];

@@ -25,18 +25,6 @@
 namespace granflow::test {
 namespace {
 
-// A heap after a few steps of the given order: its contact set and solver velocities.
-ContactDynamicsState settled_heap(CdOrder order, int steps = 6) {
-  World w = periodic_heap(5, 14, 8);
-  ContactDynamicsState st;
-  cd_prepare(w, st);
-  ContactDynamicsSettings s;
-  s.order = order;
-  s.max_iterations = 200;
-  for (int k = 0; k < steps; ++k) cd_step(w, st, s);
-  return st;
-}
-
 bool mobile(const SolverVelocities& vel, std::uint32_t g) { return vel.g[g].im > 0.0; }
 
 void check_packing(const ContactSet& set, const SolverVelocities& vel, const ContactLanes& lanes, bool independent) {

@@ -105,20 +105,8 @@ TEST(CdFocusSweeps, ChoiceIsTheLargestResidualsByExponentClass) {
   EXPECT_LT(most, 40u * kLanes) << "zeros and padding lanes are never chosen";
 }
 
-// A heap after a few steps: its last step's lanes and velocities, to sweep from.
-ContactDynamicsState heap_after(int steps) {
-  World w = periodic_heap(5, 14, 8);
-  ContactDynamicsState st;
-  cd_prepare(w, st);
-  ContactDynamicsSettings s;
-  s.order = CdOrder::Slabs;
-  s.max_iterations = 200;
-  for (int k = 0; k < steps; ++k) cd_step(w, st, s);
-  return st;
-}
-
 TEST(CdFocusSweeps, AFocusSweepIsSolveContactOnTheChosenContactsInOrder) {
-  const ContactDynamicsState st = heap_after(6);
+  const ContactDynamicsState st = settled_heap(CdOrder::Slabs);
   ASSERT_GT(st.lanes.batch.size(), 20u);
   // every other active lane of every third batch, in storage order
   FocusSet focus;

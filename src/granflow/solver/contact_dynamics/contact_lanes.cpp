@@ -36,7 +36,7 @@ void put(CdLanes& b, int l, const CdContact& c, std::uint32_t k) {
 // Unused lanes repeat lane 0's contact, so they compute finite numbers (no 1/0 from a zero
 // Delassus entry), and are never written back or counted (their mask bits stay clear).
 void pad(CdLanes& b, const ContactSet& set) {
-  for (int l = std::popcount(b.active); l < kLanes; ++l) put(b, l, set.hot[b.contact[0]], b.contact[0]);
+  for (int l = active_lanes(b); l < kLanes; ++l) put(b, l, set.hot[b.contact[0]], b.contact[0]);
 }
 
 void pack_block(const ContactSet& set, const SolverVelocities& vel, std::uint32_t begin, std::uint32_t end,
@@ -68,7 +68,7 @@ void pack_block(const ContactSet& set, const SolverVelocities& vel, std::uint32_
 
 double ContactLanes::occupancy() const {
   std::size_t used = 0;
-  for (const CdLanes& b : batch) used += static_cast<std::size_t>(std::popcount(b.active));
+  for (const CdLanes& b : batch) used += static_cast<std::size_t>(active_lanes(b));
   return batch.empty() ? 1.0 : static_cast<double>(used) / static_cast<double>(kLanes * batch.size());
 }
 
@@ -88,7 +88,7 @@ void pack_lanes(const ContactSet& set, const SolverVelocities& vel, ContactLanes
 
 void unpack_impulses(const ContactLanes& lanes, ContactSet& set) {
   for (const CdLanes& b : lanes.batch)
-    for (int l = 0; l < std::popcount(b.active); ++l) {
+    for (int l = 0; l < active_lanes(b); ++l) {
       CdContact& c = set.hot[b.contact[l]];
       c.rn = b.rn[l];
       c.rt = {b.rtx[l], b.rty[l], b.rtz[l]};

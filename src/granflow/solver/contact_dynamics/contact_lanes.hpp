@@ -18,6 +18,7 @@
 //
 // Layout: structure of arrays inside a batch (field f of lane l at f[l]), 64-byte
 // aligned, so a field of eight contacts is one aligned vector load.
+#include <bit>
 #include <cstdint>
 #include <vector>
 
@@ -55,12 +56,22 @@ struct ContactLanes {
   double occupancy() const;
 };
 
+// The lanes in use: 0 … active_lanes(b) − 1. pack_lanes fills a batch from lane 0
+// (test_contact_lanes checks it), so the mask's width is its count (a bsr, where popcount
+// is a library call on baseline x86-64).
+inline int active_lanes(const CdLanes& b) { return std::bit_width(static_cast<unsigned>(b.active)); }
+
+// Reads lane l's impulse into c.
+inline void load_impulse(const CdLanes& b, int l, CdContact& c) {
+  c.rt = {b.rtx[l], b.rty[l], b.rtz[l]};
+  c.rn = b.rn[l];
+}
+
 // Lane l's contact as a CdContact (no LoadedBody: those contacts are never in a batch).
 inline CdContact lane_contact(const CdLanes& b, int l) {
   CdContact c;
   c.n = {b.nx[l], b.ny[l], b.nz[l]};
-  c.rt = {b.rtx[l], b.rty[l], b.rtz[l]};
-  c.rn = b.rn[l];
+  load_impulse(b, l, c);
   c.arm_i = b.arm_i[l];
   c.arm_j = b.arm_j[l];
   c.inv_wnn = b.inv_wnn[l];

@@ -16,10 +16,6 @@ int exponent_class(double r) {
   return static_cast<int>((std::bit_cast<std::uint64_t>(r) >> 52) & 0x7ff);
 }
 
-// The active lanes of a batch are 0 … used − 1: contact_lanes.cpp fills from lane 0
-// (test_contact_lanes checks it), so the mask's width is its count.
-int used_lanes(const CdLanes& b) { return std::bit_width(static_cast<unsigned>(b.active)); }
-
 }  // namespace
 
 void choose_focus(const ContactLanes& lanes, std::size_t k, FocusSet& out) {
@@ -28,7 +24,7 @@ void choose_focus(const ContactLanes& lanes, std::size_t k, FocusSet& out) {
   std::fill(out.per_exponent.begin(), out.per_exponent.end(), 0u);
   for (std::size_t b = 0; b < lanes.batch.size(); ++b) {
     const double* r = lanes.residual.data() + b * kLanes;
-    for (int l = 0; l < used_lanes(lanes.batch[b]); ++l) {
+    for (int l = 0; l < active_lanes(lanes.batch[b]); ++l) {
       const int e = exponent_class(r[l]);
       if (e >= 0) ++out.per_exponent[static_cast<std::size_t>(e)];
     }
@@ -49,7 +45,7 @@ void choose_focus(const ContactLanes& lanes, std::size_t k, FocusSet& out) {
   for (std::size_t b = 0; b < lanes.batch.size() && out.lanes.size() < k; ++b) {
     const CdLanes& batch = lanes.batch[b];
     const double* r = lanes.residual.data() + b * kLanes;
-    for (int l = 0; l < used_lanes(batch) && out.lanes.size() < k; ++l) {
+    for (int l = 0; l < active_lanes(batch) && out.lanes.size() < k; ++l) {
       if (exponent_class(r[l]) < lowest) continue;
       out.lanes.push_back(static_cast<std::uint32_t>(b * kLanes + static_cast<std::size_t>(l)));
       out.contacts.push_back(lane_contact(batch, l));
@@ -61,11 +57,7 @@ void sweep_focus(FocusSet& focus, ContactLanes& lanes, SolverVelocities& vel, in
   const std::size_t n = focus.lanes.size();
   for (std::size_t q = 0; q < n; ++q) {
     const std::uint32_t code = focus.lanes[q];
-    const CdLanes& batch = lanes.batch[code / kLanes];
-    const auto l = code % kLanes;
-    CdContact& c = focus.contacts[q];
-    c.rn = batch.rn[l];
-    c.rt = {batch.rtx[l], batch.rty[l], batch.rtz[l]};
+    load_impulse(lanes.batch[code / kLanes], static_cast<int>(code % kLanes), focus.contacts[q]);
   }
   CheckSums unused;
   for (int s = 0; s < sweeps; ++s)

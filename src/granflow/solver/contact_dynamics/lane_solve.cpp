@@ -23,7 +23,7 @@ template <bool kCheck>
 void sweep_scalar(CdLanes* first, CdLanes* last, double* residual, SolverVelocities& vel, double relax,
                   CheckSums (&lane)[kLanes]) {
   for (CdLanes* b = first; b != last; ++b, residual += kLanes)
-    for (int l = 0; l < std::popcount(b->active); ++l) {
+    for (int l = 0; l < active_lanes(*b); ++l) {
       CdContact c = lane_contact(*b, l);
       const double r = solve_contact<kCheck>(c, vel, relax, lane[l]);
       if constexpr (kCheck) residual[l] = r;
