@@ -27,6 +27,7 @@ struct BenchArgs {
   std::string state_file = "results/bench/dense_chute.gfc";
   int threads = 0;
   double skin = 0;  // 0: the state's own
+  double near_skin = -1;  // < 0: World's default (neighbor/near_list.hpp)
   int tile = 1;     // copies of the state along x (scene/tile_along_x.hpp)
   std::string save_file;  // the measured state (tiled) as a checkpoint, for export
   std::string simd = "auto";  // level of the overlap check (core/simd_level.hpp)
@@ -77,6 +78,9 @@ Command add_bench_command(CLI::App& app) {
   sub->add_option("--state", args->state_file, "Prepared state (made once, then reused)")->capture_default_str();
   sub->add_option("--threads", args->threads, "OpenMP threads (default: OMP_NUM_THREADS, else all cores)");
   sub->add_option("--skin", args->skin, "Verlet skin, <d> (default: the state's; the list is rebuilt with it)");
+  sub->add_option("--near-skin", args->near_skin,
+                  "Near skin of the pair loop, <d> (neighbor/near_list.hpp; same results; 0: check the whole list; "
+                  "default: the built-in one)");
   sub->add_option("--simd", args->simd, "Level of the overlap check: auto, scalar or avx512 (same results; the contact law always takes the CPU's best clone)")
       ->capture_default_str();
   return [args]() {
@@ -87,6 +91,7 @@ Command add_bench_command(CLI::App& app) {
     if (args->tile != 1) w = tile_along_x(w, args->tile);
     w.simd = simd;
     if (!args->save_file.empty()) save_state(args->save_file, w);
+    if (args->near_skin >= 0.0) w.near_skin = args->near_skin;
     if (args->skin > 0.0) {
       w.skin = args->skin;
       rebuild_neighbors(w);
@@ -94,15 +99,18 @@ Command add_bench_command(CLI::App& app) {
     const std::size_t n = w.particles.n_real;
     const auto t0 = std::chrono::steady_clock::now();
     const std::uint64_t rebuilds0 = w.rebuilds;
+    const std::uint64_t choices0 = w.near.choices;
     const double skin = w.skin;
     for (std::uint64_t s = 0; s < args->steps; ++s) step(w, SafetyLimits{});
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double rate = static_cast<double>(n * args->steps) / secs;
     std::cout << fmt::format(
         "bench: {} grains (glued included), {} threads, simd {}, {} steps, {} contacts, skin {}, {:.2f} list entries "
-        "per grain, {} list rebuilds, {:.3f} s: {:.4g} grain-steps/s\n",
+        "per grain, {} list rebuilds, near skin {}: {:.2f} near entries per grain, {} near choices, {:.3f} s: {:.4g} "
+        "grain-steps/s\n",
         n, omp_get_max_threads(), simd_name(simd), args->steps, w.stats.contacts, skin,
-        static_cast<double>(w.list.num_entries()) / static_cast<double>(n), w.rebuilds - rebuilds0, secs, rate);
+        static_cast<double>(w.list.num_entries()) / static_cast<double>(n), w.rebuilds - rebuilds0, w.near_skin,
+        static_cast<double>(w.near.num_entries()) / static_cast<double>(n), w.near.choices - choices0, secs, rate);
     const MemoryFootprint m = memory_footprint(w);
     const auto per_grain = [n](std::size_t b) { return static_cast<double>(b) / static_cast<double>(n); };
     std::cout << fmt::format(

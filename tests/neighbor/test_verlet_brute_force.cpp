@@ -7,6 +7,11 @@
 // with |x_i - x_j| < r_i + r_j + skin - |D_i| - |D_j| must still be listed; in particular
 // every pair actually overlapping (no missed contact). The cell sort only renames array
 // slots: the grains, keyed by their permanent id, keep their state.
+//
+// The near list (neighbor/near_list.hpp) is checked the same way after every detect stage:
+// a sublist of the Verlet list in list order, holding every pair that can have closed in
+// to contact since it was chosen (|x_i - x_j| < r_i + r_j + near_skin - |D_i| - |D_j|, D
+// the motion since the choice), with the springs of the entries left out at zero.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -124,6 +129,51 @@ void expect_no_missed_pair(const World& w, const char* where) {
   const Vec3 period{w.domain.lx, 0, 0};
   for (std::size_t g = p.n_real; g < p.size(); ++g)
     ASSERT_EQ(p.pos[g], p.pos[p.ghost_owner[g - p.n_real]] - period) << where;
+}
+
+// Checks the near list after a detect stage (see the top of the file).
+void expect_near_complete(const World& w, const char* where) {
+  const Particles& p = w.particles;
+  const NearList& near = w.near;
+  ASSERT_EQ(near.row_start.size(), w.list.row_start.size()) << where;
+  ASSERT_EQ(near.list_build, w.list.builds) << where << ": chosen from an older list";
+  std::vector<char> is_near(w.list.num_entries(), 0);
+  std::vector<std::uint64_t> keys;
+  for (std::uint32_t i = 0; i < p.n_real; ++i)
+    for (std::uint32_t q = near.row_start[i]; q < near.row_start[i + 1]; ++q) {
+      const std::uint32_t e = near.entry[q];
+      ASSERT_GE(e, w.list.row_start[i]) << where << ": near entry outside its row";
+      ASSERT_LT(e, w.list.row_start[i + 1]) << where << ": near entry outside its row";
+      if (q > near.row_start[i]) {
+        ASSERT_LT(near.entry[q - 1], e) << where << ": not in list order";
+      }
+      ASSERT_EQ(near.neighbor[q], w.list.neighbor[e]) << where;
+      is_near[e] = 1;
+      keys.push_back(pair_key(p.id[i], p.id[owner(p, near.neighbor[q])]));
+    }
+  std::sort(keys.begin(), keys.end());
+  for (std::size_t e = 0; e < is_near.size(); ++e) {
+    if (!is_near[e]) {
+      ASSERT_EQ(w.list.shear[e], Vec3{}) << where << ": entry " << e << " left out with a spring";
+    }
+  }
+  if (near_keeps_all(w.near_skin, w.skin)) {
+    EXPECT_EQ(near.num_entries(), w.list.num_entries()) << where;
+    return;
+  }
+  std::vector<double> moved(p.n_real);
+  for (std::size_t i = 0; i < p.n_real; ++i) {
+    moved[i] = norm(p.pos[i] - near.ref_pos[i]);
+    ASSERT_LE(moved[i], 0.5 * w.near_skin + 1e-12) << where << ": the near list should have been chosen again";
+  }
+  const BrutePairs must =
+      brute_pairs(w, [&](std::size_t i, std::size_t j) { return w.near_skin - moved[i] - moved[j]; });
+  std::vector<std::uint64_t> missing;
+  std::set_difference(must.within.begin(), must.within.end(), keys.begin(), keys.end(), std::back_inserter(missing));
+  EXPECT_TRUE(missing.empty()) << where << ": " << missing.size() << " pairs within the near reach are not near, first "
+                               << describe(missing);
+  EXPECT_TRUE(std::includes(keys.begin(), keys.end(), must.overlapping.begin(), must.overlapping.end()))
+      << where << ": an overlapping pair is not near";
 }
 
 // A grain's state keyed by id, to see that a cell sort only renames array slots.
@@ -247,6 +297,7 @@ TEST(VerletList, StaysCompleteUnderRandomDisplacementsAndCellSorts) {
     } else {
       expect_no_missed_pair(w, "between rebuilds");
     }
+    expect_near_complete(w, "random walk");
     if (::testing::Test::HasFailure()) {
       ADD_FAILURE() << "stopping at iteration " << it;
       return;
@@ -298,6 +349,7 @@ TEST(VerletList, NeverMissesAContactInADenseSimulation) {
     } else {
       expect_no_missed_pair(w, "step");
     }
+    expect_near_complete(w, "step");
     if (s % 500 == 0) {
       // A forced sorting rebuild between two steps must not change the physics state.
       const auto before = by_id(w);
@@ -328,10 +380,11 @@ TEST(VerletList, NeverMissesAContactInADenseSimulation) {
       return;
     }
   }
-  std::cout << "dense run: " << rebuild_steps << " rebuilding steps, " << sorts_checked
+  std::cout << "dense run: " << w.near.choices << " near choices, " << rebuild_steps << " rebuilding steps, " << sorts_checked
             << " forced sorts checked, up to " << max_contacts << " contacts, " << w.grid.num_cells() << " cells for "
             << w.particles.size() << " grains and ghosts\n";
   EXPECT_GT(rebuild_steps, 5);
+  EXPECT_GT(w.near.choices, 2u * static_cast<std::uint64_t>(rebuild_steps + sorts_checked)) << "choices between rebuilds";
 }
 
 }  // namespace

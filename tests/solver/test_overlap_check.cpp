@@ -1,8 +1,9 @@
 // The overlap check and gather of the pair loop (solver/soft_sphere/overlap_check.hpp) on
-// a hand-made row, for both levels: exactly the entries with |d|² < (r_i + r_j)² get
-// slots, in list order, each with the values written out here independently (d, |d|²,
+// a hand-made row of near entries, for both levels: exactly the entries with
+// |d|² < (r_i + r_j)² get slots, in list order, each with the values written out here independently (d, |d|²,
 // radii, v_i - v_j, ω_i, ω_j, 1/m_i + 1/m_j, spring, indices); the springs of the others,
-// and only those, are zeroed. Boundary cases decide alike: a pair at exactly r_i + r_j is
+// and only those, are zeroed. Near entry q is Verlet-list entry 2q + 1 (near_list.hpp): the
+// slot's entry and the springs read and zeroed must be those, not q's. Boundary cases decide alike: a pair at exactly r_i + r_j is
 // out of contact, a NaN position counts as touching (the blow-up guard then names it).
 #include <gtest/gtest.h>
 
@@ -24,8 +25,9 @@ constexpr std::uint32_t kBefore = 3;
 struct Row {
   World w;                 // the neighbours, then the row's own grain
   std::uint32_t centre;    // the row's grain index (not 0, so a stored 0 shows)
-  std::vector<std::uint32_t> neighbor;  // kBefore other entries, then the chunk's n
-  std::vector<Vec3> shear;
+  std::vector<std::uint32_t> neighbor;  // kBefore other near entries, then the chunk's n
+  std::vector<std::uint32_t> entry;     // near entry q's Verlet-list entry: 2q + 1
+  std::vector<Vec3> shear;              // the Verlet list's springs
 };
 
 // Neighbours g = 1..n at x by g mod 4 from the centre (radius 0.5, at the origin):
@@ -46,20 +48,21 @@ Row make_row(std::uint32_t n, bool with_nan) {
   if (with_nan) r.w.particles.pos[0].y = std::numeric_limits<double>::quiet_NaN();
   for (std::uint32_t e = 0; e < kBefore; ++e) r.neighbor.push_back(0);
   for (std::uint32_t e = 0; e < n; ++e) r.neighbor.push_back(n - e - 1);
-  for (std::uint32_t e = 0; e < kBefore + n + 2; ++e) r.shear.push_back({1.0 + e, 2.0, 3.0});
+  for (std::uint32_t q = 0; q < kBefore + n + 2; ++q) r.entry.push_back(2 * q + 1);
+  for (std::uint32_t e = 0; e < 2 * (kBefore + n + 2) + 1; ++e) r.shear.push_back({1.0 + e, 2.0, 3.0});
   return r;
 }
 
-// The list entries of the chunk that touch, by the definition.
+// The near entries of the chunk that touch, by the definition.
 std::vector<std::uint32_t> touching(const Row& r, std::uint32_t n) {
   const Particles& p = r.w.particles;
   const Vec3& c = p.pos[r.centre];
   std::vector<std::uint32_t> t;
-  for (std::uint32_t e = kBefore; e < kBefore + n; ++e) {
-    const std::uint32_t j = r.neighbor[e];
+  for (std::uint32_t q = kBefore; q < kBefore + n; ++q) {
+    const std::uint32_t j = r.neighbor[q];
     const double dx = c.x - p.pos[j].x, dy = c.y - p.pos[j].y, dz = c.z - p.pos[j].z;
     const double rs = p.radius[r.centre] + p.radius[j];
-    if (!(dx * dx + dy * dy + dz * dz >= rs * rs)) t.push_back(e);
+    if (!(dx * dx + dy * dy + dz * dz >= rs * rs)) t.push_back(q);
   }
   return t;
 }
@@ -78,12 +81,13 @@ void check_level(SimdLevel level, std::uint32_t n, bool with_nan, std::size_t ta
   const Particles& p = r.w.particles;
   PairBatch b;
   b.count = taken;  // slots of earlier rows are kept
-  check_chunk(level, b, p, ListColumns{r.neighbor.data(), r.shear.data()}, r.centre, kBefore, n);
+  check_chunk(level, b, p, ListColumns{r.neighbor.data(), r.entry.data(), r.shear.data()}, r.centre, kBefore, n);
   ASSERT_EQ(b.count, taken + x.size()) << "n = " << n;
   for (std::size_t s = 0; s < x.size(); ++s) {
     const std::size_t m = taken + s;
-    const std::uint32_t e = x[s];
-    const std::uint32_t j = r.neighbor[e];
+    const std::uint32_t q = x[s];
+    const std::uint32_t e = r.entry[q];
+    const std::uint32_t j = r.neighbor[q];
     SCOPED_TRACE(testing::Message() << "n = " << n << ", slot " << m << ", grain " << j);
     EXPECT_EQ(b.entry[m], e);
     EXPECT_EQ(b.j[m], j);
@@ -111,8 +115,8 @@ void check_level(SimdLevel level, std::uint32_t n, bool with_nan, std::size_t ta
   }
   for (std::uint32_t e = 0; e < r.shear.size(); ++e) {
     bool in_contact = false;
-    for (std::uint32_t t : x) in_contact = in_contact || t == e;
-    const bool in_chunk = e >= kBefore && e < kBefore + n;
+    for (std::uint32_t t : x) in_contact = in_contact || r.entry[t] == e;
+    const bool in_chunk = e % 2 == 1 && e / 2 >= kBefore && e / 2 < kBefore + n;
     if (!in_chunk || in_contact) EXPECT_EQ(r.shear[e], springs_before[e]) << "entry " << e << ", n = " << n;
     else EXPECT_EQ(r.shear[e], Vec3{}) << "entry " << e << ", n = " << n;
   }

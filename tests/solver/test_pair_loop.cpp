@@ -145,5 +145,33 @@ TEST(PairLoop, VectorAndScalarCheckRunBitIdentical) {
   for (std::size_t k = 0; k < a.list.shear.size(); ++k) ASSERT_EQ(a.list.shear[k], b.list.shear[k]) << "entry " << k;
 }
 
+// The near list (neighbor/near_list.hpp) only skips entries that cannot touch: a run that
+// checks near entries is bit for bit the run that checks the whole list, through list
+// rebuilds and many near choices between them, on 1 and 2 threads.
+TEST(PairLoop, NearListRunsBitIdenticalToTheWholeList) {
+  const auto run = [](double near_skin, int threads) {
+    omp_set_num_threads(threads);
+    World w = test::dense_world();
+    w.near_skin = near_skin;
+    prepare(w);
+    for (int s = 0; s < 300; ++s) step(w, SafetyLimits{});
+    return w;
+  };
+  const World whole = run(0.0, 1);
+  ASSERT_GT(whole.rebuilds, 1u);
+  EXPECT_EQ(whole.near.num_entries(), whole.list.num_entries());
+  for (const double near_skin : {0.02, 0.005}) {
+    SCOPED_TRACE(testing::Message() << "near skin " << near_skin);
+    const World near = run(near_skin, 1);
+    EXPECT_GE(near.near.choices, near.rebuilds + 5) << "choices between rebuilds";
+    EXPECT_LT(near.near.num_entries(), near.list.num_entries());
+    test::expect_same_motion(whole, near);
+    ASSERT_EQ(whole.list.shear.size(), near.list.shear.size());
+    for (std::size_t k = 0; k < whole.list.shear.size(); ++k)
+      ASSERT_EQ(whole.list.shear[k], near.list.shear[k]) << "entry " << k;
+  }
+  test::expect_same_motion(run(0.0, 2), run(0.02, 2));
+}
+
 }  // namespace
 }  // namespace granflow

@@ -45,6 +45,7 @@ void VerletList::build(const Particles& p, double skin, CellGrid& grid) {
   }
   row_start[p.n_real] = static_cast<std::uint32_t>(neighbor.size());
   shear.assign(neighbor.size(), Vec3{});
+  ++builds;
 }
 
 std::uint64_t pair_key(std::uint32_t id_a, std::uint32_t id_b) {

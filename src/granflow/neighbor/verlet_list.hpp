@@ -26,6 +26,7 @@ struct VerletList {
   std::vector<std::uint32_t> row_start;  // size n_real + 1
   std::vector<std::uint32_t> neighbor;   // index into Particles (real or ghost)
   std::vector<Vec3> shear;               // contact history of each entry
+  std::uint64_t builds = 0;              // times built: tells a near list (near_list.hpp) it is stale
 
   std::size_t num_entries() const { return neighbor.size(); }
 

@@ -9,6 +9,7 @@
 #include "granflow/core/simd_level.hpp"
 #include "granflow/core/vec3.hpp"
 #include "granflow/neighbor/cell_grid.hpp"
+#include "granflow/neighbor/near_list.hpp"
 #include "granflow/neighbor/verlet_list.hpp"
 #include "granflow/state/domain.hpp"
 #include "granflow/state/loaded_body.hpp"
@@ -37,7 +38,10 @@ struct World {
   double skin = 0.2;          // Verlet skin, <d>
   int sort_every = 20;        // reorder grains by cell every this many rebuilds (0: never)
   SimdLevel simd = detect_simd_level();  // level of the overlap check (core/simd_level.hpp): any gives the same results
+  // near skin of the pair loop (neighbor/near_list.hpp), <d>: any value gives the same results
+  double near_skin = 0.05;
   VerletList list;
+  NearList near;              // the entries of `list` the pair loop checks
   CellGrid grid;
   std::vector<Vec3> ref_pos;  // real grains' positions at the last build
   std::uint64_t rebuilds = 0;

@@ -82,8 +82,9 @@ void flush(PairBatch& b, const World& w, const ReactionSink& sink, Vec3* shear, 
 
 // Grain–grain contacts of the rows of range r: forces on grains [r.begin, r.end) summed
 // straight into the particle arrays, on other real grains and on ghosts into the spill.
-// Each row is checked in chunks of up to kCheckChunk entries (overlap_check.hpp); the
-// contact law runs on batches of contacts (pair_batch.hpp).
+// Only the near entries of each row are checked (neighbor/near_list.hpp), in chunks of up
+// to kCheckChunk entries (overlap_check.hpp); the contact law runs on batches of contacts
+// (pair_batch.hpp).
 void pair_rows(World& w, const RowRange& r, ThreadSpill& spill, ContactStats& stats_out) {
   ContactStats stats;  // on the stack: adjacent per-thread slots would share a cache line
   PairBatch batch;     // on the stack, ~15 KB: nothing allocated per step
@@ -91,8 +92,8 @@ void pair_rows(World& w, const RowRange& r, ThreadSpill& spill, ContactStats& st
   // The vector check gathers with 32-bit indices 3 j: beyond that (~700 M grains) it is scalar.
   const bool small = 3 * p.size() < (std::size_t{1} << 31);
   const SimdLevel simd = small ? w.simd : SimdLevel::scalar;
-  const std::uint32_t* row_start = w.list.row_start.data();
-  const ListColumns list{w.list.neighbor.data(), w.list.shear.data()};
+  const std::uint32_t* row_start = w.near.row_start.data();
+  const ListColumns list{w.near.neighbor.data(), w.near.entry.data(), w.list.shear.data()};
   const ReactionSink sink{w.particles.force.data(), w.particles.torque.data(), spill.force.data(),
                           spill.torque.data(), r, static_cast<std::uint32_t>(p.n_real)};
   for (std::uint32_t i = r.begin; i < r.end; ++i) {
@@ -273,6 +274,7 @@ void forces_parallel(World& w, int threads) {
 }  // namespace
 
 void compute_forces(World& w) {
+  if (near_outdated(w.near, w.list, w.near_skin)) choose_near(w.near, w.list, w.particles, w.near_skin, w.skin);
   const int threads = stage_threads(w.particles.n_real);
   forces_parallel(w, threads);
   const ThreadScratch& s = w.scratch;

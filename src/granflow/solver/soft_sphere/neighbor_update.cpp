@@ -35,6 +35,34 @@ void build_list(World& w, const std::vector<HistoryRecord>& history) {
   restore_history(w.list, p, history);
 }
 
+void choose_near_of(World& w) { choose_near(w.near, w.list, w.particles, w.near_skin, w.skin); }
+
+// Which of the two lists the motion since they were made has outdated (one pass over the
+// positions for both).
+struct Staleness {
+  bool list = false;  // some grain moved more than skin/2 since the list's build
+  bool near = false;  // some grain moved more than near_skin/2 since the near list's choice
+};
+
+Staleness staleness(const World& w) {
+  const Particles& p = w.particles;
+  if (w.ref_pos.size() != p.n_real) return {true, true};
+  const bool near_outdated_now = near_outdated(w.near, w.list, w.near_skin) || w.near.ref_pos.size() != p.n_real;
+  const bool near_all = near_keeps_all(w.near_skin, w.skin);
+  if (near_outdated_now || near_all) return {needs_rebuild(w), near_outdated_now};
+  const double list_limit2 = 0.25 * w.skin * w.skin;
+  const double near_limit2 = 0.25 * w.near_skin * w.near_skin;
+  const auto n = static_cast<std::ptrdiff_t>(p.n_real);
+  bool list_moved = false;
+  bool near_moved = false;
+#pragma omp parallel for schedule(static) reduction(|| : list_moved, near_moved) num_threads(stage_threads(p.n_real))
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    list_moved = list_moved || norm2(p.pos[i] - w.ref_pos[i]) > list_limit2;
+    near_moved = near_moved || norm2(p.pos[i] - w.near.ref_pos[i]) > near_limit2;
+  }
+  return {list_moved, near_moved};
+}
+
 }  // namespace
 
 bool needs_rebuild(const World& w) {
@@ -56,6 +84,7 @@ void rebuild_neighbors(World& w) {
   if (w.sort_every > 0 && w.rebuilds % static_cast<std::uint64_t>(w.sort_every) == 0) sort_by_cell(w);
   w.ref_pos.assign(p.pos.begin(), p.pos.begin() + static_cast<std::ptrdiff_t>(p.n_real));
   build_list(w, history);
+  choose_near_of(w);
   ++w.rebuilds;
 }
 
@@ -65,11 +94,17 @@ void rebuild_from_reference(World& w, const std::vector<HistoryRecord>& history)
   build_list(w, history);
   std::copy(current.begin(), current.end(), p.pos.begin());
   refresh_ghosts(p, w.domain);
+  choose_near_of(w);
 }
 
 void update_neighbors(World& w) {
-  if (needs_rebuild(w)) rebuild_neighbors(w);
-  else refresh_ghosts(w.particles, w.domain);
+  const Staleness stale = staleness(w);
+  if (stale.list) {
+    rebuild_neighbors(w);
+    return;
+  }
+  refresh_ghosts(w.particles, w.domain);
+  if (stale.near) choose_near_of(w);
 }
 
 }  // namespace granflow

@@ -3,19 +3,21 @@
 //
 // A rebuild wraps positions into the periodic cell, every sort_every-th rebuild reorders
 // the grains by cell (neighbours near in memory), recreates the ghosts and the list, and
-// carries the contact history over by grain id.
+// carries the contact history over by grain id. Between rebuilds the near list
+// (neighbor/near_list.hpp), the entries the pair loop checks, is re-chosen as the grains move.
 #include "granflow/state/world.hpp"
 
 namespace granflow {
 
 // True when some grain moved more than skin/2 since the last build.
 bool needs_rebuild(const World& w);
-// Full rebuild (wrap, maybe sort, ghosts, list, history).
+// Full rebuild (wrap, maybe sort, ghosts, list, history, near list).
 void rebuild_neighbors(World& w);
 // Rebuilds ghosts and list from the stored reference positions without moving or
 // reordering any grain: the list of the last build again (used after a restart).
 void rebuild_from_reference(World& w, const std::vector<HistoryRecord>& history);
-// The detect stage of one step: rebuild if needed, else refresh the ghosts.
+// The detect stage of one step: rebuild if needed, else refresh the ghosts and, if needed,
+// re-choose the near list.
 void update_neighbors(World& w);
 
 }  // namespace granflow

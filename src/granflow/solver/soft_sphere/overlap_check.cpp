@@ -13,8 +13,9 @@ void check_scalar(PairBatch& b, const Particles& p, ListColumns list, std::uint3
                   std::uint32_t n) {
   const Vec3 x_i = p.pos[i];
   const double r_i = p.radius[i];
-  for (std::uint32_t e = k; e < k + n; ++e) {
-    const std::uint32_t j = list.neighbor[e];
+  for (std::uint32_t q = k; q < k + n; ++q) {
+    const std::uint32_t j = list.neighbor[q];
+    const std::uint32_t e = list.entry[q];
     const Vec3 d = x_i - p.pos[j];
     const double r_j = p.radius[j];
     const double rsum = r_i + r_j;
@@ -35,11 +36,11 @@ void check_scalar(PairBatch& b, const Particles& p, ListColumns list, std::uint3
   _mm512_storeu_pd(slots, _mm512_maskz_compress_pd(touch, v));
 }
 
-// The same for the chunk's 8 entries at once. Lane l is entry k + l; the positions are
+// The same for the chunk's 8 entries at once. Lane l is near entry k + l; the positions are
 // gathered as doubles 3 j, 3 j + 1, 3 j + 2 of the Vec3 array. The touching lanes go to
 // slots [count, count + 8) by a register compress and a plain store (the memory form of
 // compress is slow on some CPUs); only the first popcount(touch) of them are kept.
-[[gnu::target("avx512f,avx512vl,bmi2,popcnt")]] void check_avx512(PairBatch& b, const Particles& p, ListColumns list,
+[[gnu::target("avx512f,avx512vl,popcnt")]] void check_avx512(PairBatch& b, const Particles& p, ListColumns list,
                                                                    std::uint32_t i, std::uint32_t k, std::uint32_t n) {
   const auto valid = static_cast<__mmask8>((1u << n) - 1u);
   const __m512d none = _mm512_setzero_pd();
@@ -65,21 +66,16 @@ void check_scalar(PairBatch& b, const Particles& p, ListColumns list, std::uint3
   put(b.dist2 + m, touch, dist2);
   put(b.rj + m, touch, r_j);
   _mm512_storeu_pd(b.ri + m, _mm512_set1_pd(r_i));
-  const __m256i entry = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(k)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+  const __m256i entry = _mm256_maskz_loadu_epi32(valid, list.entry + k);
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.j + m), _mm256_maskz_compress_epi32(touch, j));
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.entry + m), _mm256_maskz_compress_epi32(touch, entry));
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.i + m), _mm256_set1_epi32(static_cast<int>(i)));
   b.count = m + static_cast<std::size_t>(_mm_popcnt_u32(touch));
 
-  // Springs of the lanes out of contact, lane l being doubles 3l..3l+2 of the chunk's 24:
-  // bit 3l of `lane_x` for each broken lane l, then its three doubles.
-  const unsigned broken = static_cast<unsigned>(valid) & ~static_cast<unsigned>(touch);
-  const unsigned lane_x = _pdep_u32(broken, 0x249249u);
-  const unsigned words = lane_x | (lane_x << 1) | (lane_x << 2);
-  auto* spring = reinterpret_cast<double*>(list.shear + k);
-  _mm512_mask_storeu_pd(spring, static_cast<__mmask8>(words), none);
-  _mm512_mask_storeu_pd(spring + 8, static_cast<__mmask8>(words >> 8), none);
-  _mm512_mask_storeu_pd(spring + 16, static_cast<__mmask8>(words >> 16), none);
+  // Springs of the lanes out of contact, one by one: near entries are mostly touching.
+  for (unsigned broken = static_cast<unsigned>(valid) & ~static_cast<unsigned>(touch); broken != 0;
+       broken &= broken - 1)
+    list.shear[list.entry[k + static_cast<unsigned>(__builtin_ctz(broken))]] = {};
 }
 
 // The rest of slots [first, count): velocities, spins, masses and springs. Scalar on every

@@ -1,0 +1,49 @@
+#pragma once
+// The near list: the entries of the Verlet list whose two grains were within
+// r_i + r_j + near_skin when it was chosen, row by row and in list order.
+//
+// Why: the Verlet list must last for hundreds of steps, so its skin (0.2 <d>) holds about
+// three entries per grain for each one in contact, and the pair loop checked them all every
+// step. A near skin of a few hundredths keeps only the entries that can touch soon; the list
+// is re-chosen from the Verlet list, a pass over its entries that costs a fraction of a
+// step, whenever some grain has moved more than near_skin/2 since (then no two grains have
+// closed by more than near_skin, so a pair left out cannot touch yet), and after every build.
+//
+// The pair loop reads only these entries. It finds the same contacts in the same order as
+// over the whole list, so every force, sum and spring is the same bit for bit. A pair left
+// out is apart when chosen; its spring is zeroed then, as the check would have zeroed it.
+// The springs stay in the Verlet list (VerletList::shear), reached through `entry`.
+//
+// near_skin <= 0 or >= the list's skin keeps every entry (the near list is the whole list).
+#include <cstdint>
+#include <vector>
+
+#include "granflow/core/vec3.hpp"
+#include "granflow/neighbor/verlet_list.hpp"
+#include "granflow/state/particles.hpp"
+
+namespace granflow {
+
+struct NearList {
+  std::vector<std::uint32_t> row_start;  // size n_real + 1
+  std::vector<std::uint32_t> neighbor;   // grain j of each near entry (list.neighbor[entry])
+  std::vector<std::uint32_t> entry;      // its index in the Verlet list, where its spring is
+  std::vector<Vec3> ref_pos;             // real grains' positions when it was chosen
+  std::uint64_t list_build = ~std::uint64_t{0};  // VerletList::builds it was chosen from
+  double skin = 0;                       // the near skin it was chosen with
+  std::uint64_t choices = 0;             // times chosen (a performance counter, not state)
+
+  std::size_t num_entries() const { return neighbor.size(); }
+};
+
+// True when `near_skin` keeps every entry of a list of skin `list_skin`.
+inline bool near_keeps_all(double near_skin, double list_skin) { return near_skin <= 0.0 || near_skin >= list_skin; }
+
+// True when near was not chosen from this build of the list, or with another near skin.
+bool near_outdated(const NearList& near, const VerletList& list, double near_skin);
+
+// Chooses the near entries of `list` at the particles' current positions (ghosts included)
+// and zeroes the springs of the entries left out.
+void choose_near(NearList& near, VerletList& list, const Particles& p, double near_skin, double list_skin);
+
+}  // namespace granflow
