@@ -148,6 +148,10 @@ void expect_near_complete(const World& w, const char* where) {
         ASSERT_LT(near.entry[q - 1], e) << where << ": not in list order";
       }
       ASSERT_EQ(near.neighbor[q], w.list.neighbor[e]) << where;
+      ASSERT_EQ(near.first[q], i) << where;
+      if (near.touched[q] == 0) {
+        ASSERT_EQ(w.list.shear[e], Vec3{}) << where << ": near entry " << q << " has a spring but no flag";
+      }
       is_near[e] = 1;
       keys.push_back(pair_key(p.id[i], p.id[owner(p, near.neighbor[q])]));
     }

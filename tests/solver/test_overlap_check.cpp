@@ -25,9 +25,11 @@ constexpr std::uint32_t kBefore = 3;
 struct Row {
   World w;                 // the neighbours, then the row's own grain
   std::uint32_t centre;    // the row's grain index (not 0, so a stored 0 shows)
+  std::vector<std::uint32_t> first;     // grain i of each near entry: the centre's
   std::vector<std::uint32_t> neighbor;  // kBefore other near entries, then the chunk's n
   std::vector<std::uint32_t> entry;     // near entry q's Verlet-list entry: 2q + 1
   std::vector<Vec3> shear;              // the Verlet list's springs
+  std::vector<std::uint8_t> touched;    // every entry flagged: all springs nonzero
 };
 
 // Neighbours g = 1..n at x by g mod 4 from the centre (radius 0.5, at the origin):
@@ -49,6 +51,8 @@ Row make_row(std::uint32_t n, bool with_nan) {
   for (std::uint32_t e = 0; e < kBefore; ++e) r.neighbor.push_back(0);
   for (std::uint32_t e = 0; e < n; ++e) r.neighbor.push_back(n - e - 1);
   for (std::uint32_t q = 0; q < kBefore + n + 2; ++q) r.entry.push_back(2 * q + 1);
+  r.first.assign(kBefore + n + 2, r.centre);
+  r.touched.assign(kBefore + n + 2, 1);
   for (std::uint32_t e = 0; e < 2 * (kBefore + n + 2) + 1; ++e) r.shear.push_back({1.0 + e, 2.0, 3.0});
   return r;
 }
@@ -81,7 +85,8 @@ void check_level(SimdLevel level, std::uint32_t n, bool with_nan, std::size_t ta
   const Particles& p = r.w.particles;
   PairBatch b;
   b.count = taken;  // slots of earlier rows are kept
-  check_chunk(level, b, p, ListColumns{r.neighbor.data(), r.entry.data(), r.shear.data()}, r.centre, kBefore, n);
+  check_chunk(level, b, p, ListColumns{r.first.data(), r.neighbor.data(), r.entry.data(), r.touched.data(), r.shear.data()},
+              kBefore, n);
   ASSERT_EQ(b.count, taken + x.size()) << "n = " << n;
   for (std::size_t s = 0; s < x.size(); ++s) {
     const std::size_t m = taken + s;
@@ -119,6 +124,13 @@ void check_level(SimdLevel level, std::uint32_t n, bool with_nan, std::size_t ta
     const bool in_chunk = e % 2 == 1 && e / 2 >= kBefore && e / 2 < kBefore + n;
     if (!in_chunk || in_contact) EXPECT_EQ(r.shear[e], springs_before[e]) << "entry " << e << ", n = " << n;
     else EXPECT_EQ(r.shear[e], Vec3{}) << "entry " << e << ", n = " << n;
+  }
+  // each chunk entry's flag says whether it touches; the others keep theirs
+  for (std::uint32_t q = 0; q < r.touched.size(); ++q) {
+    bool in_contact = false;
+    for (std::uint32_t t : x) in_contact = in_contact || t == q;
+    const bool in_chunk = q >= kBefore && q < kBefore + n;
+    EXPECT_EQ(r.touched[q], !in_chunk || in_contact ? 1 : 0) << "near entry " << q << ", n = " << n;
   }
 }
 

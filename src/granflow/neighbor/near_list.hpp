@@ -9,10 +9,16 @@
 // step, whenever some grain has moved more than near_skin/2 since (then no two grains have
 // closed by more than near_skin, so a pair left out cannot touch yet), and after every build.
 //
-// The pair loop reads only these entries. It finds the same contacts in the same order as
-// over the whole list, so every force, sum and spring is the same bit for bit. A pair left
-// out is apart when chosen; its spring is zeroed then, as the check would have zeroed it.
-// The springs stay in the Verlet list (VerletList::shear), reached through `entry`.
+// The pair loop reads only these entries, as one flat list of pairs (i, j) that it checks
+// eight at a time across rows (one row holds ~2.5 near entries, so a chunk per row would
+// leave most of its lanes empty). It finds the same contacts in the same order as over the
+// whole list, so every force, sum and spring is the same bit for bit. A pair left out is
+// apart when chosen; its spring is zeroed then, as the check would have zeroed it. The
+// springs stay in the Verlet list (VerletList::shear), reached through `entry`.
+//
+// `touched` flags each near entry whose spring may be nonzero: it was in contact at the
+// last check (or had a spring when chosen). The check zeroes a spring only when a flagged
+// entry is found apart, instead of storing zeros for every entry apart every step.
 //
 // near_skin <= 0 or >= the list's skin keeps every entry (the near list is the whole list).
 #include <cstdint>
@@ -25,10 +31,16 @@
 namespace granflow {
 
 struct NearList {
-  std::vector<std::uint32_t> row_start;  // size n_real + 1
+  std::vector<std::uint32_t> row_start;  // size n_real + 1: row i's near entries start here
+  std::vector<std::uint32_t> first;      // grain i of each near entry (its row)
   std::vector<std::uint32_t> neighbor;   // grain j of each near entry (list.neighbor[entry])
   std::vector<std::uint32_t> entry;      // its index in the Verlet list, where its spring is
+  std::vector<std::uint8_t> touched;     // 1: its spring may be nonzero (see above)
   std::vector<Vec3> ref_pos;             // real grains' positions when it was chosen
+  // largest distance of a grain's ref_pos from its position at the list's build, <d>: while
+  // no grain has moved near_skin/2 since the choice, none has moved more than
+  // drift + near_skin/2 since the build (so the list needs no check while that is < skin/2)
+  double drift = 0;
   std::uint64_t list_build = ~std::uint64_t{0};  // VerletList::builds it was chosen from
   double skin = 0;                       // the near skin it was chosen with
   std::uint64_t choices = 0;             // times chosen (a performance counter, not state)
@@ -43,7 +55,9 @@ inline bool near_keeps_all(double near_skin, double list_skin) { return near_ski
 bool near_outdated(const NearList& near, const VerletList& list, double near_skin);
 
 // Chooses the near entries of `list` at the particles' current positions (ghosts included)
-// and zeroes the springs of the entries left out.
-void choose_near(NearList& near, VerletList& list, const Particles& p, double near_skin, double list_skin);
+// and zeroes the springs of the entries left out. list_ref: the real grains' positions at
+// the list's build (for `drift`).
+void choose_near(NearList& near, VerletList& list, const Particles& p, const std::vector<Vec3>& list_ref,
+                 double near_skin, double list_skin);
 
 }  // namespace granflow

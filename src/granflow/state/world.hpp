@@ -39,7 +39,7 @@ struct World {
   int sort_every = 20;        // reorder grains by cell every this many rebuilds (0: never)
   SimdLevel simd = detect_simd_level();  // level of the overlap check (core/simd_level.hpp): any gives the same results
   // near skin of the pair loop (neighbor/near_list.hpp), <d>: any value gives the same results
-  double near_skin = 0.05;
+  double near_skin = 0.02;
   VerletList list;
   NearList near;              // the entries of `list` the pair loop checks
   CellGrid grid;

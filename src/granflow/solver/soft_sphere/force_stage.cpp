@@ -82,9 +82,9 @@ void flush(PairBatch& b, const World& w, const ReactionSink& sink, Vec3* shear, 
 
 // Grain–grain contacts of the rows of range r: forces on grains [r.begin, r.end) summed
 // straight into the particle arrays, on other real grains and on ghosts into the spill.
-// Only the near entries of each row are checked (neighbor/near_list.hpp), in chunks of up
-// to kCheckChunk entries (overlap_check.hpp); the contact law runs on batches of contacts
-// (pair_batch.hpp).
+// Only the near entries of the rows are checked (neighbor/near_list.hpp), in chunks of up
+// to kCheckChunk consecutive entries across rows (overlap_check.hpp); the contact law runs
+// on batches of contacts (pair_batch.hpp).
 void pair_rows(World& w, const RowRange& r, ThreadSpill& spill, ContactStats& stats_out) {
   ContactStats stats;  // on the stack: adjacent per-thread slots would share a cache line
   PairBatch batch;     // on the stack, ~15 KB: nothing allocated per step
@@ -92,16 +92,15 @@ void pair_rows(World& w, const RowRange& r, ThreadSpill& spill, ContactStats& st
   // The vector check gathers with 32-bit indices 3 j: beyond that (~700 M grains) it is scalar.
   const bool small = 3 * p.size() < (std::size_t{1} << 31);
   const SimdLevel simd = small ? w.simd : SimdLevel::scalar;
-  const std::uint32_t* row_start = w.near.row_start.data();
-  const ListColumns list{w.near.neighbor.data(), w.near.entry.data(), w.list.shear.data()};
+  NearList& near = w.near;
+  const ListColumns list{near.first.data(), near.neighbor.data(), near.entry.data(), near.touched.data(),
+                         w.list.shear.data()};
   const ReactionSink sink{w.particles.force.data(), w.particles.torque.data(), spill.force.data(),
                           spill.torque.data(), r, static_cast<std::uint32_t>(p.n_real)};
-  for (std::uint32_t i = r.begin; i < r.end; ++i) {
-    const std::uint32_t end = row_start[i + 1];
-    for (std::uint32_t k = row_start[i]; k < end; k += kCheckChunk) {
-      if (batch.count > PairBatch::kSlots - kCheckChunk) flush(batch, w, sink, list.shear, stats);
-      check_chunk(simd, batch, p, list, i, k, std::min(kCheckChunk, end - k));
-    }
+  const std::uint32_t end = near.row_start[r.end];
+  for (std::uint32_t k = near.row_start[r.begin]; k < end; k += kCheckChunk) {
+    if (batch.count > PairBatch::kSlots - kCheckChunk) flush(batch, w, sink, list.shear, stats);
+    check_chunk(simd, batch, p, list, k, std::min(kCheckChunk, end - k));
   }
   flush(batch, w, sink, list.shear, stats);
   merge(stats_out, stats);
@@ -274,7 +273,8 @@ void forces_parallel(World& w, int threads) {
 }  // namespace
 
 void compute_forces(World& w) {
-  if (near_outdated(w.near, w.list, w.near_skin)) choose_near(w.near, w.list, w.particles, w.near_skin, w.skin);
+  if (near_outdated(w.near, w.list, w.near_skin))
+    choose_near(w.near, w.list, w.particles, w.ref_pos, w.near_skin, w.skin);
   const int threads = stage_threads(w.particles.n_real);
   forces_parallel(w, threads);
   const ThreadScratch& s = w.scratch;

@@ -35,34 +35,39 @@ void build_list(World& w, const std::vector<HistoryRecord>& history) {
   restore_history(w.list, p, history);
 }
 
-void choose_near_of(World& w) { choose_near(w.near, w.list, w.particles, w.near_skin, w.skin); }
+void choose_near_of(World& w) { choose_near(w.near, w.list, w.particles, w.ref_pos, w.near_skin, w.skin); }
 
-// Which of the two lists the motion since they were made has outdated (one pass over the
-// positions for both).
+// Which of the two lists the motion since they were made has outdated.
 struct Staleness {
   bool list = false;  // some grain moved more than skin/2 since the list's build
   bool near = false;  // some grain moved more than near_skin/2 since the near list's choice
 };
 
+// True when some grain moved more than near_skin/2 since the near list's choice.
+bool near_moved(const World& w) {
+  const Particles& p = w.particles;
+  const double limit2 = 0.25 * w.near_skin * w.near_skin;
+  const auto n = static_cast<std::ptrdiff_t>(p.n_real);
+  bool moved = false;
+#pragma omp parallel for schedule(static) reduction(|| : moved) num_threads(stage_threads(p.n_real))
+  for (std::ptrdiff_t i = 0; i < n; ++i) moved = moved || norm2(p.pos[i] - w.near.ref_pos[i]) > limit2;
+  return moved;
+}
+
+// One pass over the positions per step: while the near list holds, a grain has moved at
+// most drift + near_skin/2 since the list's build (near_list.hpp), so the list's own pass
+// is needed only when that bound reaches skin/2 or the near list is chosen again. The
+// list is rebuilt on exactly the steps a pass of its own would rebuild it.
 Staleness staleness(const World& w) {
   const Particles& p = w.particles;
   if (w.ref_pos.size() != p.n_real) return {true, true};
-  const bool near_outdated_now = near_outdated(w.near, w.list, w.near_skin) || w.near.ref_pos.size() != p.n_real;
-  const bool near_all = near_keeps_all(w.near_skin, w.skin);
-  if (near_outdated_now || near_all) return {needs_rebuild(w), near_outdated_now};
-  const double list_limit2 = 0.25 * w.skin * w.skin;
-  const double near_limit2 = 0.25 * w.near_skin * w.near_skin;
-  const auto n = static_cast<std::ptrdiff_t>(p.n_real);
-  bool list_moved = false;
-  bool near_moved = false;
-#pragma omp parallel for schedule(static) reduction(|| : list_moved, near_moved) num_threads(stage_threads(p.n_real))
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    list_moved = list_moved || norm2(p.pos[i] - w.ref_pos[i]) > list_limit2;
-    near_moved = near_moved || norm2(p.pos[i] - w.near.ref_pos[i]) > near_limit2;
-  }
-  return {list_moved, near_moved};
+  if (near_outdated(w.near, w.list, w.near_skin) || w.near.ref_pos.size() != p.n_real) return {needs_rebuild(w), true};
+  if (near_keeps_all(w.near_skin, w.skin)) return {needs_rebuild(w), false};
+  if (near_moved(w)) return {needs_rebuild(w), true};
+  // a relative margin of 1e-12 covers the rounding of the bound
+  const bool bounded = w.near.drift + 0.5 * w.near_skin <= 0.5 * w.skin * (1.0 - 1e-12);
+  return {!bounded && needs_rebuild(w), false};
 }
-
 }  // namespace
 
 bool needs_rebuild(const World& w) {
