@@ -157,5 +157,49 @@ TEST(OverlapCheck, VectorGathersTheSameEntries) {
   check_level(SimdLevel::avx512);
 }
 
+// One chunk over two rows, with the flags doing their job: rows A (grain at the origin) and
+// B (at x = 5), each with a touching and an apart neighbour. A's apart entry is flagged
+// (its contact just broke): its spring is zeroed. B's apart entry is not flagged, so the
+// check leaves its spring alone (here deliberately nonzero, to see that it is not written).
+void check_two_rows(SimdLevel level) {
+  World w;
+  const std::uint32_t a1 = test::add_grain(w, 0.5, {0.9, 0.0, 0.0}, {1.0, 0.0, 0.0});
+  const std::uint32_t a2 = test::add_grain(w, 0.5, {0.0, 1.5, 0.0});
+  const std::uint32_t b1 = test::add_grain(w, 0.5, {5.0, 0.0, 0.8}, {0.0, 0.0, -2.0});
+  const std::uint32_t b2 = test::add_grain(w, 0.5, {5.0, -1.2, 0.0});
+  const std::uint32_t a = test::add_grain(w, 0.5, {});
+  const std::uint32_t b = test::add_grain(w, 0.5, {5.0, 0.0, 0.0});
+  std::vector<std::uint32_t> first{a, a, b, b};
+  std::vector<std::uint32_t> neighbor{a1, a2, b1, b2};
+  std::vector<std::uint32_t> entry{10, 11, 12, 13};
+  std::vector<std::uint8_t> touched{1, 1, 0, 0};
+  std::vector<Vec3> shear(14, Vec3{0.5, 0.25, 0.125});
+  PairBatch batch;
+  check_chunk(level, batch, w.particles,
+              ListColumns{first.data(), neighbor.data(), entry.data(), touched.data(), shear.data()}, 0, 4);
+  ASSERT_EQ(batch.count, 2u);
+  EXPECT_EQ(batch.i[0], a);
+  EXPECT_EQ(batch.j[0], a1);
+  EXPECT_EQ(batch.entry[0], 10u);
+  EXPECT_EQ(batch.dx[0], -0.9);
+  EXPECT_EQ(batch.dvx[0], -1.0);
+  EXPECT_EQ(batch.i[1], b);
+  EXPECT_EQ(batch.j[1], b1);
+  EXPECT_EQ(batch.entry[1], 12u);
+  EXPECT_EQ(batch.dz[1], -0.8);
+  EXPECT_EQ(batch.dist2[1], 0.8 * 0.8);
+  EXPECT_EQ(batch.dvz[1], 2.0);
+  EXPECT_EQ(shear[11], Vec3{}) << "A's broken contact forgets its spring";
+  EXPECT_EQ(shear[13], (Vec3{0.5, 0.25, 0.125})) << "an unflagged entry is not written";
+  EXPECT_EQ(shear[10], (Vec3{0.5, 0.25, 0.125}));
+  EXPECT_EQ(shear[12], (Vec3{0.5, 0.25, 0.125}));
+  EXPECT_EQ(touched, (std::vector<std::uint8_t>{1, 0, 1, 0}));
+}
+
+TEST(OverlapCheck, OneChunkSpansTwoRows) {
+  check_two_rows(SimdLevel::scalar);
+  if (detect_simd_level() == SimdLevel::avx512) check_two_rows(SimdLevel::avx512);
+}
+
 }  // namespace
 }  // namespace granflow

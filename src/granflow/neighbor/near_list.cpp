@@ -2,8 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace granflow {
+
+namespace {
+constexpr Vec3 kZero{};
+}  // namespace
 
 bool near_outdated(const NearList& near, const VerletList& list, double near_skin) {
   return near.list_build != list.builds || near.skin != near_skin || near.row_start.size() != list.row_start.size();
@@ -34,7 +39,8 @@ void choose_near(NearList& near, VerletList& list, const Particles& p, const std
         near.first.push_back(i);
         near.neighbor.push_back(j);
         near.entry.push_back(k);
-        near.touched.push_back(list.shear[k] == Vec3{} ? 0 : 1);
+        // by the bits: a spring of -0 components is flagged too, so it is zeroed as before
+        near.touched.push_back(std::memcmp(&list.shear[k], &kZero, sizeof(Vec3)) == 0 ? 0 : 1);
       } else {
         list.shear[k] = {};
       }

@@ -74,6 +74,7 @@ World tile_along_x(const World& w, int copies) {
   out.contact = w.contact;
   out.skin = w.skin;
   out.sort_every = w.sort_every;
+  out.near_skin = w.near_skin;
   out.rebuilds = 0;  // a new world: its first rebuild sorts the copies by cell (neighbor_update.cpp)
   out.dt = w.dt;
   out.time = w.time;

@@ -107,12 +107,18 @@ void pair_rows(World& w, const RowRange& r, ThreadSpill& spill, ContactStats& st
 }
 
 // Splits the list rows into contiguous thread ranges of about equal cost; redone only
-// after a list rebuild. An entry in contact costs the contact law, one out of contact only
-// a distance check: weights 5 and 1, roughly their measured ratio. (Grains are sorted by
+// after a list rebuild. An entry in contact costs the contact law, a near one out of
+// contact only a distance check, one beyond the near reach nothing (the loop does not see
+// it): weights 5, 1 and 0, roughly their measured ratio. The near reach of the weights is
+// fixed at the default near skin, not read from World::near_skin: the split fixes how
+// forces are grouped into the spill buffers, hence their rounding, and the near skin must
+// not change results. (Grains are sorted by
 // cell, z slowest, so the dense bottom and the dilute top would otherwise land on
 // different threads.) Contact is judged at the reference positions of the build, so a
 // restarted run, which rebuilds the same list from them, makes the same split: the split
 // fixes how forces are grouped into the spill buffers, hence their rounding.
+constexpr double kCostReach = 0.02;  // <d>
+
 void split_rows(World& w, std::size_t ranges) {
   ThreadScratch& s = w.scratch;
   const Particles& p = w.particles;
@@ -130,7 +136,9 @@ void split_rows(World& w, std::size_t ranges) {
     for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
       const std::uint32_t j = list.neighbor[k];
       const double rsum = p.radius[i] + p.radius[j];
-      c += norm2(w.ref_pos[i] - ref_of(j)) < rsum * rsum ? 5.0 : 1.0;
+      const double d2 = norm2(w.ref_pos[i] - ref_of(j));
+      const double reach = rsum + kCostReach;
+      c += d2 < rsum * rsum ? 5.0 : (d2 < reach * reach ? 1.0 : 0.0);
     }
     cost[i + 1] = cost[i] + c;
   }

@@ -46,7 +46,8 @@ struct Staleness {
 // True when some grain moved more than near_skin/2 since the near list's choice.
 bool near_moved(const World& w) {
   const Particles& p = w.particles;
-  const double limit2 = 0.25 * w.near_skin * w.near_skin;
+  // a relative margin of 1e-12 covers the rounding of the distances
+  const double limit2 = 0.25 * w.near_skin * w.near_skin * (1.0 - 1e-12);
   const auto n = static_cast<std::ptrdiff_t>(p.n_real);
   bool moved = false;
 #pragma omp parallel for schedule(static) reduction(|| : moved) num_threads(stage_threads(p.n_real))
@@ -54,9 +55,9 @@ bool near_moved(const World& w) {
   return moved;
 }
 
-// One pass over the positions per step: while the near list holds, a grain has moved at
-// most drift + near_skin/2 since the list's build (near_list.hpp), so the list's own pass
-// is needed only when that bound reaches skin/2 or the near list is chosen again. The
+// One pass over the positions on most steps: while the near list holds, a grain has moved
+// at most drift + near_skin/2 since the list's build (near_list.hpp), so the list's own
+// pass is needed only when that bound reaches skin/2 or the near list is chosen again. The
 // list is rebuilt on exactly the steps a pass of its own would rebuild it.
 Staleness staleness(const World& w) {
   const Particles& p = w.particles;
