@@ -147,6 +147,7 @@ TEST(CdFocusSweeps, AFocusSweepIsSolveContactOnTheChosenContactsInOrder) {
 
 // A periodic heap run with slabs at ω = 1.8 and the given focus fraction.
 struct HeapRun {
+  std::uint64_t seed = 13;
   int layers = 8;
   double fraction = 0.08;
   int max_iterations = 2000;
@@ -162,7 +163,7 @@ struct HeapResult {
 };
 
 HeapResult run_heap(const HeapRun& r) {
-  HeapResult out{periodic_heap(r.layers == 8 ? 13 : 11, 14, r.layers), {}, SIZE_MAX};
+  HeapResult out{periodic_heap(r.seed, 14, r.layers), {}, SIZE_MAX};
   out.world.simd = r.level;
   ContactDynamicsState st;
   cd_prepare(out.world, st);
@@ -210,8 +211,8 @@ TEST(CdFocusSweeps, NoneAfterTheLastSweep) {
 // The focus sweeps run on one thread between the threaded full sweeps: 1 and 2 threads
 // give the same bits (a heap with enough contacts for two threads, as in test_slab_order).
 TEST(CdFocusSweeps, OneAndTwoThreadsAreBitIdentical) {
-  const HeapResult one = run_heap({.layers = 10, .max_iterations = 300, .threads = 1, .steps = 15});
-  const HeapResult two = run_heap({.layers = 10, .max_iterations = 300, .threads = 2, .steps = 15});
+  const HeapResult one = run_heap({.seed = 11, .layers = 10, .max_iterations = 300, .threads = 1, .steps = 15});
+  const HeapResult two = run_heap({.seed = 11, .layers = 10, .max_iterations = 300, .threads = 2, .steps = 15});
   ASSERT_GE(one.fewest_contacts, 1024u) << "below 1 024 contacts a step uses one thread";
   expect_same_motion(one.world, two.world);
   EXPECT_EQ(one.counters.total_iterations, two.counters.total_iterations);

@@ -109,23 +109,30 @@ void expect_list_exact(const World& w, const char* where) {
   EXPECT_LE(w.grid.num_cells(), 2 * p.size() + 64) << where;
 }
 
+// `keys` (sorted pair keys of a list) holds every pair that can have closed in to contact
+// since the grains were at `ref`, i.e. |x_i - x_j| < r_i + r_j + reach - |D_i| - |D_j| with
+// D the motion since, and so every overlapping pair. `what` names the list in messages.
+void expect_no_pair_missing(const World& w, const std::vector<std::uint64_t>& keys, const std::vector<Vec3>& ref,
+                            double reach, const char* what, const char* where) {
+  const Particles& p = w.particles;
+  std::vector<double> moved(p.n_real);
+  for (std::size_t i = 0; i < p.n_real; ++i) {
+    moved[i] = norm(p.pos[i] - ref[i]);
+    ASSERT_LE(moved[i], 0.5 * reach + 1e-12) << where << ": the " << what << " should have been made again";
+  }
+  const BrutePairs must = brute_pairs(w, [&](std::size_t i, std::size_t j) { return reach - moved[i] - moved[j]; });
+  std::vector<std::uint64_t> missing;
+  std::set_difference(must.within.begin(), must.within.end(), keys.begin(), keys.end(), std::back_inserter(missing));
+  EXPECT_TRUE(missing.empty()) << where << ": " << missing.size() << " pairs within reach are not in the " << what
+                               << ", first " << describe(missing);
+  EXPECT_TRUE(std::includes(keys.begin(), keys.end(), must.overlapping.begin(), must.overlapping.end()))
+      << where << ": an overlapping pair is missing from the " << what;
+}
+
 // Checks the list between builds: no pair that can have closed in to contact is missing.
 void expect_no_missed_pair(const World& w, const char* where) {
   const Particles& p = w.particles;
-  const std::vector<std::uint64_t> listed = listed_pairs(w);
-  std::vector<double> moved(p.n_real);
-  for (std::size_t i = 0; i < p.n_real; ++i) {
-    moved[i] = norm(p.pos[i] - w.ref_pos[i]);
-    ASSERT_LE(moved[i], 0.5 * w.skin + 1e-12) << where << ": the list should have been rebuilt";
-  }
-  const BrutePairs must = brute_pairs(w, [&](std::size_t i, std::size_t j) { return w.skin - moved[i] - moved[j]; });
-  std::vector<std::uint64_t> missing;
-  std::set_difference(must.within.begin(), must.within.end(), listed.begin(), listed.end(),
-                      std::back_inserter(missing));
-  EXPECT_TRUE(missing.empty()) << where << ": " << missing.size() << " pairs within reach are not listed, first "
-                               << describe(missing);
-  EXPECT_TRUE(std::includes(listed.begin(), listed.end(), must.overlapping.begin(), must.overlapping.end()))
-      << where << ": an overlapping pair is missing from the list";
+  expect_no_pair_missing(w, listed_pairs(w), w.ref_pos, w.skin, "list", where);
   const Vec3 period{w.domain.lx, 0, 0};
   for (std::size_t g = p.n_real; g < p.size(); ++g)
     ASSERT_EQ(p.pos[g], p.pos[p.ghost_owner[g - p.n_real]] - period) << where;
@@ -165,19 +172,7 @@ void expect_near_complete(const World& w, const char* where) {
     EXPECT_EQ(near.num_entries(), w.list.num_entries()) << where;
     return;
   }
-  std::vector<double> moved(p.n_real);
-  for (std::size_t i = 0; i < p.n_real; ++i) {
-    moved[i] = norm(p.pos[i] - near.ref_pos[i]);
-    ASSERT_LE(moved[i], 0.5 * w.near_skin + 1e-12) << where << ": the near list should have been chosen again";
-  }
-  const BrutePairs must =
-      brute_pairs(w, [&](std::size_t i, std::size_t j) { return w.near_skin - moved[i] - moved[j]; });
-  std::vector<std::uint64_t> missing;
-  std::set_difference(must.within.begin(), must.within.end(), keys.begin(), keys.end(), std::back_inserter(missing));
-  EXPECT_TRUE(missing.empty()) << where << ": " << missing.size() << " pairs within the near reach are not near, first "
-                               << describe(missing);
-  EXPECT_TRUE(std::includes(keys.begin(), keys.end(), must.overlapping.begin(), must.overlapping.end()))
-      << where << ": an overlapping pair is not near";
+  expect_no_pair_missing(w, keys, near.ref_pos, w.near_skin, "near list", where);
 }
 
 // A grain's state keyed by id, to see that a cell sort only renames array slots.

@@ -4,6 +4,7 @@
 
 #include <omp.h>
 
+#include "granflow/solver/soft_sphere/neighbor_update.hpp"
 #include "granflow/solver/soft_sphere/overlap_check.hpp"
 #include "granflow/solver/soft_sphere/pair_batch.hpp"
 #include "granflow/solver/soft_sphere/threading.hpp"
@@ -281,8 +282,7 @@ void forces_parallel(World& w, int threads) {
 }  // namespace
 
 void compute_forces(World& w) {
-  if (near_outdated(w.near, w.list, w.near_skin))
-    choose_near(w.near, w.list, w.particles, w.ref_pos, w.near_skin, w.skin);
+  if (near_outdated(w.near, w.list, w.near_skin)) choose_near(w);
   const int threads = stage_threads(w.particles.n_real);
   forces_parallel(w, threads);
   const ThreadScratch& s = w.scratch;

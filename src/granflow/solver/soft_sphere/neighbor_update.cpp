@@ -35,7 +35,14 @@ void build_list(World& w, const std::vector<HistoryRecord>& history) {
   restore_history(w.list, p, history);
 }
 
-void choose_near_of(World& w) { choose_near(w.near, w.list, w.particles, w.ref_pos, w.near_skin, w.skin); }
+// True when some real grain is farther than sqrt(limit2) from its position in `ref`.
+bool moved_beyond(const Particles& p, const std::vector<Vec3>& ref, double limit2) {
+  const auto n = static_cast<std::ptrdiff_t>(p.n_real);
+  bool moved = false;
+#pragma omp parallel for schedule(static) reduction(|| : moved) num_threads(stage_threads(p.n_real))
+  for (std::ptrdiff_t i = 0; i < n; ++i) moved = moved || norm2(p.pos[i] - ref[i]) > limit2;
+  return moved;
+}
 
 // Which of the two lists the motion since they were made has outdated.
 struct Staleness {
@@ -45,14 +52,8 @@ struct Staleness {
 
 // True when some grain moved more than near_skin/2 since the near list's choice.
 bool near_moved(const World& w) {
-  const Particles& p = w.particles;
   // a relative margin of 1e-12 covers the rounding of the distances
-  const double limit2 = 0.25 * w.near_skin * w.near_skin * (1.0 - 1e-12);
-  const auto n = static_cast<std::ptrdiff_t>(p.n_real);
-  bool moved = false;
-#pragma omp parallel for schedule(static) reduction(|| : moved) num_threads(stage_threads(p.n_real))
-  for (std::ptrdiff_t i = 0; i < n; ++i) moved = moved || norm2(p.pos[i] - w.near.ref_pos[i]) > limit2;
-  return moved;
+  return moved_beyond(w.particles, w.near.ref_pos, 0.25 * w.near_skin * w.near_skin * (1.0 - 1e-12));
 }
 
 // One pass over the positions on most steps: while the near list holds, a grain has moved
@@ -74,13 +75,10 @@ Staleness staleness(const World& w) {
 bool needs_rebuild(const World& w) {
   const Particles& p = w.particles;
   if (w.ref_pos.size() != p.n_real) return true;
-  const double limit2 = 0.25 * w.skin * w.skin;
-  const auto n = static_cast<std::ptrdiff_t>(p.n_real);
-  bool moved = false;
-#pragma omp parallel for schedule(static) reduction(|| : moved) num_threads(stage_threads(p.n_real))
-  for (std::ptrdiff_t i = 0; i < n; ++i) moved = moved || norm2(p.pos[i] - w.ref_pos[i]) > limit2;
-  return moved;
+  return moved_beyond(p, w.ref_pos, 0.25 * w.skin * w.skin);
 }
+
+void choose_near(World& w) { choose_near(w.near, w.list, w.particles, w.ref_pos, w.near_skin, w.skin); }
 
 void rebuild_neighbors(World& w) {
   Particles& p = w.particles;
@@ -90,7 +88,7 @@ void rebuild_neighbors(World& w) {
   if (w.sort_every > 0 && w.rebuilds % static_cast<std::uint64_t>(w.sort_every) == 0) sort_by_cell(w);
   w.ref_pos.assign(p.pos.begin(), p.pos.begin() + static_cast<std::ptrdiff_t>(p.n_real));
   build_list(w, history);
-  choose_near_of(w);
+  choose_near(w);
   ++w.rebuilds;
 }
 
@@ -100,7 +98,7 @@ void rebuild_from_reference(World& w, const std::vector<HistoryRecord>& history)
   build_list(w, history);
   std::copy(current.begin(), current.end(), p.pos.begin());
   refresh_ghosts(p, w.domain);
-  choose_near_of(w);
+  choose_near(w);
 }
 
 void update_neighbors(World& w) {
@@ -110,7 +108,7 @@ void update_neighbors(World& w) {
     return;
   }
   refresh_ghosts(w.particles, w.domain);
-  if (stale.near) choose_near_of(w);
+  if (stale.near) choose_near(w);
 }
 
 }  // namespace granflow
