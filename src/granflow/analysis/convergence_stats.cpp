@@ -1,0 +1,79 @@
+#include "granflow/analysis/convergence_stats.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "granflow/core/error.hpp"
+#include "granflow/io/profile_csv.hpp"
+
+namespace granflow {
+
+namespace {
+
+// The integer a column holds (sweeps, the converged flag): InputError at a fraction.
+int whole(double v, const CsvTable& t, std::size_t row, const char* column) {
+  if (!(v >= 0.0) || v != std::floor(v) || v > 1e9)
+    throw InputError(fmt::format("{}:{}", t.file.string(), t.lines[row]),
+                     fmt::format("column '{}': {} is not a count", column, v));
+  return static_cast<int>(v);
+}
+
+}  // namespace
+
+ConvergenceStats convergence_stats(const std::filesystem::path& solver_csv, const ConvergenceWindow& window) {
+  const CsvTable t = read_csv_table(solver_csv);
+  const std::vector<double> time = t.numbers("time"), sweeps = t.numbers("iterations"),
+                            converged = t.numbers("converged"), contacts = t.numbers("contacts"),
+                            active = t.numbers("active"), penetration = t.numbers("max_penetration");
+  ConvergenceStats s;
+  double sum_sweeps = 0, sum_contacts = 0, sum_active = 0;
+  for (std::size_t r = 0; r < time.size(); ++r) {
+    if (time[r] < window.from || time[r] > window.to) continue;
+    const int n = whole(sweeps[r], t, r, "iterations");
+    const int ok = whole(converged[r], t, r, "converged");
+    if (s.steps == 0) s.first_time = time[r];
+    s.last_time = time[r];
+    ++s.steps;
+    sum_sweeps += n;
+    sum_contacts += contacts[r];
+    sum_active += active[r];
+    if (n > s.max_sweeps) {
+      s.max_sweeps = n;
+      s.max_sweeps_time = time[r];
+    }
+    if (n > window.budget) ++s.over_budget;
+    if (ok == 0) ++s.capped;
+    s.max_penetration = std::max(s.max_penetration, penetration[r]);
+    ++s.histogram[std::min<std::size_t>(std::bit_width(static_cast<unsigned>(n)), s.histogram.size() - 1)];
+  }
+  if (s.steps == 0)
+    throw InputError(solver_csv.string(), fmt::format("no step between t = {} and t = {}", window.from, window.to));
+  const auto n = static_cast<double>(s.steps);
+  s.mean_sweeps = sum_sweeps / n;
+  s.mean_contacts = sum_contacts / n;
+  s.mean_active = sum_active / n;
+  return s;
+}
+
+std::string format_convergence(const ConvergenceStats& s, const ConvergenceWindow& window) {
+  std::string hist;
+  for (std::size_t b = 0; b < s.histogram.size(); ++b) {
+    if (s.histogram[b] == 0) continue;
+    const std::uint64_t lo = b == 0 ? 0 : (1ULL << (b - 1)), hi = b == 0 ? 0 : (1ULL << b) - 1;
+    hist += fmt::format(" [{}-{}]:{}", lo, hi, s.histogram[b]);
+  }
+  return fmt::format(
+      "steps: {} (t = {} to {})\n"
+      "sweeps per step: mean {:.1f}, max {} (t = {})\n"
+      "steps over {} sweeps: {} ({:.2f} %), capped (not converged): {}\n"
+      "contacts per step: {:.0f} candidates, {:.0f} active; largest interpenetration {:.3g} <d>\n"
+      "histogram of sweeps per step:{}\n",
+      s.steps, s.first_time, s.last_time, s.mean_sweeps, s.max_sweeps, s.max_sweeps_time, window.budget,
+      s.over_budget, 100.0 * static_cast<double>(s.over_budget) / static_cast<double>(s.steps), s.capped,
+      s.mean_contacts, s.mean_active, s.max_penetration, hist);
+}
+
+}  // namespace granflow

@@ -1,0 +1,43 @@
+#pragma once
+// How the contact-dynamics solver converged over part of a run, from the run's solver.csv
+// (one row per step: sweeps, deciding norm, converged, contacts…; stepper.hpp writes it):
+// what issue 5 asks to report (the histogram of sweeps per step, the slowest step, how many
+// steps stay within a sweep budget), for a window of time such as the steady state only.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace granflow {
+
+struct ConvergenceWindow {
+  double from = -1e300;  // time of the first step counted (inclusive), sqrt(<d>/g)
+  double to = 1e300;     // time of the last (inclusive)
+  int budget = 300;      // sweeps: steps above it are counted
+};
+
+struct ConvergenceStats {
+  std::uint64_t steps = 0;
+  double first_time = 0, last_time = 0;  // of the steps counted
+  double mean_sweeps = 0;
+  int max_sweeps = 0;
+  double max_sweeps_time = 0;            // the slowest step's time
+  std::uint64_t over_budget = 0;         // steps with more sweeps than the window's budget
+  std::uint64_t capped = 0;              // steps that hit max_iterations (converged = 0)
+  double mean_contacts = 0;              // candidate contacts per step
+  double mean_active = 0;                // with a nonzero impulse
+  double max_penetration = 0;            // <d>
+  // steps with sweeps in [2^(b-1), 2^b) for b >= 1, bin 0: zero sweeps
+  std::vector<std::uint64_t> histogram = std::vector<std::uint64_t>(33, 0);
+};
+
+// The statistics of the rows of `solver_csv` whose time is in the window. InputError
+// naming "file:line" for a missing column or a cell that is not a number, and naming the
+// file when no row falls in the window.
+ConvergenceStats convergence_stats(const std::filesystem::path& solver_csv, const ConvergenceWindow& window);
+
+// A few lines of text: the window, mean and slowest step, steps over the budget and
+// capped, contacts, the histogram.
+std::string format_convergence(const ConvergenceStats& s, const ConvergenceWindow& window);
+
+}  // namespace granflow

@@ -1,0 +1,93 @@
+// convergence_stats on small solver.csv files written here: every number is counted by hand.
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "granflow/analysis/convergence_stats.hpp"
+#include "granflow/core/error.hpp"
+
+namespace granflow {
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* kHeader = "step,time,iterations,error,converged,contacts,active,colours,serial,max_penetration\n";
+
+fs::path write_log(const std::string& name, const std::string& rows) {
+  const fs::path dir = fs::temp_directory_path() / ("granflow_convergence_" + name);
+  fs::create_directories(dir);
+  std::ofstream(dir / "solver.csv") << "# contact dynamics, one row per step\n" << kHeader << rows;
+  return dir / "solver.csv";
+}
+
+// Sweeps 5, 40, 310, 1000 (capped), 64 at t = 0.1 … 0.5.
+const char* kRows =
+    "1,0.1,5,0,1,100,50,2,3,0.001\n"
+    "2,0.2,40,1e-4,1,110,60,2,3,0.002\n"
+    "3,0.3,310,1.6e-4,1,120,70,2,3,0.004\n"
+    "4,0.4,1000,3e-3,0,130,80,2,3,0.003\n"
+    "5,0.5,64,1e-4,1,140,90,2,3,0.001\n";
+
+TEST(ConvergenceStats, CountsTheWholeLog) {
+  const ConvergenceStats s = convergence_stats(write_log("whole", kRows), {});
+  EXPECT_EQ(s.steps, 5u);
+  EXPECT_DOUBLE_EQ(s.mean_sweeps, (5 + 40 + 310 + 1000 + 64) / 5.0);
+  EXPECT_EQ(s.max_sweeps, 1000);
+  EXPECT_DOUBLE_EQ(s.max_sweeps_time, 0.4);
+  EXPECT_EQ(s.over_budget, 2u);  // 310 and 1000 > 300
+  EXPECT_EQ(s.capped, 1u);
+  EXPECT_DOUBLE_EQ(s.mean_contacts, 120.0);
+  EXPECT_DOUBLE_EQ(s.mean_active, 70.0);
+  EXPECT_DOUBLE_EQ(s.max_penetration, 0.004);
+  // bins [2^(b-1), 2^b): 5 -> b = 3, 40 -> 6, 64 -> 7, 310 -> 9, 1000 -> 10
+  for (std::size_t b = 0; b < s.histogram.size(); ++b) {
+    const bool filled = b == 3 || b == 6 || b == 7 || b == 9 || b == 10;
+    EXPECT_EQ(s.histogram[b], filled ? 1u : 0u) << "bin " << b;
+  }
+}
+
+TEST(ConvergenceStats, CountsOnlyTheWindowAndItsBudget) {
+  ConvergenceWindow w;
+  w.from = 0.2;
+  w.to = 0.3;
+  w.budget = 39;
+  const ConvergenceStats s = convergence_stats(write_log("window", kRows), w);
+  EXPECT_EQ(s.steps, 2u);
+  EXPECT_DOUBLE_EQ(s.first_time, 0.2);
+  EXPECT_DOUBLE_EQ(s.last_time, 0.3);
+  EXPECT_DOUBLE_EQ(s.mean_sweeps, 175.0);
+  EXPECT_EQ(s.over_budget, 2u);
+  EXPECT_EQ(s.capped, 0u);
+  const std::string text = format_convergence(s, w);
+  EXPECT_NE(text.find("mean 175.0, max 310"), std::string::npos) << text;
+  EXPECT_NE(text.find("[32-63]:1 [256-511]:1"), std::string::npos) << text;
+}
+
+std::string error_of(const fs::path& file, const ConvergenceWindow& w = {}) {
+  try {
+    convergence_stats(file, w);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(ConvergenceStats, NamesTheBadLineAndTheEmptyWindow) {
+  // line 1 comment, 2 header, 3 and 4 rows
+  const std::string bad = error_of(write_log("bad", "1,0.1,5,0,1,100,50,2,3,0\n2,0.2,4.5,0,1,100,50,2,3,0\n"));
+  EXPECT_NE(bad.find("solver.csv:4"), std::string::npos) << bad;
+  EXPECT_NE(bad.find("iterations"), std::string::npos) << bad;
+  const std::string text = error_of(write_log("text", "1,0.1,five,0,1,100,50,2,3,0\n"));
+  EXPECT_NE(text.find("solver.csv:3"), std::string::npos) << text;
+  ConvergenceWindow late;
+  late.from = 10.0;
+  const std::string empty = error_of(write_log("empty", kRows), late);
+  EXPECT_NE(empty.find("no step between"), std::string::npos) << empty;
+  EXPECT_NE(error_of(fs::temp_directory_path() / "granflow_convergence_none" / "solver.csv").find("cannot open"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace granflow
