@@ -35,17 +35,19 @@ struct BenchArgs {
 
 // The --simd choice: "auto" is the CPU's best; a level the CPU lacks is refused.
 SimdLevel simd_level_of(const std::string& name) {
-  const SimdLevel best = detect_simd_level();
-  if (name == "auto") return best;
+  if (name == "auto") return detect_simd_level();
   if (name == "scalar") return SimdLevel::scalar;
+  if (name == "avx2") {
+    if (!cpu_runs(SimdLevel::avx2)) throw InputError("bench --simd", "this CPU has no AVX2");
+    return SimdLevel::avx2;
+  }
   if (name == "avx512") {
-    if (best != SimdLevel::avx512) throw InputError("bench --simd", "this CPU has no AVX-512 (F, VL and BMI2)");
+    if (!cpu_runs(SimdLevel::avx512)) throw InputError("bench --simd", "this CPU has no AVX-512 (F, VL and BMI2)");
     return SimdLevel::avx512;
   }
-  throw InputError("bench --simd", fmt::format("must be auto, scalar or avx512, got \"{}\"", name));
+  throw InputError("bench --simd", fmt::format("must be auto, scalar, avx2 or avx512, got \"{}\"", name));
 }
 
-const char* simd_name(SimdLevel s) { return s == SimdLevel::avx512 ? "avx512" : "scalar"; }
 
 // A bench state is a checkpoint with an empty run record in the current format (the
 // literal written before was a run record of granflow before the append-only logs).
@@ -81,7 +83,7 @@ Command add_bench_command(CLI::App& app) {
   sub->add_option("--near-skin", args->near_skin,
                   "Near skin of the pair loop, <d> (neighbor/near_list.hpp; same results; 0: check the whole list; "
                   "default: the built-in one)");
-  sub->add_option("--simd", args->simd, "Level of the overlap check: auto, scalar or avx512 (same results; the contact law always takes the CPU's best clone)")
+  sub->add_option("--simd", args->simd, "Level of the overlap check: auto, scalar, avx2 or avx512 (same results; at avx2 the check runs scalar, and the contact law always takes the CPU's best clone)")
       ->capture_default_str();
   return [args]() {
     if (args->threads > 0) omp_set_num_threads(args->threads);

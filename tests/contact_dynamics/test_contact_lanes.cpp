@@ -180,20 +180,22 @@ TEST(CdContactLanes, SweepEqualsTheContactByContactSweep) {
       EXPECT_GT(*std::max_element(scalar.residual.begin(), scalar.residual.end()), 0.0);
       EXPECT_GT(scalar.sums.active, 200u);
       EXPECT_GT(scalar.sums.sum_dvdv, 0.0);  // the disturbance left work to do
-      if (detect_simd_level() != SimdLevel::avx512) {
-        std::printf("this CPU has no AVX-512: the vector level is not checked\n");
-        continue;
+      for (const SimdLevel level : kVectorLevels) {
+        if (!cpu_runs(level)) {
+          std::printf("this CPU has no %s: that level is not checked\n", simd_name(level));
+          continue;
+        }
+        const Swept vector = sweep_in_lanes(st, relax, level);
+        expect_same_bits(scalar, vector);
+        expect_same_sums(scalar.sums, vector.sums);
+        EXPECT_EQ(std::memcmp(scalar.residual.data(), vector.residual.data(), scalar.residual.size() * sizeof(double)), 0);
       }
-      const Swept vector = sweep_in_lanes(st, relax, SimdLevel::avx512);
-      expect_same_bits(scalar, vector);
-      expect_same_sums(scalar.sums, vector.sums);
-      EXPECT_EQ(std::memcmp(scalar.residual.data(), vector.residual.data(), scalar.residual.size() * sizeof(double)), 0);
     }
   }
 }
 
-TEST(CdContactLanes, RunsAtBothLevelsAreBitIdentical) {
-  if (detect_simd_level() != SimdLevel::avx512) GTEST_SKIP() << "this CPU has no AVX-512";
+TEST(CdContactLanes, RunsAtEveryLevelAreBitIdentical) {
+  if (!cpu_runs(SimdLevel::avx2)) GTEST_SKIP() << "this CPU has no vector level";
   for (const CdOrder order : {CdOrder::Slabs, CdOrder::RandomColours}) {
     const auto run = [order](SimdLevel level) {
       World w = periodic_heap(13, 14, 8);
@@ -208,10 +210,13 @@ TEST(CdContactLanes, RunsAtBothLevelsAreBitIdentical) {
       return std::make_pair(w, st.counters.total_iterations);
     };
     const auto [a, sweeps_a] = run(SimdLevel::scalar);
-    const auto [b, sweeps_b] = run(SimdLevel::avx512);
-    expect_same_motion(a, b);
-    EXPECT_EQ(sweeps_a, sweeps_b);
     EXPECT_GT(sweeps_a, 10u * 5u);
+    for (const SimdLevel level : kVectorLevels) {
+      if (!cpu_runs(level)) continue;
+      const auto [b, sweeps_b] = run(level);
+      expect_same_motion(a, b);
+      EXPECT_EQ(sweeps_a, sweeps_b);
+    }
   }
 }
 

@@ -188,13 +188,15 @@ TEST(CdFocusSweeps, CutTheSweepsOfASettledHeapAndAgreeAtBothLevels) {
               static_cast<unsigned long long>(plain.counters.total_iterations),
               static_cast<unsigned long long>(focus.counters.total_iterations));
   EXPECT_LT(focus.counters.total_iterations, plain.counters.total_iterations);
-  if (detect_simd_level() != SimdLevel::avx512) {
-    std::printf("this CPU has no AVX-512: the vector level is not checked\n");
-    return;
+  for (const SimdLevel level : kVectorLevels) {
+    if (!cpu_runs(level)) {
+      std::printf("this CPU has no %s: that level is not checked\n", simd_name(level));
+      continue;
+    }
+    const HeapResult vector = run_heap({.level = level});
+    expect_same_motion(focus.world, vector.world);
+    EXPECT_EQ(focus.counters.total_iterations, vector.counters.total_iterations);
   }
-  const HeapResult vector = run_heap({.level = SimdLevel::avx512});
-  expect_same_motion(focus.world, vector.world);
-  EXPECT_EQ(focus.counters.total_iterations, vector.counters.total_iterations);
 }
 
 // A step capped at its first check never runs focus sweeps (a capped step ends on a full

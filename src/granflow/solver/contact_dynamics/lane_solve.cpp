@@ -6,6 +6,7 @@
 
 #include <immintrin.h>
 
+#include "granflow/solver/contact_dynamics/lane_solve_avx2.hpp"
 #include "granflow/solver/contact_dynamics/local_solve.hpp"
 
 namespace granflow {
@@ -258,6 +259,8 @@ void sweep_lanes(SimdLevel level, CdLanes* first, CdLanes* last, double* residua
   if (level == SimdLevel::avx512) {
     if (check) sweep_avx512<true>(first, last, residual, vel, relax, lane);
     else sweep_avx512<false>(first, last, residual, vel, relax, lane);
+  } else if (level == SimdLevel::avx2) {
+    sweep_lanes_avx2(first, last, residual, vel, relax, check, lane);
   } else {
     if (check) sweep_scalar<true>(first, last, residual, vel, relax, lane);
     else sweep_scalar<false>(first, last, residual, vel, relax, lane);

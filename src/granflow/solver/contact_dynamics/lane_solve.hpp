@@ -1,7 +1,8 @@
 #pragma once
 // The local solve of local_solve.hpp on a batch of up to eight independent contacts
-// (contact_lanes.hpp): with AVX-512, one contact per vector lane; otherwise lane by lane
-// with solve_contact itself.
+// (contact_lanes.hpp): with AVX-512, one contact per vector lane; with AVX2, the batch as
+// two halves of four lanes (lane_solve_avx2.hpp); otherwise lane by lane with solve_contact
+// itself.
 //
 // Both levels give the same bits. The vector code does each lane's operations in the
 // scalar code's order, nothing is contracted to FMA (-ffp-contract=off), and the check

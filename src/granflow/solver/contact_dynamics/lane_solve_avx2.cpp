@@ -1,0 +1,262 @@
+#include "granflow/solver/contact_dynamics/lane_solve_avx2.hpp"
+
+#include <cstdint>
+
+#include <immintrin.h>
+
+namespace granflow {
+
+namespace {
+
+constexpr int kHalf = 4;  // lanes of a 256-bit vector of doubles
+
+struct V3 {
+  __m256d x, y, z;
+};
+
+[[gnu::target("avx2")]] inline __m256d dot(const V3& a, const V3& b) {
+  return _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(a.x, b.x), _mm256_mul_pd(a.y, b.y)), _mm256_mul_pd(a.z, b.z));
+}
+
+// a × b, in cross()'s order of operations
+[[gnu::target("avx2")]] inline V3 cross(const V3& a, const V3& b) {
+  return {_mm256_sub_pd(_mm256_mul_pd(a.y, b.z), _mm256_mul_pd(a.z, b.y)),
+          _mm256_sub_pd(_mm256_mul_pd(a.z, b.x), _mm256_mul_pd(a.x, b.z)),
+          _mm256_sub_pd(_mm256_mul_pd(a.x, b.y), _mm256_mul_pd(a.y, b.x))};
+}
+
+[[gnu::target("avx2")]] inline __m256d negate(__m256d a) { return _mm256_xor_pd(a, _mm256_set1_pd(-0.0)); }
+
+// lane ? b : a
+[[gnu::target("avx2")]] inline __m256d select(__m256d mask, __m256d a, __m256d b) { return _mm256_blendv_pd(a, b, mask); }
+
+// Four rows of four doubles into four columns, in place (its own inverse).
+[[gnu::target("avx2")]] inline void transpose4(__m256d& r0, __m256d& r1, __m256d& r2, __m256d& r3) {
+  const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
+  const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
+  r0 = _mm256_permute2f128_pd(t0, t2, 0x20);
+  r1 = _mm256_permute2f128_pd(t1, t3, 0x20);
+  r2 = _mm256_permute2f128_pd(t0, t2, 0x31);
+  r3 = _mm256_permute2f128_pd(t1, t3, 0x31);
+}
+
+// The records (v, ω, 1/m, 1/I: eight doubles) of four grains as eight field vectors, and back.
+struct Fields {
+  __m256d f[8];
+};
+
+[[gnu::target("avx2")]] inline Fields load_grains(const SolverGrain* grains, const std::uint32_t* index) {
+  Fields g;
+  for (int l = 0; l < kHalf; ++l) {
+    const auto* rec = reinterpret_cast<const double*>(grains + index[l]);
+    g.f[l] = _mm256_load_pd(rec);
+    g.f[kHalf + l] = _mm256_load_pd(rec + kHalf);
+  }
+  transpose4(g.f[0], g.f[1], g.f[2], g.f[3]);  // v.x v.y v.z ω.x
+  transpose4(g.f[4], g.f[5], g.f[6], g.f[7]);  // ω.y ω.z 1/m 1/I
+  return g;
+}
+
+// Writes back the records of the lanes whose bit is set in `mask`.
+[[gnu::target("avx2")]] inline void store_grains(Fields g, SolverGrain* grains, const std::uint32_t* index, unsigned mask) {
+  transpose4(g.f[0], g.f[1], g.f[2], g.f[3]);
+  transpose4(g.f[4], g.f[5], g.f[6], g.f[7]);
+  for (int l = 0; l < kHalf; ++l) {
+    if (((mask >> l) & 1u) == 0) continue;
+    auto* rec = reinterpret_cast<double*>(grains + index[l]);
+    _mm256_store_pd(rec, g.f[l]);
+    _mm256_store_pd(rec + kHalf, g.f[kHalf + l]);
+  }
+}
+
+// What a half's contacts are, loaded once (lanes at `at` = 0 or 4 of the batch's fields).
+struct LaneContacts {
+  V3 n, rt;
+  __m256d rn, arm_i, arm_j, inv_wnn, inv_wtt, mu, bias;
+};
+
+[[gnu::target("avx2")]] inline LaneContacts load(const CdLanes& b, int at) {
+  return {{_mm256_load_pd(b.nx + at), _mm256_load_pd(b.ny + at), _mm256_load_pd(b.nz + at)},
+          {_mm256_load_pd(b.rtx + at), _mm256_load_pd(b.rty + at), _mm256_load_pd(b.rtz + at)},
+          _mm256_load_pd(b.rn + at),
+          _mm256_load_pd(b.arm_i + at),
+          _mm256_load_pd(b.arm_j + at),
+          _mm256_load_pd(b.inv_wnn + at),
+          _mm256_load_pd(b.inv_wtt + at),
+          _mm256_load_pd(b.mu + at),
+          _mm256_load_pd(b.bias + at)};
+}
+
+struct LaneImpulse {
+  __m256d rn;
+  V3 rt;
+};
+
+// projected_step() of local_solve.hpp on every lane.
+[[gnu::target("avx2")]] inline LaneImpulse projected_step(const LaneContacts& c, __m256d un, const V3& ut, __m256d relax) {
+  LaneImpulse r;
+  // vmaxpd(x, 0) = x > 0 ? x : 0, as std::max(0.0, x) (NaN and -0 give +0)
+  r.rn = _mm256_max_pd(_mm256_sub_pd(c.rn, _mm256_mul_pd(_mm256_mul_pd(relax, _mm256_add_pd(un, c.bias)), c.inv_wnn)),
+                       _mm256_setzero_pd());
+  const __m256d k = _mm256_mul_pd(relax, c.inv_wtt);
+  r.rt = {_mm256_sub_pd(c.rt.x, _mm256_mul_pd(ut.x, k)), _mm256_sub_pd(c.rt.y, _mm256_mul_pd(ut.y, k)),
+          _mm256_sub_pd(c.rt.z, _mm256_mul_pd(ut.z, k))};
+  const __m256d bound = _mm256_mul_pd(c.mu, r.rn);
+  const __m256d rt2 = dot(r.rt, r.rt);
+  const __m256d slide = _mm256_cmp_pd(rt2, _mm256_mul_pd(bound, bound), _CMP_GT_OQ);
+  if (_mm256_movemask_pd(slide) != 0) {
+    // computed on every lane, kept on the sliding ones (elsewhere it may be inf or NaN)
+    const __m256d s = _mm256_div_pd(bound, _mm256_sqrt_pd(rt2));
+    r.rt = {select(slide, r.rt.x, _mm256_mul_pd(r.rt.x, s)), select(slide, r.rt.y, _mm256_mul_pd(r.rt.y, s)),
+            select(slide, r.rt.z, _mm256_mul_pd(r.rt.z, s))};
+  }
+  return r;
+}
+
+// CheckSums of convergence_norms.hpp, one per lane.
+struct LaneSums {
+  __m256d sum_dvdv, max_dvdv, sum_dvdvrr, max_dvdvrr, sum_dvor, sum_wrr, sum_wrwr;
+  __m256i active;
+};
+
+[[gnu::target("avx2")]] inline LaneSums zero_sums() {
+  const __m256d z = _mm256_setzero_pd();
+  return {z, z, z, z, z, z, z, _mm256_setzero_si256()};
+}
+
+[[gnu::target("avx2")]] inline void add_max(__m256d& sum, __m256d& max, __m256d m, __m256d x) {
+  sum = select(m, sum, _mm256_add_pd(sum, x));
+  max = select(_mm256_and_pd(m, _mm256_cmp_pd(x, max, _CMP_GT_OQ)), max, x);
+}
+
+// All ones in lane l when bit l of `bits` is set.
+[[gnu::target("avx2")]] inline __m256d lane_mask(unsigned bits) {
+  const __m256i bit = _mm256_setr_epi64x(1, 2, 4, 8);
+  return _mm256_castsi256_pd(_mm256_cmpeq_epi64(_mm256_and_si256(_mm256_set1_epi64x(bits), bit), bit));
+}
+
+// add_check() of convergence_norms.hpp on the lanes of `lanes`, for the update c → g; returns
+// each lane's DVDVRR (0 in the lanes not counted).
+[[gnu::target("avx2")]] inline __m256d add_check(LaneSums& s, __m256d lanes, const LaneContacts& c, const LaneImpulse& g) {
+  const __m256d one = _mm256_set1_pd(1.0), half = _mm256_set1_pd(0.5);
+  const __m256d wnn = _mm256_div_pd(one, c.inv_wnn), wtt = _mm256_div_pd(one, c.inv_wtt);
+  const __m256d mrn = _mm256_mul_pd(half, _mm256_add_pd(c.rn, g.rn));
+  const V3 mrt{_mm256_mul_pd(_mm256_add_pd(c.rt.x, g.rt.x), half), _mm256_mul_pd(_mm256_add_pd(c.rt.y, g.rt.y), half),
+               _mm256_mul_pd(_mm256_add_pd(c.rt.z, g.rt.z), half)};
+  const __m256d dvn = _mm256_mul_pd(negate(wnn), _mm256_sub_pd(g.rn, c.rn));
+  const __m256d nwtt = negate(wtt);
+  const V3 dvt{_mm256_mul_pd(_mm256_sub_pd(g.rt.x, c.rt.x), nwtt), _mm256_mul_pd(_mm256_sub_pd(g.rt.y, c.rt.y), nwtt),
+               _mm256_mul_pd(_mm256_sub_pd(g.rt.z, c.rt.z), nwtt)};
+  const __m256d rr = _mm256_add_pd(_mm256_mul_pd(mrn, mrn), dot(mrt, mrt));
+  const __m256d m = _mm256_and_pd(lanes, _mm256_cmp_pd(rr, _mm256_setzero_pd(), _CMP_NEQ_UQ));  // skip rr == 0
+  const __m256d dvdv = _mm256_add_pd(_mm256_mul_pd(dvn, dvn), dot(dvt, dvt));
+  add_max(s.sum_dvdv, s.max_dvdv, m, dvdv);
+  const __m256d dvdvrr = _mm256_mul_pd(dvdv, rr);
+  add_max(s.sum_dvdvrr, s.max_dvdvrr, m, dvdvrr);
+  s.sum_dvor = select(m, s.sum_dvor, _mm256_add_pd(s.sum_dvor, _mm256_add_pd(_mm256_mul_pd(mrn, dvn), dot(mrt, dvt))));
+  const __m256d n2 = _mm256_add_pd(_mm256_mul_pd(c.rn, c.rn), _mm256_mul_pd(g.rn, g.rn));
+  const __m256d t2 = _mm256_add_pd(dot(c.rt, c.rt), dot(g.rt, g.rt));
+  const __m256d wrr = _mm256_mul_pd(half, _mm256_add_pd(_mm256_mul_pd(wnn, n2), _mm256_mul_pd(wtt, t2)));
+  const __m256d wrwr = _mm256_mul_pd(
+      half, _mm256_add_pd(_mm256_mul_pd(_mm256_mul_pd(wnn, wnn), n2), _mm256_mul_pd(_mm256_mul_pd(wtt, wtt), t2)));
+  s.sum_wrr = select(m, s.sum_wrr, _mm256_add_pd(s.sum_wrr, wrr));
+  s.sum_wrwr = select(m, s.sum_wrwr, _mm256_add_pd(s.sum_wrwr, wrwr));
+  s.active = _mm256_sub_epi64(s.active, _mm256_castpd_si256(m));  // a set lane is -1
+  return _mm256_and_pd(m, dvdvrr);
+}
+
+// One side's update in solve_contact(): v ± (1/m) dr (+ for i, − for j), ω − k (n × dr)
+// with k = a/I.
+template <bool kPlus>
+[[gnu::target("avx2")]] inline void kick(Fields& g, const V3& dr, const V3& n_x_dr, __m256d k) {
+  const __m256d dv[3] = {_mm256_mul_pd(dr.x, g.f[6]), _mm256_mul_pd(dr.y, g.f[6]), _mm256_mul_pd(dr.z, g.f[6])};
+  const __m256d dw[3] = {_mm256_mul_pd(n_x_dr.x, k), _mm256_mul_pd(n_x_dr.y, k), _mm256_mul_pd(n_x_dr.z, k)};
+  for (int a = 0; a < 3; ++a) {
+    g.f[a] = kPlus ? _mm256_add_pd(g.f[a], dv[a]) : _mm256_sub_pd(g.f[a], dv[a]);
+    g.f[3 + a] = _mm256_sub_pd(g.f[3 + a], dw[a]);
+  }
+}
+
+// solve_contact() of local_solve.hpp on lanes at, …, at + 3 of the batch (`bits`: those of
+// them that hold a contact).
+template <bool kCheck>
+[[gnu::target("avx2")]] void solve_half(CdLanes& b, int at, unsigned bits, double* residual, SolverGrain* grains,
+                                        __m256d relax, bool relaxed, LaneSums& sums) {
+  Fields gi = load_grains(grains, b.i + at);
+  Fields gj = load_grains(grains, b.j + at);
+  const LaneContacts c = load(b, at);
+  const V3 arm_w{_mm256_add_pd(_mm256_mul_pd(gi.f[3], c.arm_i), _mm256_mul_pd(gj.f[3], c.arm_j)),
+                 _mm256_add_pd(_mm256_mul_pd(gi.f[4], c.arm_i), _mm256_mul_pd(gj.f[4], c.arm_j)),
+                 _mm256_add_pd(_mm256_mul_pd(gi.f[5], c.arm_i), _mm256_mul_pd(gj.f[5], c.arm_j))};
+  const V3 spin = cross(arm_w, c.n);
+  const V3 u{_mm256_sub_pd(_mm256_sub_pd(gi.f[0], gj.f[0]), spin.x), _mm256_sub_pd(_mm256_sub_pd(gi.f[1], gj.f[1]), spin.y),
+             _mm256_sub_pd(_mm256_sub_pd(gi.f[2], gj.f[2]), spin.z)};
+  const __m256d un = dot(u, c.n);
+  const V3 ut{_mm256_sub_pd(u.x, _mm256_mul_pd(c.n.x, un)), _mm256_sub_pd(u.y, _mm256_mul_pd(c.n.y, un)),
+              _mm256_sub_pd(u.z, _mm256_mul_pd(c.n.z, un))};
+  const LaneImpulse r = projected_step(c, un, ut, relax);
+  if constexpr (kCheck) {
+    const LaneImpulse g = relaxed ? projected_step(c, un, ut, _mm256_set1_pd(1.0)) : r;
+    _mm256_storeu_pd(residual, add_check(sums, lane_mask(bits), c, g));
+  }
+  _mm256_store_pd(b.rn + at, r.rn);
+  _mm256_store_pd(b.rtx + at, r.rt.x);
+  _mm256_store_pd(b.rty + at, r.rt.y);
+  _mm256_store_pd(b.rtz + at, r.rt.z);
+
+  const __m256d drn = _mm256_sub_pd(r.rn, c.rn);
+  const V3 dr{_mm256_add_pd(_mm256_mul_pd(c.n.x, drn), _mm256_sub_pd(r.rt.x, c.rt.x)),
+              _mm256_add_pd(_mm256_mul_pd(c.n.y, drn), _mm256_sub_pd(r.rt.y, c.rt.y)),
+              _mm256_add_pd(_mm256_mul_pd(c.n.z, drn), _mm256_sub_pd(r.rt.z, c.rt.z))};
+  const V3 n_x_dr = cross(c.n, dr);
+  kick<true>(gi, dr, n_x_dr, _mm256_mul_pd(c.arm_i, gi.f[7]));
+  kick<false>(gj, dr, n_x_dr, _mm256_mul_pd(c.arm_j, gj.f[7]));
+  store_grains(gi, grains, b.i + at, bits);
+  store_grains(gj, grains, b.j + at, (static_cast<unsigned>(b.write_j) >> at) & 0xFu);
+}
+
+[[gnu::target("avx2")]] void store_lanes(const LaneSums& s, CheckSums* lane) {
+  alignas(32) double v[7][kHalf];
+  alignas(32) std::int64_t active[kHalf];
+  _mm256_store_pd(v[0], s.sum_dvdv);
+  _mm256_store_pd(v[1], s.max_dvdv);
+  _mm256_store_pd(v[2], s.sum_dvdvrr);
+  _mm256_store_pd(v[3], s.max_dvdvrr);
+  _mm256_store_pd(v[4], s.sum_dvor);
+  _mm256_store_pd(v[5], s.sum_wrr);
+  _mm256_store_pd(v[6], s.sum_wrwr);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(active), s.active);
+  for (int l = 0; l < kHalf; ++l)
+    lane[l] = {v[0][l], v[1][l], v[2][l], v[3][l], v[4][l], v[5][l], v[6][l], static_cast<std::uint64_t>(active[l])};
+}
+
+template <bool kCheck>
+[[gnu::target("avx2")]] void sweep(CdLanes* first, CdLanes* last, double* residual, SolverVelocities& vel, double relax,
+                                   CheckSums (&lane)[kLanes]) {
+  LaneSums sums[2] = {zero_sums(), zero_sums()};
+  const __m256d w = _mm256_set1_pd(relax);
+  for (CdLanes* b = first; b != last; ++b, residual += kLanes)
+    for (int h = 0; h < 2; ++h) {
+      const int at = h * kHalf;
+      const unsigned bits = (static_cast<unsigned>(b->active) >> at) & 0xFu;
+      if (bits == 0) {
+        if constexpr (kCheck) _mm256_storeu_pd(residual + at, _mm256_setzero_pd());
+        continue;
+      }
+      solve_half<kCheck>(*b, at, bits, residual + at, vel.g.data(), w, relax != 1.0, sums[h]);
+    }
+  if constexpr (kCheck) {
+    store_lanes(sums[0], lane);
+    store_lanes(sums[1], lane + kHalf);
+  }
+}
+
+}  // namespace
+
+void sweep_lanes_avx2(CdLanes* first, CdLanes* last, double* residual, SolverVelocities& vel, double relax, bool check,
+                      CheckSums (&lane)[kLanes]) {
+  if (check) sweep<true>(first, last, residual, vel, relax, lane);
+  else sweep<false>(first, last, residual, vel, relax, lane);
+}
+
+}  // namespace granflow
