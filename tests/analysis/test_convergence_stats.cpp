@@ -1,7 +1,10 @@
 // convergence_stats on small solver.csv files written here: every number is counted by hand.
 #include <filesystem>
 #include <fstream>
+#include <cmath>
 #include <string>
+
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 
@@ -16,7 +19,7 @@ namespace fs = std::filesystem;
 const char* kHeader = "step,time,iterations,error,converged,contacts,active,colours,serial,max_penetration\n";
 
 fs::path write_log(const std::string& name, const std::string& rows) {
-  const fs::path dir = fs::temp_directory_path() / ("granflow_convergence_" + name);
+  const fs::path dir = fs::temp_directory_path() / ("granflow_convergence_" + std::to_string(::getpid()) + "_" + name);
   fs::create_directories(dir);
   std::ofstream(dir / "solver.csv") << "# contact dynamics, one row per step\n" << kHeader << rows;
   return dir / "solver.csv";
@@ -52,13 +55,13 @@ TEST(ConvergenceStats, CountsOnlyTheWindowAndItsBudget) {
   ConvergenceWindow w;
   w.from = 0.2;
   w.to = 0.3;
-  w.budget = 39;
+  w.budget = 40;  // 40 is not over it, 310 is
   const ConvergenceStats s = convergence_stats(write_log("window", kRows), w);
   EXPECT_EQ(s.steps, 2u);
   EXPECT_DOUBLE_EQ(s.first_time, 0.2);
   EXPECT_DOUBLE_EQ(s.last_time, 0.3);
   EXPECT_DOUBLE_EQ(s.mean_sweeps, 175.0);
-  EXPECT_EQ(s.over_budget, 2u);
+  EXPECT_EQ(s.over_budget, 1u);
   EXPECT_EQ(s.capped, 0u);
   const std::string text = format_convergence(s, w);
   EXPECT_NE(text.find("mean 175.0, max 310"), std::string::npos) << text;
@@ -74,6 +77,15 @@ std::string error_of(const fs::path& file, const ConvergenceWindow& w = {}) {
   return "no error";
 }
 
+TEST(ConvergenceStats, KeepsABlownUpStepAndTheSlowestOfEqualSteps) {
+  const ConvergenceStats s =
+      convergence_stats(write_log("nan", "1,0.1,0,0,1,10,0,2,0,0.001\n2,0.2,0,0,1,10,0,2,0,nan\n3,0.3,0,0,1,10,0,2,0,0.002\n"),
+                        {});
+  EXPECT_TRUE(std::isnan(s.max_penetration));
+  EXPECT_EQ(s.max_sweeps, 0);
+  EXPECT_DOUBLE_EQ(s.max_sweeps_time, 0.1);  // the first of the steps that tie
+}
+
 TEST(ConvergenceStats, NamesTheBadLineAndTheEmptyWindow) {
   // line 1 comment, 2 header, 3 and 4 rows
   const std::string bad = error_of(write_log("bad", "1,0.1,5,0,1,100,50,2,3,0\n2,0.2,4.5,0,1,100,50,2,3,0\n"));
@@ -81,11 +93,13 @@ TEST(ConvergenceStats, NamesTheBadLineAndTheEmptyWindow) {
   EXPECT_NE(bad.find("iterations"), std::string::npos) << bad;
   const std::string text = error_of(write_log("text", "1,0.1,five,0,1,100,50,2,3,0\n"));
   EXPECT_NE(text.find("solver.csv:3"), std::string::npos) << text;
+  const std::string time = error_of(write_log("time", "1,0.1,5,0,1,100,50,2,3,0\n2,nan,5,0,1,100,50,2,3,0\n"));
+  EXPECT_NE(time.find("solver.csv:4"), std::string::npos) << time;
   ConvergenceWindow late;
   late.from = 10.0;
   const std::string empty = error_of(write_log("empty", kRows), late);
   EXPECT_NE(empty.find("no step between"), std::string::npos) << empty;
-  EXPECT_NE(error_of(fs::temp_directory_path() / "granflow_convergence_none" / "solver.csv").find("cannot open"),
+  EXPECT_NE(error_of(fs::temp_directory_path() / "granflow_convergence_none" / "no_such.csv").find("cannot open"),
             std::string::npos);
 }
 

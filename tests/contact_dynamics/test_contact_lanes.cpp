@@ -8,7 +8,7 @@
 //   two levels give the same check sums and per-contact residuals (DVDVRR, equal to
 //   solve_contact's); the plain-order sums agree to round-off;
 // - a period so short that a grain would touch its own image is refused;
-// - whole runs at the scalar and the AVX-512 level are bit-identical.
+// - whole runs at the scalar and every vector level the CPU runs (AVX2, AVX-512) are bit-identical.
 #include <gtest/gtest.h>
 
 #include <algorithm>

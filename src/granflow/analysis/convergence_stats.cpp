@@ -31,6 +31,8 @@ ConvergenceStats convergence_stats(const std::filesystem::path& solver_csv, cons
   ConvergenceStats s;
   double sum_sweeps = 0, sum_contacts = 0, sum_active = 0;
   for (std::size_t r = 0; r < time.size(); ++r) {
+    if (!std::isfinite(time[r]))
+      throw InputError(fmt::format("{}:{}", t.file.string(), t.lines[r]), "column 'time': not a finite number");
     if (time[r] < window.from || time[r] > window.to) continue;
     const int n = whole(sweeps[r], t, r, "iterations");
     const int ok = whole(converged[r], t, r, "converged");
@@ -40,13 +42,14 @@ ConvergenceStats convergence_stats(const std::filesystem::path& solver_csv, cons
     sum_sweeps += n;
     sum_contacts += contacts[r];
     sum_active += active[r];
-    if (n > s.max_sweeps) {
+    if (n > s.max_sweeps || s.steps == 1) {
       s.max_sweeps = n;
       s.max_sweeps_time = time[r];
     }
     if (n > window.budget) ++s.over_budget;
     if (ok == 0) ++s.capped;
-    s.max_penetration = std::max(s.max_penetration, penetration[r]);
+    // a NaN interpenetration (a blown-up step) is kept, not lost in a comparison
+    if (std::isnan(penetration[r]) || penetration[r] > s.max_penetration) s.max_penetration = penetration[r];
     ++s.histogram[std::min<std::size_t>(std::bit_width(static_cast<unsigned>(n)), s.histogram.size() - 1)];
   }
   if (s.steps == 0)

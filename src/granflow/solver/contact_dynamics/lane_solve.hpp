@@ -4,9 +4,9 @@
 // two halves of four lanes (lane_solve_avx2.hpp); otherwise lane by lane with solve_contact
 // itself.
 //
-// Both levels give the same bits. The vector code does each lane's operations in the
+// Every level gives the same bits. The vector code does each lane's operations in the
 // scalar code's order, nothing is contracted to FMA (-ffp-contract=off), and the check
-// sums are kept per lane in both: lane l of a block sums its contacts' quantities in batch
+// sums are kept per lane at every level: lane l of a block sums its contacts' quantities in batch
 // order, and the block's sums are the lanes' merged in lane order (convergence_norms.hpp).
 // A lane's grain records (SolverGrain, 64 bytes: v, ω, 1/m, 1/I) are loaded whole and
 // transposed, eight records into eight field vectors, and stored back the same way; a
