@@ -127,11 +127,8 @@ const Case& sheared_case() {
 }
 
 void print_histogram(const char* name, const CdRunCounters& c) {
-  std::fprintf(stderr, "%s: sweeps per step histogram (bit_width bins):", name);
-  for (std::size_t b = 0; b < c.iteration_histogram.size(); ++b)
-    if (c.iteration_histogram[b] > 0) std::fprintf(stderr, " [%llu,%llu):%llu", b ? 1ULL << (b - 1) : 0ULL, 1ULL << b,
-                                                   static_cast<unsigned long long>(c.iteration_histogram[b]));
-  std::fprintf(stderr, "  capped %llu of %llu\n", static_cast<unsigned long long>(c.capped_steps),
+  std::fprintf(stderr, "%s: sweeps per step histogram:%s  capped %llu of %llu\n", name,
+               sweep_histogram_text(c.iteration_histogram).c_str(), static_cast<unsigned long long>(c.capped_steps),
                static_cast<unsigned long long>(c.steps));
 }
 

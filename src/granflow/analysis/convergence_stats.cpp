@@ -1,13 +1,12 @@
 #include "granflow/analysis/convergence_stats.hpp"
 
-#include <algorithm>
-#include <bit>
 #include <cmath>
 
 #include <fmt/format.h>
 
 #include "granflow/core/error.hpp"
 #include "granflow/io/profile_csv.hpp"
+#include "granflow/solver/contact_dynamics/cd_state.hpp"
 
 namespace granflow {
 
@@ -29,6 +28,7 @@ ConvergenceStats convergence_stats(const std::filesystem::path& solver_csv, cons
                             converged = t.numbers("converged"), contacts = t.numbers("contacts"),
                             active = t.numbers("active"), penetration = t.numbers("max_penetration");
   ConvergenceStats s;
+  s.histogram.assign(kSweepBins, 0);
   double sum_sweeps = 0, sum_contacts = 0, sum_active = 0;
   for (std::size_t r = 0; r < time.size(); ++r) {
     if (!std::isfinite(time[r]))
@@ -50,7 +50,7 @@ ConvergenceStats convergence_stats(const std::filesystem::path& solver_csv, cons
     if (ok == 0) ++s.capped;
     // a NaN interpenetration (a blown-up step) is kept, not lost in a comparison
     if (std::isnan(penetration[r]) || penetration[r] > s.max_penetration) s.max_penetration = penetration[r];
-    ++s.histogram[std::min<std::size_t>(std::bit_width(static_cast<unsigned>(n)), s.histogram.size() - 1)];
+    ++s.histogram[sweep_bin(n)];
   }
   if (s.steps == 0)
     throw InputError(solver_csv.string(), fmt::format("no step between t = {} and t = {}", window.from, window.to));
@@ -62,12 +62,6 @@ ConvergenceStats convergence_stats(const std::filesystem::path& solver_csv, cons
 }
 
 std::string format_convergence(const ConvergenceStats& s, const ConvergenceWindow& window) {
-  std::string hist;
-  for (std::size_t b = 0; b < s.histogram.size(); ++b) {
-    if (s.histogram[b] == 0) continue;
-    const std::uint64_t lo = b == 0 ? 0 : (1ULL << (b - 1)), hi = b == 0 ? 0 : (1ULL << b) - 1;
-    hist += fmt::format(" [{}-{}]:{}", lo, hi, s.histogram[b]);
-  }
   return fmt::format(
       "steps: {} (t = {} to {})\n"
       "sweeps per step: mean {:.1f}, max {} (t = {})\n"
@@ -76,7 +70,7 @@ std::string format_convergence(const ConvergenceStats& s, const ConvergenceWindo
       "histogram of sweeps per step:{}\n",
       s.steps, s.first_time, s.last_time, s.mean_sweeps, s.max_sweeps, s.max_sweeps_time, window.budget,
       s.over_budget, 100.0 * static_cast<double>(s.over_budget) / static_cast<double>(s.steps), s.capped,
-      s.mean_contacts, s.mean_active, s.max_penetration, hist);
+      s.mean_contacts, s.mean_active, s.max_penetration, sweep_histogram_text(s.histogram));
 }
 
 }  // namespace granflow

@@ -27,14 +27,12 @@ struct ConvergenceStats {
   double mean_contacts = 0;              // candidate contacts per step
   double mean_active = 0;                // with a nonzero impulse
   double max_penetration = 0;            // <d>; NaN if any step's was
-  // steps with sweeps in [2^(b-1), 2^b) for b >= 1, bin 0: zero sweeps
-  std::vector<std::uint64_t> histogram = std::vector<std::uint64_t>(33, 0);
+  std::vector<std::uint64_t> histogram;  // by sweep_bin (solver/contact_dynamics/cd_state.hpp)
 };
 
-// The statistics of the rows of `solver_csv` whose time is in the window. InputError
-// naming "file:line" for a missing column, a cell that is not a number or a time that is
-// not finite, and naming the
-// file when no row falls in the window.
+// The statistics of the rows of `solver_csv` whose time is in the window. InputError naming
+// "file:line" for a missing column, a cell that is not a number or a time that is not
+// finite, and naming the file when no row falls in the window.
 ConvergenceStats convergence_stats(const std::filesystem::path& solver_csv, const ConvergenceWindow& window);
 
 // A few lines of text: the window, mean and slowest step, steps over the budget and

@@ -72,19 +72,13 @@ void Stepper::open_log(const std::filesystem::path& dir, const std::optional<std
 std::string Stepper::summary() const {
   if (!contact_dynamics()) return {};
   const CdRunCounters& c = cd_state_.counters;
-  std::string hist;
-  for (std::size_t b = 0; b < c.iteration_histogram.size(); ++b) {
-    if (c.iteration_histogram[b] == 0) continue;
-    const std::uint64_t lo = b == 0 ? 0 : (1ULL << (b - 1)), hi = b == 0 ? 0 : (1ULL << b) - 1;
-    hist += fmt::format(" [{}-{}]:{}", lo, hi, c.iteration_histogram[b]);
-  }
   const double mean = c.steps > 0 ? static_cast<double>(c.total_iterations) / static_cast<double>(c.steps) : 0.0;
   return fmt::format(
       "contact dynamics: {} steps, {:.1f} NLGS sweeps per step on average, {} steps hit max_iterations = {}{}\n"
       "contact dynamics: sweeps per step (histogram){}\n"
       "contact dynamics: largest interpenetration over the run {:.3g} <d>\n",
       c.steps, mean, c.capped_steps, cd_.max_iterations, c.capped_steps > 0 ? " (NOT converged; see solver.csv)" : "",
-      hist, c.max_penetration);
+      sweep_histogram_text(c.iteration_histogram), c.max_penetration);
 }
 
 }  // namespace granflow

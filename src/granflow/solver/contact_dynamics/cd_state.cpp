@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include <fmt/format.h>
+
 #include "granflow/core/error.hpp"
 
 namespace granflow {
@@ -16,6 +18,16 @@ void check_sorted(const std::vector<ImpulseRecord>& r, const char* which) {
 }
 }  // namespace
 
+std::string sweep_histogram_text(const std::vector<std::uint64_t>& bins) {
+  std::string text;
+  for (std::size_t b = 0; b < bins.size(); ++b) {
+    if (bins[b] == 0) continue;
+    const std::uint64_t lo = b == 0 ? 0 : (1ULL << (b - 1)), hi = b == 0 ? 0 : (1ULL << b) - 1;
+    text += fmt::format(" [{}-{}]:{}", lo, hi, bins[b]);
+  }
+  return text;
+}
+
 ContactDynamicsRecords cd_to_records(const ContactDynamicsState& s) {
   return {s.pair_impulses, s.wall_impulses, s.counters};
 }
@@ -23,7 +35,7 @@ ContactDynamicsRecords cd_to_records(const ContactDynamicsState& s) {
 ContactDynamicsState cd_state_from_records(const ContactDynamicsRecords& r) {
   check_sorted(r.pair_impulses, "pair impulse");
   check_sorted(r.wall_impulses, "wall impulse");
-  if (r.counters.iteration_histogram.size() != 33)
+  if (r.counters.iteration_histogram.size() != kSweepBins)
     throw InputError("contact_dynamics.records", "the iteration histogram must have 33 bins");
   ContactDynamicsState s;
   s.pair_impulses = r.pair_impulses;

@@ -7,7 +7,10 @@
 // lower-id grain, a wall contact's the one acting on the grain. The next step projects them
 // onto its own contact frames. Together with the World these records are all a step reads,
 // so a checkpoint that stores them restarts bit for bit.
+#include <bit>
+#include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "granflow/core/vec3.hpp"
@@ -27,14 +30,19 @@ inline std::uint64_t wall_key(std::uint32_t grain_id, std::uint32_t wall) {
   return (static_cast<std::uint64_t>(grain_id) << 32) | wall;
 }
 
+// Bins of the histogram of sweeps per step: bin b holds the steps whose sweep count k has
+// bit_width(k) == b, i.e. b = 0 for k = 0 and k in [2^(b-1), 2^b) otherwise.
+constexpr std::size_t kSweepBins = 33;
+inline std::size_t sweep_bin(int sweeps) { return static_cast<std::size_t>(std::bit_width(static_cast<std::uint32_t>(sweeps))); }
+// The non-empty bins as " [lo-hi]:count …" (the run summary, granflow convergence).
+std::string sweep_histogram_text(const std::vector<std::uint64_t>& bins);
+
 // Counters over the run (reported by the run loop, stored in checkpoints).
 struct CdRunCounters {
   std::uint64_t steps = 0;
   std::uint64_t capped_steps = 0;      // steps that hit max_iterations without converging
   std::uint64_t total_iterations = 0;  // sweeps summed over the steps
-  // iteration_histogram[b]: steps whose sweep count k has bit_width(k) == b, i.e. b = 0 for
-  // k = 0 and k in [2^(b-1), 2^b) otherwise
-  std::vector<std::uint64_t> iteration_histogram = std::vector<std::uint64_t>(33, 0);
+  std::vector<std::uint64_t> iteration_histogram = std::vector<std::uint64_t>(kSweepBins, 0);  // by sweep_bin
   double max_penetration = 0;          // largest interpenetration seen, <d>
 };
 

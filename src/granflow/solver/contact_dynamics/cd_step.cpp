@@ -173,7 +173,7 @@ void count(ContactDynamicsState& st, const CdStepReport& report) {
   ++c.steps;
   if (!report.converged) ++c.capped_steps;
   c.total_iterations += static_cast<std::uint64_t>(report.iterations);
-  ++c.iteration_histogram[static_cast<std::size_t>(std::bit_width(static_cast<std::uint32_t>(report.iterations)))];
+  ++c.iteration_histogram[sweep_bin(report.iterations)];
   c.max_penetration = std::max(c.max_penetration, report.max_penetration);
 }
 
