@@ -30,42 +30,49 @@ struct V3 {
 // lane ? b : a
 [[gnu::target("avx2")]] inline __m256d select(__m256d mask, __m256d a, __m256d b) { return _mm256_blendv_pd(a, b, mask); }
 
-// Four rows of four doubles into four columns, in place (its own inverse).
-[[gnu::target("avx2")]] inline void transpose4(__m256d& r0, __m256d& r1, __m256d& r2, __m256d& r3) {
-  const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);
-  const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
-  r0 = _mm256_permute2f128_pd(t0, t2, 0x20);
-  r1 = _mm256_permute2f128_pd(t1, t3, 0x20);
-  r2 = _mm256_permute2f128_pd(t0, t2, 0x31);
-  r3 = _mm256_permute2f128_pd(t1, t3, 0x31);
-}
-
 // The records (v, ω, 1/m, 1/I: eight doubles) of four grains as eight field vectors, and back.
+//
+// Why 128-bit halves: a record is read as four pairs of fields, the pair of grains A, C in
+// one register and that of B, D in another ([A₀ A₁ | C₀ C₁], [B₀ B₁ | D₀ D₁]); an in-lane
+// unpack then gives the fields [A₀ B₀ | C₀ D₀] and [A₁ B₁ | C₁ D₁]. A full 4 × 4 transpose
+// needs vperm2f128 across the two halves, which AMD's Zen 1 runs as 8 µops at one per
+// 3 cycles (Agner Fog's tables): 32 of them per half batch, ~100 of its ~230 cycles. Loads
+// into the upper half (vinsertf128 from memory) and stores of it (vextractf128) are cheap
+// everywhere.
 struct Fields {
   __m256d f[8];
 };
 
+[[gnu::target("avx2")]] inline __m256d load_pair(const double* lo, const double* hi) {
+  return _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_load_pd(lo)), _mm_load_pd(hi), 1);
+}
+
 [[gnu::target("avx2")]] inline Fields load_grains(const SolverGrain* grains, const std::uint32_t* index) {
+  const double* rec[kHalf];
+  for (int l = 0; l < kHalf; ++l) rec[l] = reinterpret_cast<const double*>(grains + index[l]);
   Fields g;
-  for (int l = 0; l < kHalf; ++l) {
-    const auto* rec = reinterpret_cast<const double*>(grains + index[l]);
-    g.f[l] = _mm256_load_pd(rec);
-    g.f[kHalf + l] = _mm256_load_pd(rec + kHalf);
+  for (int p = 0; p < 8; p += 2) {
+    const __m256d ac = load_pair(rec[0] + p, rec[2] + p), bd = load_pair(rec[1] + p, rec[3] + p);
+    g.f[p] = _mm256_unpacklo_pd(ac, bd);
+    g.f[p + 1] = _mm256_unpackhi_pd(ac, bd);
   }
-  transpose4(g.f[0], g.f[1], g.f[2], g.f[3]);  // v.x v.y v.z ω.x
-  transpose4(g.f[4], g.f[5], g.f[6], g.f[7]);  // ω.y ω.z 1/m 1/I
   return g;
 }
 
 // Writes back the records of the lanes whose bit is set in `mask`.
-[[gnu::target("avx2")]] inline void store_grains(Fields g, SolverGrain* grains, const std::uint32_t* index, unsigned mask) {
-  transpose4(g.f[0], g.f[1], g.f[2], g.f[3]);
-  transpose4(g.f[4], g.f[5], g.f[6], g.f[7]);
+[[gnu::target("avx2")]] inline void store_grains(const Fields& g, SolverGrain* grains, const std::uint32_t* index,
+                                                 unsigned mask) {
+  __m256d ac[4], bd[4];  // pair p of grains A and C, B and D
+  for (int p = 0; p < 4; ++p) {
+    ac[p] = _mm256_unpacklo_pd(g.f[2 * p], g.f[2 * p + 1]);
+    bd[p] = _mm256_unpackhi_pd(g.f[2 * p], g.f[2 * p + 1]);
+  }
   for (int l = 0; l < kHalf; ++l) {
     if (((mask >> l) & 1u) == 0) continue;
     auto* rec = reinterpret_cast<double*>(grains + index[l]);
-    _mm256_store_pd(rec, g.f[l]);
-    _mm256_store_pd(rec + kHalf, g.f[kHalf + l]);
+    const __m256d* pairs = (l & 1) ? bd : ac;
+    for (int p = 0; p < 4; ++p)
+      _mm_store_pd(rec + 2 * p, (l & 2) ? _mm256_extractf128_pd(pairs[p], 1) : _mm256_castpd256_pd128(pairs[p]));
   }
 }
 
