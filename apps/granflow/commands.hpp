@@ -15,6 +15,7 @@ Command add_plot_command(CLI::App& app);
 Command add_export_command(CLI::App& app);
 Command add_reproduce_command(CLI::App& app);
 Command add_convergence_command(CLI::App& app);
+Command add_compare_command(CLI::App& app);
 
 // The embedded default example (examples/chute_default.toml, compiled in).
 const char* default_example_config();

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   commands["export"] = granflow::cli::add_export_command(app);
   commands["reproduce"] = granflow::cli::add_reproduce_command(app);
   commands["convergence"] = granflow::cli::add_convergence_command(app);
+  commands["compare"] = granflow::cli::add_compare_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
