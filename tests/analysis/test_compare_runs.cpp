@@ -50,8 +50,10 @@ TEST(ProfileAgreement, MatchesBinsByZAndMeasuresTheDifference) {
 }
 
 TEST(ProfileAgreement, LeavesOutBinsEitherRunDoesNotKeep) {
-  const std::vector<double> z{0.5, 1.0, 1.5, 2.0}, a{1.0, 2.0, 4.0, 8.0}, b{1.0, 2.2, 4.0, 4.0}, e{0.1, 0.1, 0.1, 0.1};
-  const std::vector<bool> keep_a{true, true, true, false}, keep_b{false, true, true, true};
+  // z = 2.5 is kept by both but holds a NaN, z = 3.0 a zero in A: no ratio, left out
+  const std::vector<double> z{0.5, 1.0, 1.5, 2.0, 2.5, 3.0}, a{1.0, 2.0, 4.0, 8.0, std::nan(""), 0.0},
+      b{1.0, 2.2, 4.0, 4.0, 1.0, 1.0}, e{0.1, 0.1, 0.1, 0.1, 0.1, 0.1};
+  const std::vector<bool> keep_a{true, true, true, false, true, true}, keep_b{false, true, true, true, true, true};
   const ProfileAgreement r = profile_agreement("T", {z, a, e, keep_a}, {z, b, e, keep_b});
   ASSERT_EQ(r.bins, 2u);  // z = 1.0 and 1.5
   EXPECT_NEAR(r.median_rel, 0.05, 1e-12);  // the mean of 0.1 and 0

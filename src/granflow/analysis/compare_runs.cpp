@@ -70,6 +70,7 @@ ProfileAgreement profile_agreement(const std::string& column, const ProfileColum
     while (ka < a.z.size() && a.z[ka] < b.z[kb] - kSameZ) ++ka;
     if (ka == a.z.size()) break;
     if (std::abs(a.z[ka] - b.z[kb]) > kSameZ || !a.keep[ka] || !b.keep[kb]) continue;
+    if (!std::isfinite(a.value[ka]) || !std::isfinite(b.value[kb]) || a.value[ka] == 0.0) continue;  // no ratio
     const double d = b.value[kb] - a.value[ka];
     const double x = std::abs(d) / std::abs(a.value[ka]);
     rel.push_back(x);

@@ -48,7 +48,7 @@ struct ProfileAgreement {
 
 // One column of two profiles, as the agreement above. z ascending in both; a bin of B
 // pairs with the bin of A within 10⁻⁶ ⟨d⟩ of its z, and counts when keep_a and keep_b of
-// those bins are true.
+// those bins are true and both values are finite, A's nonzero.
 struct ProfileColumn {
   const std::vector<double>& z;
   const std::vector<double>& value;
