@@ -71,11 +71,17 @@ TEST(ProfileAgreement, NoCommonBinIsNoNumber) {
   EXPECT_TRUE(std::isnan(r.chi2_per_bin));
 }
 
+// A shear-cell summary; the soft-sphere run reached its SFD state at t = 90.5, the other at 120.
 nlohmann::json summary(const std::string& method, double length, double length_err, bool with_kappa) {
+  const double sfd = method == "soft_sphere" ? 90.5 : 120.0;
   nlohmann::json s = {{"geometry", "shear_cell"},
                       {"bin_width", 0.25},
+                      {"sfd_time", sfd},
+                      {"averaging_start", sfd},
+                      {"averaging_end", sfd + 60.0},
+                      {"samples", 1200},
                       {"run", {{"method", method}, {"n_grains", method == "soft_sphere" ? 3000 : 10000}, {"width", 10},
-                               {"forces", {{"base_x", 1.0}}}}},
+                               {"sfd_time", sfd}, {"forces", {{"base_x", 1.0}}}}},
                       {"zones", {{"F", {{"fit", {{"length", {{"value", length}, {"err", length_err}}}, {"bins", 54}}},
                                         {"top", {{"value", 29.0}, {"err", 0.0}}}}}}}};
   if (with_kappa) s["kappa"] = {{"creep", {{"kappa", {{"value", 0.66}, {"err", nullptr}, {"bins", 12}}}}}};
@@ -101,7 +107,7 @@ TEST(ComparedValues, PairsTheQuantitiesOfBothSummaries) {
 TEST(DifferingParameters, ListsTheRunKeysThatDiffer) {
   const std::vector<DifferingParameter> p =
       differing_parameters(summary("soft_sphere", 1, 1, false), summary("contact_dynamics", 1, 1, false));
-  ASSERT_EQ(p.size(), 2u);  // method and n_grains; width agrees, forces are results
+  ASSERT_EQ(p.size(), 2u);  // method and n_grains; width agrees, sfd_time and forces are outcomes
   EXPECT_EQ(p[0].key, "method");
   EXPECT_EQ(p[0].a, "soft_sphere");
   EXPECT_EQ(p[0].b, "contact_dynamics");
@@ -109,6 +115,14 @@ TEST(DifferingParameters, ListsTheRunKeysThatDiffer) {
   EXPECT_EQ(p[1].a, "3000");
   EXPECT_EQ(p[1].b, "10000");
 }
+
+// Removes the directories the test wrote, however the test ends.
+struct TempDirs {
+  std::vector<fs::path> dirs;
+  ~TempDirs() {
+    for (const fs::path& d : dirs) fs::remove_all(d);
+  }
+};
 
 // A result directory with a summary and a profile_z.csv of the given rows (z, phi, vx, T).
 fs::path write_run(const std::string& name, const nlohmann::json& s, const std::vector<std::vector<double>>& rows) {
@@ -123,49 +137,68 @@ fs::path write_run(const std::string& name, const nlohmann::json& s, const std::
 }
 
 TEST(CompareResultDirs, ComparesOnlyInsideThePackingAndAboveTheVelocityFloor) {
-  // A dilute bin (phi 0.1) and a creeping one (vx 1e-4) are left out of the v_x row.
+  // Rows z, phi, vx, T. A dilute bin (phi 0.1), one creeping in both (vx 1e-4) and one
+  // creeping in B only (z = 1.125) are left out of the v_x row; the dense ones count for
+  // T and phi. B's phi is 10 % higher at z = 0.375, its T 50 % higher at 0.625.
   const std::vector<std::vector<double>> a{{0.125, 0.1, 1.0, 0.01}, {0.375, 0.6, 0.5, 0.004},
-                                           {0.625, 0.6, 0.25, 0.002}, {0.875, 0.6, 1e-4, 0.001}};
-  const std::vector<std::vector<double>> b{{0.125, 0.1, 0.9, 0.01}, {0.375, 0.6, 0.55, 0.004},
-                                           {0.625, 0.6, 0.25, 0.003}, {0.875, 0.6, 2e-4, 0.001}};
-  const fs::path da = write_run("a", summary("soft_sphere", -2.88, 0.06, true), a);
-  const fs::path db = write_run("b", summary("contact_dynamics", -4.0, 0.08, true), b);
+                                           {0.625, 0.6, 0.25, 0.002}, {0.875, 0.6, 1e-4, 0.001},
+                                           {1.125, 0.6, 0.1, 0.001}};
+  const std::vector<std::vector<double>> b{{0.125, 0.1, 0.9, 0.01}, {0.375, 0.66, 0.55, 0.004},
+                                           {0.625, 0.6, 0.25, 0.003}, {0.875, 0.6, 2e-4, 0.001},
+                                           {1.125, 0.6, 5e-4, 0.001}};
+  TempDirs tmp;
+  const fs::path da = tmp.dirs.emplace_back(write_run("a", summary("soft_sphere", -2.88, 0.06, true), a));
+  const fs::path db = tmp.dirs.emplace_back(write_run("b", summary("contact_dynamics", -4.0, 0.08, true), b));
   const RunComparison c = compare_result_dirs(da, db, {});
   ASSERT_EQ(c.profiles.size(), 3u);
   EXPECT_EQ(c.profiles[0].column, "vx");
   EXPECT_EQ(c.profiles[0].bins, 2u);  // z = 0.375, 0.625
   EXPECT_NEAR(c.profiles[0].max_rel, 0.1, 1e-12);
   EXPECT_EQ(c.profiles[1].column, "T");
-  EXPECT_EQ(c.profiles[1].bins, 3u);  // the dense bins
+  EXPECT_EQ(c.profiles[1].bins, 4u);  // the dense bins
   EXPECT_NEAR(c.profiles[1].max_rel, 0.5, 1e-12);
   EXPECT_NEAR(c.profiles[1].max_rel_z, 0.625, 1e-12);
+  EXPECT_EQ(c.profiles[2].column, "phi");
+  EXPECT_EQ(c.profiles[2].bins, 4u);
+  EXPECT_NEAR(c.profiles[2].max_rel, 0.1, 1e-12);
+  EXPECT_NEAR(c.profiles[2].max_rel_z, 0.375, 1e-12);
+  EXPECT_DOUBLE_EQ(c.outcome_a.sfd_time, 90.5);
+  EXPECT_DOUBLE_EQ(c.outcome_b.averaging_end, 180.0);
   const std::string text = format_comparison(c);
+  EXPECT_NE(text.find("SFD at t = 90.5, averaged over t = 90.5 to 150.5 (1200 samples)"), std::string::npos) << text;
   EXPECT_NE(text.find("| method | soft_sphere | contact_dynamics |"), std::string::npos) << text;
-  EXPECT_NE(text.find("| zones.F.fit.length | -2.88 ± 0.06 | -4 ± 0.08 | -1.12 | 11 |"), std::string::npos) << text;
-  fs::remove_all(da);
-  fs::remove_all(db);
+  EXPECT_EQ(text.find("| sfd_time |"), std::string::npos) << text;  // an outcome, not a parameter
+  EXPECT_NE(text.find("| zones.F.fit.length | -2.88 ± 0.06 | -4 ± 0.08 | -1.12 | 11.2 |"), std::string::npos) << text;
+  EXPECT_NE(text.find("| kappa.creep.kappa | 0.66 ± — | 0.66 ± — | 0 | — |"), std::string::npos) << text;
 }
 
 TEST(CompareResultDirs, RefusesDifferentBinsAndMissingFiles) {
   const std::vector<std::vector<double>> rows{{0.125, 0.6, 1.0, 0.01}};
   nlohmann::json coarse = summary("soft_sphere", 1, 1, false);
   coarse["bin_width"] = 0.5;
-  const fs::path da = write_run("fine", summary("soft_sphere", 1, 1, false), rows);
-  const fs::path db = write_run("coarse", coarse, rows);
-  try {
-    compare_result_dirs(da, db, {});
-    FAIL() << "different bin widths were compared";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("bin_width"), std::string::npos) << e.what();
-  }
-  try {
-    compare_result_dirs(da, da / "missing", {});
-    FAIL() << "a missing run was compared";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("missing"), std::string::npos) << e.what();
-  }
-  fs::remove_all(da);
-  fs::remove_all(db);
+  nlohmann::json unbinned = summary("soft_sphere", 1, 1, false);
+  unbinned.erase("bin_width");
+  TempDirs tmp;
+  const fs::path da = tmp.dirs.emplace_back(write_run("fine", summary("soft_sphere", 1, 1, false), rows));
+  const fs::path db = tmp.dirs.emplace_back(write_run("coarse", coarse, rows));
+  const fs::path dc = tmp.dirs.emplace_back(write_run("unbinned", unbinned, rows));
+  const auto refused = [](const fs::path& a, const fs::path& b) -> std::string {
+    try {
+      compare_result_dirs(a, b, {});
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const std::string widths = refused(da, db);
+  EXPECT_NE(widths.find((db / "summary.json").string() + ": bin_width: 0.5 here against 0.25 in " +
+                        (da / "summary.json").string()),
+            std::string::npos)
+      << widths;
+  const std::string none = refused(da, dc);
+  EXPECT_NE(none.find((dc / "summary.json").string() + ": bin_width: missing"), std::string::npos) << none;
+  const std::string missing = refused(da, da / "missing");
+  EXPECT_NE(missing.find((da / "missing" / "summary.json").string()), std::string::npos) << missing;
 }
 
 }  // namespace

@@ -30,7 +30,8 @@ double number_or_nan(const nlohmann::json& j) { return j.is_number() ? j.get<dou
 // also says how it was estimated, beside its value).
 bool is_quantity(const nlohmann::json& j) { return j.is_object() && j.contains("value") && j.contains("err"); }
 
-// Every quantity under `j`, keyed by its dotted path, in document order.
+// Every quantity under `j`, keyed by its dotted path, keys in alphabetical order
+// (nlohmann::json keeps an object's keys sorted).
 void collect_quantities(const nlohmann::json& j, const std::string& path,
                         std::vector<std::pair<std::string, const nlohmann::json*>>& out) {
   if (is_quantity(j)) {
@@ -43,10 +44,18 @@ void collect_quantities(const nlohmann::json& j, const std::string& path,
 
 std::string scalar_text(const nlohmann::json& j) { return j.is_string() ? j.get<std::string>() : j.dump(); }
 
+// Keys of summary.json's "run" that are what the run measured, not how it was set up.
+bool is_outcome(const std::string& key) {
+  for (const char* k : {"sfd_reached", "sfd_time", "averaging_start", "averaging_end", "samples", "unsteady"})
+    if (key == k) return true;
+  return false;
+}
+
 // The number with its uncertainty, as "x ± e" (or "—" for a quantity not determined).
 std::string with_err(double x, double e) {
   if (!std::isfinite(x)) return "—";
-  if (!std::isfinite(e) || e == 0.0) return fmt::format("{:.4g}", x);
+  if (!std::isfinite(e)) return fmt::format("{:.4g} ± —", x);  // the error was not determined
+  if (e == 0.0) return fmt::format("{:.4g}", x);
   return fmt::format("{:.4g} ± {:.2g}", x, e);
 }
 
@@ -86,6 +95,7 @@ ProfileAgreement profile_agreement(const std::string& column, const ProfileColum
   }
   r.bins = rel.size();
   r.median_rel = median(rel);
+  r.chi2_bins = chi2_bins;
   if (chi2_bins > 0) r.chi2_per_bin = chi2 / static_cast<double>(chi2_bins);
   return r;
 }
@@ -96,19 +106,35 @@ std::vector<DifferingParameter> differing_parameters(const nlohmann::json& summa
   const auto rb = summary_b.find("run");
   if (ra == summary_a.end() || rb == summary_b.end() || !ra->is_object() || !rb->is_object()) return out;
   for (const auto& [key, va] : ra->items()) {
-    if (va.is_object() || va.is_array()) continue;  // the force sums: results, not parameters
+    if (va.is_object() || va.is_array() || is_outcome(key)) continue;  // the force sums are outcomes too
     const auto vb = rb->find(key);
     const std::string b = vb == rb->end() ? "(absent)" : scalar_text(*vb);
     if (vb == rb->end() || *vb != va) out.push_back({key, scalar_text(va), b});
   }
   for (const auto& [key, vb] : rb->items())
-    if (!vb.is_object() && !vb.is_array() && !ra->contains(key)) out.push_back({key, "(absent)", scalar_text(vb)});
+    if (!vb.is_object() && !vb.is_array() && !is_outcome(key) && !ra->contains(key))
+      out.push_back({key, "(absent)", scalar_text(vb)});
   return out;
+}
+
+RunOutcome run_outcome(const nlohmann::json& summary) {
+  RunOutcome o;
+  const auto number = [&](const char* key) {
+    const auto it = summary.find(key);
+    return it == summary.end() ? kNaN : number_or_nan(*it);
+  };
+  o.sfd_time = number("sfd_time");
+  o.averaging_start = number("averaging_start");
+  o.averaging_end = number("averaging_end");
+  o.samples = number("samples");
+  const auto u = summary.find("unsteady");
+  o.unsteady = u != summary.end() && u->is_boolean() && u->get<bool>();
+  return o;
 }
 
 std::vector<ComparedValue> compared_values(const nlohmann::json& summary_a, const nlohmann::json& summary_b) {
   std::vector<std::pair<std::string, const nlohmann::json*>> qa, qb;
-  // the run's own copy of the bookkeeping is under "run"; its quantities are the same ones
+  // "run" repeats the bookkeeping of the top level and holds no quantity with an error
   for (const auto& [key, value] : summary_a.items())
     if (key != "run") collect_quantities(value, key, qa);
   for (const auto& [key, value] : summary_b.items())
@@ -126,11 +152,17 @@ std::vector<ComparedValue> compared_values(const nlohmann::json& summary_a, cons
 
 RunComparison compare_result_dirs(const std::filesystem::path& a, const std::filesystem::path& b,
                                   const CompareRules& rules) {
-  RunComparison c{a, b, rules, {}, {}, {}};
+  RunComparison c{a, b, rules, {}, {}, {}, {}, {}};
   const nlohmann::json sa = read_measure_json(a / "summary.json");
   const nlohmann::json sb = read_measure_json(b / "summary.json");
-  const double wa = number_or_nan(sa.value("bin_width", nlohmann::json()));
-  const double wb = number_or_nan(sb.value("bin_width", nlohmann::json()));
+  const auto width = [](const nlohmann::json& s, const std::filesystem::path& dir) {
+    const double w = number_or_nan(s.value("bin_width", nlohmann::json()));
+    if (!(w > 0.0))
+      throw InputError((dir / "summary.json").string() + ": bin_width",
+                       "missing or not a positive number (granflow analyze writes it from measure.json)");
+    return w;
+  };
+  const double wa = width(sa, a), wb = width(sb, b);
   if (!(std::abs(wa - wb) <= kSameZ))
     throw InputError((b / "summary.json").string() + ": bin_width",
                      fmt::format("{} here against {} in {}: profiles of different bins cannot be compared bin by bin",
@@ -142,6 +174,8 @@ RunComparison compare_result_dirs(const std::filesystem::path& a, const std::fil
   c.profiles.push_back(profile_agreement("vx", {pa.z, pa.vx, pa.vx_err, moving_a}, {pb.z, pb.vx, pb.vx_err, moving_b}));
   c.profiles.push_back(profile_agreement("T", {pa.z, pa.t, pa.t_err, dense_a}, {pb.z, pb.t, pb.t_err, dense_b}));
   c.profiles.push_back(profile_agreement("phi", {pa.z, pa.phi, pa.phi_err, dense_a}, {pb.z, pb.phi, pb.phi_err, dense_b}));
+  c.outcome_a = run_outcome(sa);
+  c.outcome_b = run_outcome(sb);
   c.parameters = differing_parameters(sa, sb);
   c.values = compared_values(sa, sb);
   return c;
@@ -149,7 +183,12 @@ RunComparison compare_result_dirs(const std::filesystem::path& a, const std::fil
 
 std::string format_comparison(const RunComparison& c) {
   std::string s = "# granflow compare\n\n";
-  s += fmt::format("- A: `{}`\n- B: `{}`\n\n", c.a.string(), c.b.string());
+  const auto run_line = [](const char* name, const std::filesystem::path& dir, const RunOutcome& o) {
+    return fmt::format("- {}: `{}`: {}, averaged over t = {:.4g} to {:.4g} ({} samples)\n", name, dir.string(),
+                       o.unsteady ? "no SFD state (unsteady)" : fmt::format("SFD at t = {:.4g}", o.sfd_time),
+                       o.averaging_start, o.averaging_end, o.samples);
+  };
+  s += run_line("A", c.a, c.outcome_a) + run_line("B", c.b, c.outcome_b) + "\n";
   s += "## Run parameters that differ\n\n";
   if (c.parameters.empty()) s += "None.\n";
   else {
@@ -167,14 +206,16 @@ std::string format_comparison(const RunComparison& c) {
       s += fmt::format("| {} | 0 | — | — | — |\n", p.column);
       continue;
     }
-    s += fmt::format("| {} | {} | {:.3g} | {:.3g} (z = {:.4g}) | {:.3g} |\n", p.column, p.bins, p.median_rel,
-                     p.max_rel, p.max_rel_z, p.chi2_per_bin);
+    const std::string chi2 =
+        p.chi2_bins > 0 ? fmt::format("{:.3g} (over {} bins)", p.chi2_per_bin, p.chi2_bins) : std::string("—");
+    s += fmt::format("| {} | {} | {:.3g} | {:.3g} (z = {:.3f}) | {} |\n", p.column, p.bins, p.median_rel, p.max_rel,
+                     p.max_rel_z, chi2);
   }
   s += "\n## Analysis results (summary.json)\n\n| quantity | A | B | B − A | \\|B − A\\| / σ |\n|---|---|---|---|---|\n";
   for (const ComparedValue& v : c.values) {
     const double d = v.b - v.a;
-    const double sigma = std::hypot(std::isfinite(v.a_err) ? v.a_err : 0.0, std::isfinite(v.b_err) ? v.b_err : 0.0);
-    const std::string in_sigma = std::isfinite(d) && sigma > 0.0 ? fmt::format("{:.2g}", std::abs(d) / sigma) : "—";
+    const double sigma = std::hypot(v.a_err, v.b_err);  // NaN when either is not determined
+    const std::string in_sigma = std::isfinite(d) && sigma > 0.0 ? fmt::format("{:.1f}", std::abs(d) / sigma) : "—";
     const std::string diff = std::isfinite(d) ? fmt::format("{:.3g}", d) : "—";
     s += fmt::format("| {} | {} | {} | {} | {} |\n", v.key, with_err(v.a, v.a_err), with_err(v.b, v.b_err), diff,
                      in_sigma);

@@ -2,8 +2,9 @@
 // Two finished runs side by side (`granflow compare A B`): whether a reduced run (fewer
 // grains, softer grains, the other method…) measures what the reference run measures.
 //
-// - Run parameters: the leaves of summary.json's "run" object (method, grains, L_x, …;
-//   not its force sums, which scale with the cell) whose values differ.
+// - Run parameters: the scalar leaves of summary.json's "run" object (method, n_grains,
+//   lx, …) whose values differ; not its outcomes (the SFD time, the averaging window, the
+//   samples, the force sums), which the comparison prints per run.
 // - Analysis results: every quantity with an uncertainty ({"value", "err", …}) present in
 //   both summaries, with B − A and |B − A| / sqrt(err_A² + err_B²).
 // - Profiles: the bins of profile_z.csv at the same z in both runs (same bin width,
@@ -44,6 +45,7 @@ struct ProfileAgreement {
   double max_rel = std::numeric_limits<double>::quiet_NaN();     // largest of them …
   double max_rel_z = std::numeric_limits<double>::quiet_NaN();   // … and its z (<d>)
   double chi2_per_bin = std::numeric_limits<double>::quiet_NaN();
+  std::size_t chi2_bins = 0;  // of them, those with σ_A² + σ_B² > 0 (the χ² average's)
 };
 
 // One column of two profiles, as the agreement above. z ascending in both; a bin of B
@@ -60,17 +62,29 @@ ProfileAgreement profile_agreement(const std::string& column, const ProfileColum
 std::vector<DifferingParameter> differing_parameters(const nlohmann::json& summary_a, const nlohmann::json& summary_b);
 std::vector<ComparedValue> compared_values(const nlohmann::json& summary_a, const nlohmann::json& summary_b);
 
+// What a run's summary says of its averaging (NaN where it says nothing).
+struct RunOutcome {
+  double sfd_time = std::numeric_limits<double>::quiet_NaN();
+  double averaging_start = std::numeric_limits<double>::quiet_NaN();
+  double averaging_end = std::numeric_limits<double>::quiet_NaN();
+  double samples = std::numeric_limits<double>::quiet_NaN();
+  bool unsteady = false;
+};
+RunOutcome run_outcome(const nlohmann::json& summary);
+
 struct RunComparison {
   std::filesystem::path a, b;
   CompareRules rules;
+  RunOutcome outcome_a, outcome_b;
   std::vector<DifferingParameter> parameters;
   std::vector<ProfileAgreement> profiles;  // vx, T, phi
   std::vector<ComparedValue> values;
 };
 
 // Reads <dir>/summary.json and <dir>/profiles/profile_z.csv of both runs. InputError
-// naming the file for a missing or malformed one, and naming both bin widths when they
-// differ (bins of different widths are different averages).
+// naming the file for a missing or malformed one or a summary without bin_width, and
+// naming both bin widths when they differ (bins of different widths are different
+// averages).
 RunComparison compare_result_dirs(const std::filesystem::path& a, const std::filesystem::path& b,
                                   const CompareRules& rules);
 

@@ -9,8 +9,9 @@
 // sums are kept per lane at every level: lane l of a block sums its contacts' quantities in batch
 // order, and the block's sums are the lanes' merged in lane order (convergence_norms.hpp).
 // A lane's grain records (SolverGrain, 64 bytes: v, ω, 1/m, 1/I) are loaded whole and
-// transposed, eight records into eight field vectors, and stored back the same way; a
-// glued grain or a wall (1/m = 0) is read but never written.
+// turned into field vectors (AVX-512: eight records transposed into eight vectors; AVX2:
+// four records read as 128-bit pairs of fields and unpacked), and stored back the same
+// way; a glued grain or a wall (1/m = 0) is read but never written.
 #include "granflow/core/simd_level.hpp"
 #include "granflow/solver/contact_dynamics/contact_lanes.hpp"
 #include "granflow/solver/contact_dynamics/convergence_norms.hpp"
