@@ -83,7 +83,7 @@ Command add_bench_command(CLI::App& app) {
   sub->add_option("--near-skin", args->near_skin,
                   "Near skin of the pair loop, <d> (neighbor/near_list.hpp; same results; 0: check the whole list; "
                   "default: the built-in one)");
-  sub->add_option("--simd", args->simd, "Level of the overlap check: auto, scalar, avx2 or avx512 (same results; at avx2 the check runs scalar, and the contact law always takes the CPU's best clone)")
+  sub->add_option("--simd", args->simd, "Level of the overlap check: auto, scalar, avx2 or avx512 (same results; the contact law always takes the CPU's best clone)")
       ->capture_default_str();
   return [args]() {
     if (args->threads > 0) omp_set_num_threads(args->threads);

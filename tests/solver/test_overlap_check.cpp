@@ -153,8 +153,12 @@ TEST(OverlapCheck, ScalarGathersTheTouchingEntries) {
 }
 
 TEST(OverlapCheck, VectorGathersTheSameEntries) {
-  if (detect_simd_level() != SimdLevel::avx512) GTEST_SKIP() << "this CPU has no AVX-512";
-  check_level(SimdLevel::avx512);
+  if (!cpu_runs(SimdLevel::avx2)) GTEST_SKIP() << "this CPU has no vector level";
+  for (const SimdLevel level : kVectorLevels) {
+    if (!cpu_runs(level)) continue;
+    SCOPED_TRACE(simd_name(level));
+    check_level(level);
+  }
 }
 
 // One chunk over two rows, with the flags doing their job: rows A (grain at the origin) and
@@ -198,7 +202,8 @@ void check_two_rows(SimdLevel level) {
 
 TEST(OverlapCheck, OneChunkSpansTwoRows) {
   check_two_rows(SimdLevel::scalar);
-  if (detect_simd_level() == SimdLevel::avx512) check_two_rows(SimdLevel::avx512);
+  for (const SimdLevel level : kVectorLevels)
+    if (cpu_runs(level)) check_two_rows(level);
 }
 
 }  // namespace

@@ -116,19 +116,24 @@ TEST(PairLoop, OneThreadEqualsOneContactAtATime) { check_on(1, SimdLevel::scalar
 TEST(PairLoop, TwoThreadsEqualOneContactAtATime) { check_on(2, SimdLevel::scalar); }
 
 TEST(PairLoop, VectorCheckEqualsOneContactAtATime) {
-  if (detect_simd_level() != SimdLevel::avx512) GTEST_SKIP() << "this CPU has no AVX-512";
-  check_on(1, SimdLevel::avx512);
-  check_on(2, SimdLevel::avx512);
+  if (!cpu_runs(SimdLevel::avx2)) GTEST_SKIP() << "this CPU has no vector level";
+  for (const SimdLevel level : kVectorLevels) {
+    if (!cpu_runs(level)) continue;
+    SCOPED_TRACE(simd_name(level));
+    check_on(1, level);
+    check_on(2, level);
+  }
 }
 
 TEST(PairLoop, RowsOfSeveralChunksEqualOneContactAtATime) {
   check_on(1, SimdLevel::scalar, 1.0);
-  if (detect_simd_level() == SimdLevel::avx512) check_on(2, SimdLevel::avx512, 1.0);
+  for (const SimdLevel level : kVectorLevels)
+    if (cpu_runs(level)) check_on(2, level, 1.0);
 }
 
 // The vector overlap check must leave the run bit for bit where the scalar one does.
 TEST(PairLoop, VectorAndScalarCheckRunBitIdentical) {
-  if (detect_simd_level() != SimdLevel::avx512) GTEST_SKIP() << "this CPU has no AVX-512";
+  if (!cpu_runs(SimdLevel::avx2)) GTEST_SKIP() << "this CPU has no vector level";
   omp_set_num_threads(1);
   const auto run = [](SimdLevel simd) {
     World w = test::dense_world();
@@ -138,11 +143,15 @@ TEST(PairLoop, VectorAndScalarCheckRunBitIdentical) {
     return w;
   };
   const World a = run(SimdLevel::scalar);
-  const World b = run(SimdLevel::avx512);
   ASSERT_GT(a.rebuilds, 1u);  // the list was rebuilt on the way: history carried over too
-  test::expect_same_motion(a, b);
-  ASSERT_EQ(a.list.shear.size(), b.list.shear.size());
-  for (std::size_t k = 0; k < a.list.shear.size(); ++k) ASSERT_EQ(a.list.shear[k], b.list.shear[k]) << "entry " << k;
+  for (const SimdLevel level : kVectorLevels) {
+    if (!cpu_runs(level)) continue;
+    SCOPED_TRACE(simd_name(level));
+    const World b = run(level);
+    test::expect_same_motion(a, b);
+    ASSERT_EQ(a.list.shear.size(), b.list.shear.size());
+    for (std::size_t k = 0; k < a.list.shear.size(); ++k) ASSERT_EQ(a.list.shear[k], b.list.shear[k]) << "entry " << k;
+  }
 }
 
 // The near list (neighbor/near_list.hpp) only skips entries that cannot touch: a run that

@@ -9,7 +9,7 @@ namespace granflow {
 
 enum class SimdLevel {
   scalar,  // plain C++, any x86-64
-  avx2,    // AVX2: 4 double lanes (the contact-dynamics sweep; the overlap check runs scalar)
+  avx2,    // AVX2 (and POPCNT): 4 double lanes
   avx512,  // AVX-512 F + VL with BMI2 (and POPCNT, which every AVX-512 CPU has): 8 double lanes
 };
 
@@ -18,7 +18,7 @@ inline bool cpu_runs(SimdLevel level) {
   __builtin_cpu_init();
   switch (level) {
     case SimdLevel::scalar: return true;
-    case SimdLevel::avx2: return __builtin_cpu_supports("avx2");
+    case SimdLevel::avx2: return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("popcnt");
     case SimdLevel::avx512:
       return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("bmi2");
   }

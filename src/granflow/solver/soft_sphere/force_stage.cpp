@@ -90,7 +90,7 @@ void pair_rows(World& w, const RowRange& r, ThreadSpill& spill, ContactStats& st
   ContactStats stats;  // on the stack: adjacent per-thread slots would share a cache line
   PairBatch batch;     // on the stack, ~15 KB: nothing allocated per step
   const Particles& p = w.particles;
-  // The vector check gathers with 32-bit indices 3 j: beyond that (~700 M grains) it is scalar.
+  // The AVX-512 check gathers with 32-bit indices 3 j: beyond that (~700 M grains) the check is scalar.
   const bool small = 3 * p.size() < (std::size_t{1} << 31);
   const SimdLevel simd = small ? w.simd : SimdLevel::scalar;
   NearList& near = w.near;

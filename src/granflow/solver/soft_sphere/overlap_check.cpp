@@ -42,24 +42,33 @@ void check_scalar(PairBatch& b, const Particles& p, ListColumns list, std::uint3
   return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), valid, index, base, 8);
 }
 
-// The flags of entries [k, k + n) as bits 0..n-1, then `touch` written in their place. A
-// full chunk reads and writes its 8 flag bytes at once (bit 0 of each byte).
-[[gnu::target("bmi2")]] unsigned swap_flags(std::uint8_t* flags, std::uint32_t n, unsigned touch) {
-  constexpr std::uint64_t kLow = 0x0101010101010101ULL;
-  if (n == kCheckChunk) {
-    std::uint64_t bytes = 0;
-    std::memcpy(&bytes, flags, sizeof bytes);
-    const auto was = static_cast<unsigned>(_pext_u64(bytes, kLow));
-    bytes = _pdep_u64(touch, kLow);
-    std::memcpy(flags, &bytes, sizeof bytes);
-    return was;
-  }
+// The flags of entries [k, k + n) as bits 0..n-1, then `touch` written in their place, one
+// byte at a time.
+unsigned swap_flags_bytewise(std::uint8_t* flags, std::uint32_t n, unsigned touch) {
   unsigned was = 0;
   for (std::uint32_t l = 0; l < n; ++l) {
     was |= static_cast<unsigned>(flags[l] & 1u) << l;
     flags[l] = static_cast<std::uint8_t>((touch >> l) & 1u);
   }
   return was;
+}
+
+// The same; a full chunk reads and writes its 8 flag bytes at once (bit 0 of each byte).
+[[gnu::target("bmi2")]] unsigned swap_flags(std::uint8_t* flags, std::uint32_t n, unsigned touch) {
+  constexpr std::uint64_t kLow = 0x0101010101010101ULL;
+  if (n != kCheckChunk) return swap_flags_bytewise(flags, n, touch);
+  std::uint64_t bytes = 0;
+  std::memcpy(&bytes, flags, sizeof bytes);
+  const auto was = static_cast<unsigned>(_pext_u64(bytes, kLow));
+  bytes = _pdep_u64(touch, kLow);
+  std::memcpy(flags, &bytes, sizeof bytes);
+  return was;
+}
+
+// Zeroes the springs of the lanes that were flagged and no longer touch (few in a step).
+void zero_broken(ListColumns list, std::uint32_t k, unsigned was, unsigned touch, unsigned valid) {
+  for (unsigned broke = was & ~touch & valid; broke != 0; broke &= broke - 1)
+    list.shear[list.entry[k + static_cast<unsigned>(__builtin_ctz(broke))]] = {};
 }
 
 // The same for the chunk's 8 entries at once. Lane l is near entry k + l; the positions are
@@ -99,10 +108,132 @@ void check_scalar(PairBatch& b, const Particles& p, ListColumns list, std::uint3
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.entry + m), _mm256_maskz_compress_epi32(touch, entry));
   b.count = m + static_cast<std::size_t>(_mm_popcnt_u32(touch));
 
-  // Springs of the lanes that broke since the last check, one by one.
-  const unsigned was = swap_flags(list.touched + k, n, touch);
-  for (unsigned broke = was & ~static_cast<unsigned>(touch) & valid; broke != 0; broke &= broke - 1)
-    list.shear[list.entry[k + static_cast<unsigned>(__builtin_ctz(broke))]] = {};
+  zero_broken(list, k, swap_flags(list.touched + k, n, touch), touch, valid);
+}
+
+// ---- AVX2: the chunk as two halves of four entries -------------------------------------
+//
+// The same compare as check_avx512, four lanes at a time, on positions and radii loaded
+// without gathers. AVX2 has no compress: the touching lanes are moved to the front by
+// permutations looked up from the lane mask, then stored whole; the caller's 8 free slots
+// take the overhang. The flags go byte by byte: BMI2's pext and pdep are microcode on the
+// AMD CPUs before Zen 3, which are the AVX2-only ones this level is for.
+
+// The uint32 lanes of a touch mask moved to the front: _mm_shuffle_epi8 bytes per mask of
+// four lanes (AVX2 has no compress); unkept slots take anything in range.
+struct CompressTables {
+  std::uint8_t indices[16][16];
+};
+
+constexpr CompressTables make_compress_tables() {
+  CompressTables t{};
+  for (unsigned mask = 0; mask < 16; ++mask) {
+    int out = 0;
+    for (int lane = 0; lane < 4; ++lane) {
+      if (((mask >> lane) & 1u) == 0) continue;
+      for (int b = 0; b < 4; ++b) t.indices[mask][4 * out + b] = static_cast<std::uint8_t>(4 * lane + b);
+      ++out;
+    }
+    for (int rest = out; rest < 4; ++rest)
+      for (int b = 0; b < 4; ++b) t.indices[mask][4 * rest + b] = static_cast<std::uint8_t>(b);
+  }
+  return t;
+}
+
+constexpr CompressTables kCompress = make_compress_tables();
+
+// The touching lanes of v to the front of slots, one 128-bit half at a time: the low
+// half's at slots[0, …), the high half's right after them. Why halves: a permutation
+// across the halves (vpermd) is 3 µops at one per 4 cycles on Zen 1 (Agner Fog's tables),
+// an in-half one (vpermilpd) a single µop. Control bit 1 of each element picks its lane:
+// the first element takes lane 0 if it touches, else lane 1; the second takes lane 1.
+[[gnu::target("avx2,popcnt")]] inline void put4(double* slots, unsigned touch, __m256d v) {
+  const auto pick = [](unsigned two) { return _mm_set_epi64x(2, (two & 1u) != 0 ? 0 : 2); };
+  _mm_storeu_pd(slots, _mm_permutevar_pd(_mm256_castpd256_pd128(v), pick(touch & 3u)));
+  _mm_storeu_pd(slots + _mm_popcnt_u32(touch & 3u), _mm_permutevar_pd(_mm256_extractf128_pd(v, 1), pick(touch >> 2)));
+}
+
+[[gnu::target("avx2")]] inline void put4(std::uint32_t* slots, unsigned touch, __m128i v) {
+  const __m128i shuffle = _mm_loadu_si128(reinterpret_cast<const __m128i*>(kCompress.indices[touch]));
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(slots), _mm_shuffle_epi8(v, shuffle));
+}
+
+// Four grains' position and radius as vectors, lane l = grain g[l]. Loads, not gathers
+// (Zen 1 runs vgatherdpd as microcode): x and y of two grains as 128-bit pairs in one
+// register, unpacked within each half into [x_A x_B | x_C x_D] and the same for y; z and
+// r as scalar halves.
+struct Grains4 {
+  __m256d x, y, z, r;
+};
+
+[[gnu::target("avx2")]] inline __m256d pair_halves(const double* a, const double* b) {
+  return _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(a)), _mm_loadu_pd(b), 1);
+}
+
+[[gnu::target("avx2")]] inline __m256d scalars4(const double* a, const double* b, const double* c, const double* d) {
+  return _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadh_pd(_mm_load_sd(a), b)), _mm_loadh_pd(_mm_load_sd(c), d), 1);
+}
+
+[[gnu::target("avx2")]] inline Grains4 load_grains4(const Particles& p, const std::uint32_t (&g)[4]) {
+  const auto* xyz = reinterpret_cast<const double*>(p.pos.data());
+  const double* a = xyz + 3 * std::size_t{g[0]};
+  const double* b = xyz + 3 * std::size_t{g[1]};
+  const double* c = xyz + 3 * std::size_t{g[2]};
+  const double* d = xyz + 3 * std::size_t{g[3]};
+  const __m256d ac = pair_halves(a, c), bd = pair_halves(b, d);
+  const double* r = p.radius.data();
+  return {_mm256_unpacklo_pd(ac, bd), _mm256_unpackhi_pd(ac, bd), scalars4(a + 2, b + 2, c + 2, d + 2),
+          scalars4(r + g[0], r + g[1], r + g[2], r + g[3])};
+}
+
+// Entries [k, k + n) with n <= 4 into the slots from b.count; returns their touch bits.
+// Lanes past n repeat entry k (their loads stay in bounds) and never touch.
+[[gnu::target("avx2,popcnt")]] unsigned check_half_avx2(PairBatch& b, const Particles& p, ListColumns list,
+                                                         std::uint32_t k, std::uint32_t n) {
+  const __m128i lane = _mm_setr_epi32(0, 1, 2, 3);
+  const __m128i valid32 = _mm_cmpgt_epi32(_mm_set1_epi32(static_cast<int>(n)), lane);
+  const __m256d valid = _mm256_castsi256_pd(_mm256_cvtepi32_epi64(valid32));
+  const __m128i i = _mm_maskload_epi32(reinterpret_cast<const int*>(list.first + k), valid32);
+  const __m128i j = _mm_maskload_epi32(reinterpret_cast<const int*>(list.neighbor + k), valid32);
+  std::uint32_t gi[4], gj[4];
+  for (std::uint32_t l = 0; l < 4; ++l) {
+    const std::uint32_t q = k + (l < n ? l : 0);
+    gi[l] = list.first[q];
+    gj[l] = list.neighbor[q];
+  }
+  const Grains4 a = load_grains4(p, gi), c = load_grains4(p, gj);
+  const __m256d dx = _mm256_sub_pd(a.x, c.x);
+  const __m256d dy = _mm256_sub_pd(a.y, c.y);
+  const __m256d dz = _mm256_sub_pd(a.z, c.z);
+  const __m256d r_i = a.r;
+  const __m256d r_j = c.r;
+  const __m256d rsum = _mm256_add_pd(r_i, r_j);
+  const __m256d dist2 =
+      _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), _mm256_mul_pd(dz, dz));
+  // Not (|d|² >= rsum²), unordered true: the scalar test's complement, NaN included.
+  const __m256d hit = _mm256_and_pd(valid, _mm256_cmp_pd(dist2, _mm256_mul_pd(rsum, rsum), _CMP_NGE_UQ));
+  const auto touch = static_cast<unsigned>(_mm256_movemask_pd(hit));
+
+  const std::size_t m = b.count;
+  put4(b.dx + m, touch, dx);
+  put4(b.dy + m, touch, dy);
+  put4(b.dz + m, touch, dz);
+  put4(b.dist2 + m, touch, dist2);
+  put4(b.ri + m, touch, r_i);
+  put4(b.rj + m, touch, r_j);
+  put4(b.i + m, touch, i);
+  put4(b.j + m, touch, j);
+  put4(b.entry + m, touch, _mm_maskload_epi32(reinterpret_cast<const int*>(list.entry + k), valid32));
+  b.count = m + static_cast<std::size_t>(_mm_popcnt_u32(touch));
+  return touch;
+}
+
+void check_avx2(PairBatch& b, const Particles& p, ListColumns list, std::uint32_t k, std::uint32_t n) {
+  const std::uint32_t low = n < 4 ? n : 4;
+  unsigned touch = check_half_avx2(b, p, list, k, low);
+  if (n > 4) touch |= check_half_avx2(b, p, list, k + 4, n - 4) << 4;
+  const unsigned valid = (1u << n) - 1u;
+  zero_broken(list, k, swap_flags_bytewise(list.touched + k, n, touch), touch, valid);
 }
 
 // The rest of slots [first, count): velocities, spins, masses and springs. Scalar on every
@@ -131,6 +262,7 @@ void check_chunk(SimdLevel level, PairBatch& b, const Particles& p, ListColumns 
   assert(b.count + kCheckChunk <= PairBatch::kSlots);
   const std::size_t first = b.count;
   if (level == SimdLevel::avx512) check_avx512(b, p, list, k, n);
+  else if (level == SimdLevel::avx2) check_avx2(b, p, list, k, n);
   else check_scalar(b, p, list, k, n);
   fill_motion(b, p, list.shear, first);
 }

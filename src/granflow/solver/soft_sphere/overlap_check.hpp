@@ -18,8 +18,12 @@
 //   compare into a lane mask, the touching lanes' d, |d|², radii, i, j and e compressed
 //   into the batch, the flags read and written as 8 bytes, and the springs of the lanes
 //   that broke since the last check zeroed one by one (few lanes break in a step).
+// - avx2: the same in two halves of four lanes, with the positions and radii loaded
+//   (128-bit pairs and scalar halves, no gathers); the touching lanes are moved to the
+//   front by permutations looked up from the lane mask (AVX2 has no compress), and the
+//   flags are read and written byte by byte.
 // The motion part of each slot (velocities, spins, masses, spring) is then copied entry
-// by entry on both levels.
+// by entry on every level.
 // The caller keeps kCheckChunk slots free before each chunk (the vector version writes 8).
 #include <cstddef>
 #include <cstdint>
