@@ -4,6 +4,8 @@
 
 #include <immintrin.h>
 
+#include "granflow/core/avx2_halves.hpp"
+
 namespace granflow {
 
 namespace {
@@ -36,23 +38,20 @@ struct V3 {
 // one register and that of B, D in another ([A₀ A₁ | C₀ C₁], [B₀ B₁ | D₀ D₁]); an in-lane
 // unpack then gives the fields [A₀ B₀ | C₀ D₀] and [A₁ B₁ | C₁ D₁]. A full 4 × 4 transpose
 // needs vperm2f128 across the two halves, which AMD's Zen 1 runs as 8 µops at one per
-// 3 cycles (Agner Fog's tables): 32 of them per half batch, ~100 of its ~230 cycles. Loads
-// into the upper half (vinsertf128 from memory) and stores of it (vextractf128) are cheap
-// everywhere.
+// 3 cycles (Agner Fog's tables), 32 of them per half batch; loads into the upper half
+// (vinsertf128 from memory) and stores of it (vextractf128) are cheap everywhere. Measured
+// on Zen 1: 4.7 % faster a step, not the ~40 % those shuffles would have cost if they had
+// set the pace (docs/performance.md).
 struct Fields {
   __m256d f[8];
 };
-
-[[gnu::target("avx2")]] inline __m256d load_pair(const double* lo, const double* hi) {
-  return _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_load_pd(lo)), _mm_load_pd(hi), 1);
-}
 
 [[gnu::target("avx2")]] inline Fields load_grains(const SolverGrain* grains, const std::uint32_t* index) {
   const double* rec[kHalf];
   for (int l = 0; l < kHalf; ++l) rec[l] = reinterpret_cast<const double*>(grains + index[l]);
   Fields g;
   for (int p = 0; p < 8; p += 2) {
-    const __m256d ac = load_pair(rec[0] + p, rec[2] + p), bd = load_pair(rec[1] + p, rec[3] + p);
+    const __m256d ac = load_halves(rec[0] + p, rec[2] + p), bd = load_halves(rec[1] + p, rec[3] + p);
     g.f[p] = _mm256_unpacklo_pd(ac, bd);
     g.f[p + 1] = _mm256_unpackhi_pd(ac, bd);
   }
