@@ -5,6 +5,8 @@
 
 #include <immintrin.h>
 
+#include "granflow/core/avx2_halves.hpp"
+
 namespace granflow {
 
 namespace {
@@ -166,10 +168,6 @@ struct Grains4 {
   __m256d x, y, z, r;
 };
 
-[[gnu::target("avx2")]] inline __m256d pair_halves(const double* a, const double* b) {
-  return _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(a)), _mm_loadu_pd(b), 1);
-}
-
 [[gnu::target("avx2")]] inline __m256d scalars4(const double* a, const double* b, const double* c, const double* d) {
   return _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadh_pd(_mm_load_sd(a), b)), _mm_loadh_pd(_mm_load_sd(c), d), 1);
 }
@@ -180,7 +178,7 @@ struct Grains4 {
   const double* b = xyz + 3 * std::size_t{g[1]};
   const double* c = xyz + 3 * std::size_t{g[2]};
   const double* d = xyz + 3 * std::size_t{g[3]};
-  const __m256d ac = pair_halves(a, c), bd = pair_halves(b, d);
+  const __m256d ac = load_halves(a, c), bd = load_halves(b, d);
   const double* r = p.radius.data();
   return {_mm256_unpacklo_pd(ac, bd), _mm256_unpackhi_pd(ac, bd), scalars4(a + 2, b + 2, c + 2, d + 2),
           scalars4(r + g[0], r + g[1], r + g[2], r + g[3])};
@@ -195,6 +193,9 @@ struct Grains4 {
   const __m256d valid = _mm256_castsi256_pd(_mm256_cvtepi32_epi64(valid32));
   const __m128i i = _mm_maskload_epi32(reinterpret_cast<const int*>(list.first + k), valid32);
   const __m128i j = _mm_maskload_epi32(reinterpret_cast<const int*>(list.neighbor + k), valid32);
+  // The same indices read again as scalars for the loads below: reading them back from i
+  // and j (a store and four reloads) was 3 % slower a step on Zen 1, since these loads
+  // run beside the vector ones while the reload waits for them.
   std::uint32_t gi[4], gj[4];
   for (std::uint32_t l = 0; l < 4; ++l) {
     const std::uint32_t q = k + (l < n ? l : 0);
