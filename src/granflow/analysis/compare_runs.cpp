@@ -133,12 +133,15 @@ RunOutcome run_outcome(const nlohmann::json& summary) {
 }
 
 std::vector<ComparedValue> compared_values(const nlohmann::json& summary_a, const nlohmann::json& summary_b) {
-  std::vector<std::pair<std::string, const nlohmann::json*>> qa, qb;
-  // "run" repeats the bookkeeping of the top level and holds no quantity with an error
-  for (const auto& [key, value] : summary_a.items())
-    if (key != "run") collect_quantities(value, key, qa);
-  for (const auto& [key, value] : summary_b.items())
-    if (key != "run") collect_quantities(value, key, qb);
+  using Quantities = std::vector<std::pair<std::string, const nlohmann::json*>>;
+  const auto quantities = [](const nlohmann::json& summary) {
+    Quantities q;
+    // "run" repeats the bookkeeping of the top level and holds no quantity with an error
+    for (const auto& [key, value] : summary.items())
+      if (key != "run") collect_quantities(value, key, q);
+    return q;
+  };
+  const Quantities qa = quantities(summary_a), qb = quantities(summary_b);
   std::vector<ComparedValue> out;
   for (const auto& [key, ja] : qa) {
     const auto it = std::find_if(qb.begin(), qb.end(), [&](const auto& q) { return q.first == key; });
