@@ -1,7 +1,7 @@
 // The overlap check and gather of the pair loop (solver/soft_sphere/overlap_check.hpp) on
 // a hand-made row of near entries, for both levels: exactly the entries with
 // |d|² < (r_i + r_j)² get slots, in list order, each with the values written out here independently (d, |d|²,
-// radii, v_i - v_j, ω_i, ω_j, 1/m_i + 1/m_j, spring, indices); the springs of the others,
+// radii, v_i - v_j, ω_i, ω_j, the entry's dashpot coefficient, spring, indices); the springs of the others,
 // and only those, are zeroed. Near entry q is Verlet-list entry 2q + 1 (near_list.hpp): the
 // slot's entry and the springs read and zeroed must be those, not q's. Boundary cases decide alike: a pair at exactly r_i + r_j is
 // out of contact, a NaN position counts as touching (the blow-up guard then names it).
@@ -30,6 +30,7 @@ struct Row {
   std::vector<std::uint32_t> entry;     // near entry q's Verlet-list entry: 2q + 1
   std::vector<Vec3> shear;              // the Verlet list's springs
   std::vector<std::uint8_t> touched;    // every entry flagged: all springs nonzero
+  std::vector<double> damping;          // Verlet-list entry e's dashpot coefficient: 10 + e
 };
 
 // Neighbours g = 1..n at x by g mod 4 from the centre (radius 0.5, at the origin):
@@ -53,7 +54,10 @@ Row make_row(std::uint32_t n, bool with_nan) {
   for (std::uint32_t q = 0; q < kBefore + n + 2; ++q) r.entry.push_back(2 * q + 1);
   r.first.assign(kBefore + n + 2, r.centre);
   r.touched.assign(kBefore + n + 2, 1);
-  for (std::uint32_t e = 0; e < 2 * (kBefore + n + 2) + 1; ++e) r.shear.push_back({1.0 + e, 2.0, 3.0});
+  for (std::uint32_t e = 0; e < 2 * (kBefore + n + 2) + 1; ++e) {
+    r.shear.push_back({1.0 + e, 2.0, 3.0});
+    r.damping.push_back(10.0 + e);
+  }
   return r;
 }
 
@@ -85,7 +89,8 @@ void check_level(SimdLevel level, std::uint32_t n, bool with_nan, std::size_t ta
   const Particles& p = r.w.particles;
   PairBatch b;
   b.count = taken;  // slots of earlier rows are kept
-  check_chunk(level, b, p, ListColumns{r.first.data(), r.neighbor.data(), r.entry.data(), r.touched.data(), r.shear.data()},
+  check_chunk(level, b, p, ListColumns{r.first.data(), r.neighbor.data(), r.entry.data(), r.touched.data(), r.shear.data(),
+                                    r.damping.data()},
               kBefore, n);
   ASSERT_EQ(b.count, taken + x.size()) << "n = " << n;
   for (std::size_t s = 0; s < x.size(); ++s) {
@@ -113,7 +118,7 @@ void check_level(SimdLevel level, std::uint32_t n, bool with_nan, std::size_t ta
     EXPECT_EQ(b.wjx[m], p.omega[j].x);
     EXPECT_EQ(b.wjy[m], p.omega[j].y);
     EXPECT_EQ(b.wjz[m], p.omega[j].z);
-    EXPECT_EQ(b.im_sum[m], p.inv_mass[r.centre] + p.inv_mass[j]);
+    EXPECT_EQ(b.gamma_n[m], 10.0 + e);
     EXPECT_EQ(b.xix[m], springs_before[e].x);
     EXPECT_EQ(b.xiy[m], springs_before[e].y);
     EXPECT_EQ(b.xiz[m], springs_before[e].z);
@@ -178,9 +183,12 @@ void check_two_rows(SimdLevel level) {
   std::vector<std::uint32_t> entry{10, 11, 12, 13};
   std::vector<std::uint8_t> touched{1, 1, 0, 0};
   std::vector<Vec3> shear(14, Vec3{0.5, 0.25, 0.125});
+  std::vector<double> damping(14);
+  for (std::size_t e = 0; e < damping.size(); ++e) damping[e] = 0.5 + static_cast<double>(e);
   PairBatch batch;
   check_chunk(level, batch, w.particles,
-              ListColumns{first.data(), neighbor.data(), entry.data(), touched.data(), shear.data()}, 0, 4);
+              ListColumns{first.data(), neighbor.data(), entry.data(), touched.data(), shear.data(), damping.data()},
+              0, 4);
   ASSERT_EQ(batch.count, 2u);
   EXPECT_EQ(batch.i[0], a);
   EXPECT_EQ(batch.j[0], a1);
@@ -190,6 +198,8 @@ void check_two_rows(SimdLevel level) {
   EXPECT_EQ(batch.i[1], b);
   EXPECT_EQ(batch.j[1], b1);
   EXPECT_EQ(batch.entry[1], 12u);
+  EXPECT_EQ(batch.gamma_n[0], 10.5);
+  EXPECT_EQ(batch.gamma_n[1], 12.5);
   EXPECT_EQ(batch.dz[1], -0.8);
   EXPECT_EQ(batch.dist2[1], 0.8 * 0.8);
   EXPECT_EQ(batch.dvz[1], 2.0);

@@ -47,7 +47,7 @@ OneContact random_contact(std::mt19937_64& rng, double kt_scale) {
   return o;
 }
 
-void put(PairBatch& b, const OneContact& o) {
+void put(PairBatch& b, const OneContact& o, const ContactModel& law) {
   const test::GrainPair& c = o.pair;
   const std::size_t m = b.count++;
   b.dx[m] = c.d.x; b.dy[m] = c.d.y; b.dz[m] = c.d.z;
@@ -56,7 +56,7 @@ void put(PairBatch& b, const OneContact& o) {
   b.dvx[m] = c.dv.x; b.dvy[m] = c.dv.y; b.dvz[m] = c.dv.z;
   b.wix[m] = c.wi.x; b.wiy[m] = c.wi.y; b.wiz[m] = c.wi.z;
   b.wjx[m] = c.wj.x; b.wjy[m] = c.wj.y; b.wjz[m] = c.wj.z;
-  b.im_sum[m] = c.im_i + c.im_j;
+  b.gamma_n[m] = law.normal.damping(1.0 / (c.im_i + c.im_j));
   b.xix[m] = o.xi.x; b.xiy[m] = o.xi.y; b.xiz[m] = o.xi.z;
 }
 
@@ -85,7 +85,7 @@ void check_batches(const ContactModel& law, LawLoop apply = apply_contact_law) {
     std::vector<OneContact> cs;
     for (std::size_t m = 0; m < length; ++m) {
       cs.push_back(random_contact(rng, 0.05));
-      put(b, cs.back());
+      put(b, cs.back(), law);
     }
     apply(b, law, dt);
     ASSERT_EQ(b.count, length);

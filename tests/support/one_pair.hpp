@@ -28,7 +28,8 @@ inline PairForce one_pair(const ContactModel& law, const GrainPair& c, double dt
   const double arm_i = c.ri - law.lever_overlap_fraction * delta;
   const double arm_j = c.rj - law.lever_overlap_fraction * delta;
   const Vec3 v_rel = c.dv - cross(arm_i * c.wi + arm_j * c.wj, n);
-  const ContactForce f = contact_force(law, n, delta, v_rel, 1.0 / (c.im_i + c.im_j), law.mu_pp, dt, xi);
+  const double gamma_n = law.normal.damping(1.0 / (c.im_i + c.im_j));
+  const ContactForce f = contact_force(law, n, delta, v_rel, gamma_n, law.mu_pp, dt, xi);
   const Vec3 n_x_ft = cross(n, f.tangential);
   return {f.total, arm_i * n_x_ft, arm_j * n_x_ft, delta};
 }

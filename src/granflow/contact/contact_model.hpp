@@ -29,11 +29,12 @@ struct ContactForce {
 };
 
 // Applies the law to one contact: n unit normal towards i, delta > 0 overlap, v_rel the
-// relative velocity of i's contact point with respect to j's, xi the contact's history.
+// relative velocity of i's contact point with respect to j's, gamma_n the pair's dashpot
+// coefficient (SpringDashpot::damping of its m_eff), xi the contact's history.
 inline ContactForce contact_force(const ContactModel& law, const Vec3& n, double delta, const Vec3& v_rel,
-                                  double m_eff, double mu, double dt, Vec3& xi) {
+                                  double gamma_n, double mu, double dt, Vec3& xi) {
   const double v_n = dot(v_rel, n);
-  const double fn = law.normal.force(delta, v_n, m_eff);
+  const double fn = law.normal.force(delta, v_n, gamma_n);
   const Vec3 v_t = v_rel - v_n * n;
   const Vec3 ft = law.tangential.force(xi, n, v_t, dt, mu, std::abs(fn));
   // Filled member by member: g++ 12 does not vectorise a loop over contacts that copies

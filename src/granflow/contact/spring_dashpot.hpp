@@ -34,10 +34,12 @@ struct SpringDashpot {
     const double zeta = 0.5 * damping_factor;  // beta / omega_0
     return std::numbers::pi * std::sqrt(m_eff / kn) / std::sqrt(1.0 - zeta * zeta);
   }
-  // Signed normal force magnitude along n (positive: repulsive).
-  double force(double delta, double v_n, double m_eff) const {
-    return kn * delta - damping_factor * std::sqrt(m_eff * kn) * v_n;
-  }
+  // The dashpot coefficient gamma_n of a pair of effective mass m_eff. It is fixed for a
+  // pair, so the pair loop computes it when it chooses its near entries, not every step
+  // (solver/soft_sphere/pair_damping.hpp).
+  double damping(double m_eff) const { return damping_factor * std::sqrt(m_eff * kn); }
+  // Signed normal force magnitude along n (positive: repulsive), gamma_n = damping(m_eff).
+  double force(double delta, double v_n, double gamma_n) const { return kn * delta - gamma_n * v_n; }
 };
 
 }  // namespace granflow

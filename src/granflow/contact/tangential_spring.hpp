@@ -25,12 +25,19 @@ struct TangentialSpring {
   // branches (both sides computed, one chosen: the same values as the if/else form), so the
   // batched pair loop runs it on several contacts at once (solver/soft_sphere/pair_batch.hpp).
   Vec3 force(Vec3& xi, const Vec3& n, const Vec3& v_t, double dt, double mu, double fn_abs) const {
+    xi = rotated_and_advanced(xi, n, v_t, dt);
+    return coulomb_cut(xi, mu, fn_abs);
+  }
+  // Steps 1 and 2: the trial spring.
+  static Vec3 rotated_and_advanced(const Vec3& xi, const Vec3& n, const Vec3& v_t, double dt) {
     const double len2 = norm2(xi);
     const Vec3 proj = xi - dot(xi, n) * n;
     const double p2 = norm2(proj);
     const Vec3 rotated = select(p2 > 0.0, proj * std::sqrt(len2 / p2), Vec3{});
-    xi = select(len2 > 0.0, rotated, xi);
-    xi += v_t * dt;
+    return select(len2 > 0.0, rotated, xi) + v_t * dt;
+  }
+  // Step 3 on the trial spring xi, in place; returns the force -k_t xi.
+  Vec3 coulomb_cut(Vec3& xi, double mu, double fn_abs) const {
     // A sticking contact is scaled by exactly 1, so its xi is kept bit for bit.
     const double f_trial2 = kt * kt * norm2(xi);
     const double f_max = mu * fn_abs;

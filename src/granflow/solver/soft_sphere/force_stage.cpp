@@ -6,6 +6,7 @@
 
 #include "granflow/solver/soft_sphere/neighbor_update.hpp"
 #include "granflow/solver/soft_sphere/overlap_check.hpp"
+#include "granflow/solver/soft_sphere/pair_damping.hpp"
 #include "granflow/solver/soft_sphere/pair_batch.hpp"
 #include "granflow/solver/soft_sphere/threading.hpp"
 
@@ -95,7 +96,7 @@ void pair_rows(World& w, const RowRange& r, ThreadSpill& spill, ContactStats& st
   const SimdLevel simd = small ? w.simd : SimdLevel::scalar;
   NearList& near = w.near;
   const ListColumns list{near.first.data(), near.neighbor.data(), near.entry.data(), near.touched.data(),
-                         w.list.shear.data()};
+                         w.list.shear.data(), w.scratch.damping.gamma_n.data()};
   const ReactionSink sink{w.particles.force.data(), w.particles.torque.data(), spill.force.data(),
                           spill.torque.data(), r, static_cast<std::uint32_t>(p.n_real)};
   const std::uint32_t end = near.row_start[r.end];
@@ -207,7 +208,7 @@ void wall_contacts_of(World& w, std::uint32_t i, Vec3* wall_force, ContactStats&
     const Vec3& n = wall.normal;
     const double arm = p.radius[i] - law.lever_overlap_fraction * delta;
     const Vec3 v_rel = p.vel[i] - wall.velocity - cross(arm * p.omega[i], n);
-    const ContactForce f = contact_force(law, n, delta, v_rel, p.mass[i], wall.mu, w.dt, xi);
+    const ContactForce f = contact_force(law, n, delta, v_rel, law.normal.damping(p.mass[i]), wall.mu, w.dt, xi);
     p.force[i] += f.total;
     p.torque[i] -= arm * cross(n, f.tangential);
     wall_force[q] -= f.total;
@@ -283,6 +284,7 @@ void forces_parallel(World& w, int threads) {
 
 void compute_forces(World& w) {
   if (near_outdated(w.near, w.list, w.near_skin)) choose_near(w);
+  refresh_pair_damping(w);
   const int threads = stage_threads(w.particles.n_real);
   forces_parallel(w, threads);
   const ThreadScratch& s = w.scratch;

@@ -237,18 +237,19 @@ void check_avx2(PairBatch& b, const Particles& p, ListColumns list, std::uint32_
   zero_broken(list, k, swap_flags_bytewise(list.touched + k, n, touch), touch, valid);
 }
 
-// The rest of slots [first, count): velocities, spins, masses and springs. Scalar on every
+// The rest of slots [first, count): velocities, spins, springs and dashpot coefficients. Scalar on every
 // level: gathering these too (11 more gathers a chunk for ~1.5 contacts) was slower.
-void fill_motion(PairBatch& b, const Particles& p, const Vec3* shear, std::size_t first) {
+void fill_motion(PairBatch& b, const Particles& p, const Vec3* shear, const double* damping, std::size_t first) {
   for (std::size_t m = first; m < b.count; ++m) {
     const std::uint32_t i = b.i[m];
     const std::uint32_t j = b.j[m];
     const Vec3 dv = p.vel[i] - p.vel[j];
-    const Vec3& xi = shear[b.entry[m]];
+    const std::uint32_t e = b.entry[m];
+    const Vec3& xi = shear[e];
     b.dvx[m] = dv.x; b.dvy[m] = dv.y; b.dvz[m] = dv.z;
     b.wix[m] = p.omega[i].x; b.wiy[m] = p.omega[i].y; b.wiz[m] = p.omega[i].z;
     b.wjx[m] = p.omega[j].x; b.wjy[m] = p.omega[j].y; b.wjz[m] = p.omega[j].z;
-    b.im_sum[m] = p.inv_mass[i] + p.inv_mass[j];
+    b.gamma_n[m] = damping[e];
     b.xix[m] = xi.x; b.xiy[m] = xi.y; b.xiz[m] = xi.z;
   }
 }
@@ -265,7 +266,7 @@ void check_chunk(SimdLevel level, PairBatch& b, const Particles& p, ListColumns 
   if (level == SimdLevel::avx512) check_avx512(b, p, list, k, n);
   else if (level == SimdLevel::avx2) check_avx2(b, p, list, k, n);
   else check_scalar(b, p, list, k, n);
-  fill_motion(b, p, list.shear, first);
+  fill_motion(b, p, list.shear, list.damping, first);
 }
 
 }  // namespace granflow

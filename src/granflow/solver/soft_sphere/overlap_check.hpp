@@ -4,8 +4,8 @@
 // Near entry q (neighbor/near_list.hpp), the pair (i, j), touches when |d|² < (r_i + r_j)²,
 // d = x_i - x_j. Each touching entry gets the next slot of the batch (pair_batch.hpp), in
 // list order, with everything the contact law reads: d, |d|², the radii, v_i - v_j, ω_i,
-// ω_j, 1/m_i + 1/m_j, its spring, and i, j, e (e the Verlet-list entry, where the spring
-// is). An entry out of contact has its spring zeroed (a broken contact forgets its
+// ω_j, the pair's dashpot coefficient gamma_n (pair_damping.hpp), its spring, and i, j, e
+// (e the Verlet-list entry, where the spring is). An entry out of contact has its spring zeroed (a broken contact forgets its
 // history): the entries flagged `touched` are zeroed, the others are zero already. Each
 // entry's flag is then set to whether it touches.
 //
@@ -22,7 +22,7 @@
 //   (128-bit pairs and scalar halves, no gathers); the touching lanes are moved to the
 //   front by permutations looked up from the lane mask (AVX2 has no compress), and the
 //   flags are read and written byte by byte.
-// The motion part of each slot (velocities, spins, masses, spring) is then copied entry
+// The motion part of each slot (velocities, spins, spring, gamma_n) is then copied entry
 // by entry on every level.
 // The caller keeps kCheckChunk slots free before each chunk (the vector version writes 8).
 #include <cstddef>
@@ -38,13 +38,15 @@ namespace granflow {
 inline constexpr std::uint32_t kCheckChunk = 8;
 
 // The list columns the check reads and writes: the near list's (neighbor/near_list.hpp)
-// pairs, entries and flags, and the Verlet list's springs, indexed by entry.
+// pairs, entries and flags, and the Verlet list's springs and pairs' dashpot coefficients
+// (pair_damping.hpp), indexed by entry.
 struct ListColumns {
   const std::uint32_t* first;     // grain i of each near entry
   const std::uint32_t* neighbor;  // grain j of each near entry
   const std::uint32_t* entry;     // its Verlet-list entry
   std::uint8_t* touched;          // 1: its spring may be nonzero
   Vec3* shear;                    // the Verlet list's springs
+  const double* damping;          // gamma_n of each Verlet-list entry's pair
 };
 
 // Checks near entries [k, k + n) (1 <= n <= kCheckChunk) and gathers the touching ones.
