@@ -386,7 +386,8 @@ std::vector<HistoryRecord> read_history(ByteReader& in) {
   for (std::size_t k = 0; k < n; ++k) {
     records[k].key = in.read<std::uint64_t>("contact history key");
     records[k].xi = in.read<Vec3>("contact history");
-    // restore_history looks keys up by binary search.
+    // One record per pair, in the order collect_history writes them: a repeated key would
+    // leave which spring a pair gets to the order of the file.
     if (k > 0 && records[k].key <= records[k - 1].key)
       in.fail(fmt::format("contact history record {} is out of key order", k));
   }

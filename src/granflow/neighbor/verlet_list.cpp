@@ -10,16 +10,41 @@ double neighbor_cutoff(const Particles& p, double skin) {
   return 2.0 * r_max + skin;
 }
 
+namespace {
+
+// The most grains a row can meet: 27 cells of the fullest cell's count.
+std::size_t row_bound(const CellGrid& grid) {
+  std::uint32_t fullest = 0;
+  for (std::size_t c = 0; c < grid.num_cells(); ++c) fullest = std::max(fullest, grid.start(c + 1) - grid.start(c));
+  return 27 * std::size_t{fullest};
+}
+
+}  // namespace
+
+// Branch-light, as a fast flow rebuilds every few steps: a cell whose members all precede i
+// (they ascend, ghosts last) is passed over whole, one that follows i is taken whole, and
+// only a cell that holds i's neighbourhood in the index order is searched. Each candidate is
+// written to the next slot and kept when within reach, instead of a branch on the distance.
 void VerletList::build(const Particles& p, double skin, CellGrid& grid) {
   grid.build(p.pos, neighbor_cutoff(p, skin), 2 * p.size() + 64);
   const auto dims = grid.dims();
-  const auto& members = grid.members();
+  const std::uint32_t* members = grid.members().data();
+  const auto& point_cell = grid.point_cell();
+  const std::size_t bound = row_bound(grid);
 
   row_start.assign(p.n_real + 1, 0);
-  neighbor.clear();
+  std::size_t count = 0;
   for (std::uint32_t i = 0; i < p.n_real; ++i) {
-    row_start[i] = static_cast<std::uint32_t>(neighbor.size());
-    const auto c = grid.cell_of(p.pos[i]);
+    row_start[i] = static_cast<std::uint32_t>(count);
+    if (neighbor.size() < count + bound) neighbor.resize(2 * (count + bound));
+    std::uint32_t* out = neighbor.data();
+    const std::size_t own = point_cell[i];
+    const auto nx = static_cast<std::size_t>(dims[0]);
+    const auto ny = static_cast<std::size_t>(dims[1]);
+    const int c[3] = {static_cast<int>(own % nx), static_cast<int>(own / nx % ny), static_cast<int>(own / (nx * ny))};
+    const bool glued_i = p.glued[i] != 0;
+    const Vec3 x_i = p.pos[i];
+    const double r_i = p.radius[i];
     for (int dz = -1; dz <= 1; ++dz) {
       const int cz = c[2] + dz;
       if (cz < 0 || cz >= dims[2]) continue;
@@ -30,20 +55,24 @@ void VerletList::build(const Particles& p, double skin, CellGrid& grid) {
           const int cx = c[0] + dx;
           if (cx < 0 || cx >= dims[0]) continue;
           const std::size_t cell = grid.linear(cx, cy, cz);
-          for (std::uint32_t m = grid.start(cell); m < grid.start(cell + 1); ++m) {
-            const std::uint32_t j = members[m];
-            if (j < p.n_real && j <= i) continue;
-            if (p.glued[i] && p.glued[j]) continue;
-            const double reach = p.radius[i] + p.radius[j] + skin;
-            if (norm2(p.pos[i] - p.pos[j]) < reach * reach) neighbor.push_back(j);
+          const std::uint32_t* first = members + grid.start(cell);
+          const std::uint32_t* last = members + grid.start(cell + 1);
+          if (first == last || last[-1] <= i) continue;
+          if (*first <= i) first = std::upper_bound(first, last, i);  // the partners j > i start here
+          for (const std::uint32_t* m = first; m != last; ++m) {
+            const std::uint32_t j = *m;
+            const double reach = r_i + p.radius[j] + skin;
+            out[count] = j;
+            count += (norm2(x_i - p.pos[j]) < reach * reach) & !(glued_i && p.glued[j] != 0);
           }
         }
       }
     }
     // Sorted rows: the same list whatever the cell layout, so forces sum in a fixed order.
-    std::sort(neighbor.begin() + row_start[i], neighbor.end());
+    std::sort(neighbor.begin() + row_start[i], neighbor.begin() + static_cast<std::ptrdiff_t>(count));
   }
-  row_start[p.n_real] = static_cast<std::uint32_t>(neighbor.size());
+  neighbor.resize(count);
+  row_start[p.n_real] = static_cast<std::uint32_t>(count);
   shear.assign(neighbor.size(), Vec3{});
   ++builds;
 }
@@ -69,16 +98,56 @@ std::vector<HistoryRecord> collect_history(const VerletList& list, const Particl
   return out;
 }
 
+namespace {
+
+// The records' keys in an open-addressed table (linear probing, at most half full), for a
+// lookup per list entry in O(1) instead of a binary search over every record: a rebuild
+// of a fast flow spent more time there than in building the list.
+class HistoryIndex {
+ public:
+  explicit HistoryIndex(const std::vector<HistoryRecord>& records) {
+    std::size_t size = 16;
+    while (size < 2 * records.size()) size *= 2;
+    mask_ = size - 1;
+    keys_.assign(size, kEmpty);
+    record_.resize(size);
+    // In record order, a key seen before keeps its first record, as a binary search finds.
+    for (std::uint32_t r = 0; r < records.size(); ++r) {
+      std::size_t s = slot(records[r].key);
+      while (keys_[s] != kEmpty && keys_[s] != records[r].key) s = (s + 1) & mask_;
+      if (keys_[s] == kEmpty) {
+        keys_[s] = records[r].key;
+        record_[s] = r;
+      }
+    }
+  }
+  // The record of `key`, or -1.
+  std::int64_t find(std::uint64_t key) const {
+    for (std::size_t s = slot(key); keys_[s] != kEmpty; s = (s + 1) & mask_)
+      if (keys_[s] == key) return record_[s];
+    return -1;
+  }
+
+ private:
+  // No pair has this key: its two ids would be equal.
+  static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
+  std::size_t slot(std::uint64_t key) const { return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> 32) & mask_; }
+  std::size_t mask_ = 0;
+  std::vector<std::uint64_t> keys_;
+  std::vector<std::uint32_t> record_;
+};
+
+}  // namespace
+
 void restore_history(VerletList& list, const Particles& p, const std::vector<HistoryRecord>& records) {
   if (records.empty()) return;
+  const HistoryIndex index(records);
   for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i) {
+    const std::uint32_t a = p.id[i];
     for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
-      const std::uint32_t a = p.id[i];
       const std::uint32_t b = p.id[list.neighbor[k]];
-      const std::uint64_t key = pair_key(a, b);
-      const auto it = std::lower_bound(records.begin(), records.end(), key,
-                                       [](const HistoryRecord& r, std::uint64_t v) { return r.key < v; });
-      if (it != records.end() && it->key == key) list.shear[k] = a < b ? it->xi : -it->xi;
+      const std::int64_t r = index.find(pair_key(a, b));
+      if (r >= 0) list.shear[k] = a < b ? records[static_cast<std::size_t>(r)].xi : -records[static_cast<std::size_t>(r)].xi;
     }
   }
 }
