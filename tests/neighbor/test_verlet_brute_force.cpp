@@ -10,8 +10,9 @@
 //
 // The near list (neighbor/near_list.hpp) is checked the same way after every detect stage:
 // a sublist of the Verlet list in list order, holding every pair that can have closed in
-// to contact since it was chosen (|x_i - x_j| < r_i + r_j + near_skin - |D_i| - |D_j|, D
-// the motion since the choice), with the springs of the entries left out at zero.
+// to contact since it was chosen (|x_i - x_j| < r_i + r_j + s - |D_i| - |D_j|, D the motion
+// since the choice, s its near skin: the configured one or wider), with the springs of the
+// entries left out at zero.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -168,11 +169,13 @@ void expect_near_complete(const World& w, const char* where) {
       ASSERT_EQ(w.list.shear[e], Vec3{}) << where << ": entry " << e << " left out with a spring";
     }
   }
-  if (near_keeps_all(w.near_skin, w.skin)) {
+  // A fast flow widens the near skin (neighbor_update.cpp), never below the configured one.
+  EXPECT_GE(near.skin, w.near_skin) << where;
+  if (near_keeps_all(near.skin, w.skin)) {
     EXPECT_EQ(near.num_entries(), w.list.num_entries()) << where;
     return;
   }
-  expect_no_pair_missing(w, keys, near.ref_pos, w.near_skin, "near list", where);
+  expect_no_pair_missing(w, keys, near.ref_pos, near.skin, "near list", where);
 }
 
 // A grain's state keyed by id, to see that a cell sort only renames array slots.
@@ -338,6 +341,7 @@ TEST(VerletList, NeverMissesAContactInADenseSimulation) {
   int rebuild_steps = 0;
   int sorts_checked = 0;
   std::size_t max_contacts = 0;
+  double widest_near = 0;
   for (int s = 1; s <= 3000; ++s) {
     const std::uint64_t rebuilds = w.rebuilds;
     step(w, SafetyLimits{});
@@ -349,6 +353,7 @@ TEST(VerletList, NeverMissesAContactInADenseSimulation) {
       expect_no_missed_pair(w, "step");
     }
     expect_near_complete(w, "step");
+    widest_near = std::max(widest_near, w.near.skin);
     if (s % 500 == 0) {
       // A forced sorting rebuild between two steps must not change the physics state.
       const auto before = by_id(w);
@@ -381,8 +386,10 @@ TEST(VerletList, NeverMissesAContactInADenseSimulation) {
   }
   std::cout << "dense run: " << w.near.choices << " near choices, " << rebuild_steps << " rebuilding steps, " << sorts_checked
             << " forced sorts checked, up to " << max_contacts << " contacts, " << w.grid.num_cells() << " cells for "
-            << w.particles.size() << " grains and ghosts\n";
+            << w.particles.size() << " grains and ghosts, near skin up to " << widest_near << "\n";
   EXPECT_GT(rebuild_steps, 5);
+  // The fastest grains widen the near skin at times, so the check above covers widened lists.
+  EXPECT_GT(widest_near, w.near_skin);
   EXPECT_GT(w.near.choices, 2u * static_cast<std::uint64_t>(rebuild_steps + sorts_checked)) << "choices between rebuilds";
 }
 

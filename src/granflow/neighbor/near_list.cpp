@@ -11,11 +11,12 @@ constexpr Vec3 kZero{};
 }  // namespace
 
 bool near_outdated(const NearList& near, const VerletList& list, double near_skin) {
-  return near.list_build != list.builds || near.skin != near_skin || near.row_start.size() != list.row_start.size();
+  return near.list_build != list.builds || near.requested != near_skin ||
+         near.row_start.size() != list.row_start.size();
 }
 
 void choose_near(NearList& near, VerletList& list, const Particles& p, const std::vector<Vec3>& list_ref,
-                 double near_skin, double list_skin) {
+                 double near_skin, double list_skin, double requested) {
   const bool all = near_keeps_all(near_skin, list_skin);
   const std::size_t rows = list.row_start.empty() ? 0 : list.row_start.size() - 1;
   near.row_start.assign(rows + 1, 0);
@@ -53,6 +54,7 @@ void choose_near(NearList& near, VerletList& list, const Particles& p, const std
   near.drift = std::sqrt(drift2);
   near.list_build = list.builds;
   near.skin = near_skin;
+  near.requested = requested;
   ++near.choices;
 }
 

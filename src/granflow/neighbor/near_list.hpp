@@ -43,6 +43,7 @@ struct NearList {
   double drift = 0;
   std::uint64_t list_build = ~std::uint64_t{0};  // VerletList::builds it was chosen from
   double skin = 0;                       // the near skin it was chosen with
+  double requested = 0;                  // the configured near skin at the choice (World::near_skin)
   std::uint64_t choices = 0;             // times chosen (a performance counter, not state)
 
   std::size_t num_entries() const { return neighbor.size(); }
@@ -51,13 +52,15 @@ struct NearList {
 // True when `near_skin` keeps every entry of a list of skin `list_skin`.
 inline bool near_keeps_all(double near_skin, double list_skin) { return near_skin <= 0.0 || near_skin >= list_skin; }
 
-// True when near was not chosen from this build of the list, or with another near skin.
+// True when near was not chosen from this build of the list, or for another configured
+// near skin.
 bool near_outdated(const NearList& near, const VerletList& list, double near_skin);
 
 // Chooses the near entries of `list` at the particles' current positions (ghosts included)
-// and zeroes the springs of the entries left out. list_ref: the real grains' positions at
-// the list's build (for `drift`).
+// with near skin `near_skin`, and zeroes the springs of the entries left out. list_ref: the
+// real grains' positions at the list's build (for `drift`); requested: the configured near
+// skin it stands for (>= near_skin only by widening, see NearList::requested).
 void choose_near(NearList& near, VerletList& list, const Particles& p, const std::vector<Vec3>& list_ref,
-                 double near_skin, double list_skin);
+                 double near_skin, double list_skin, double requested);
 
 }  // namespace granflow

@@ -38,8 +38,10 @@ struct World {
   double skin = 0.2;          // Verlet skin, <d>
   int sort_every = 20;        // reorder grains by cell every this many rebuilds (0: never)
   SimdLevel simd = detect_simd_level();  // level of the overlap check (core/simd_level.hpp): any gives the same results
-  // near skin of the pair loop (neighbor/near_list.hpp), <d>: any value gives the same results
+  // near skin of the pair loop (neighbor/near_list.hpp), <d>: any value gives the same results.
+  // The smallest one used: a fast flow widens it (solver/soft_sphere/neighbor_update.cpp).
   double near_skin = 0.02;
+  double max_speed = 0;       // fastest real grain after the last step, sqrt(g<d>) (widens the near skin; not state)
   VerletList list;
   NearList near;              // the entries of `list` the pair loop checks
   CellGrid grid;

@@ -53,7 +53,7 @@ struct Staleness {
 // True when some grain moved more than near_skin/2 since the near list's choice.
 bool near_moved(const World& w) {
   // a relative margin of 1e-12 covers the rounding of the distances
-  return moved_beyond(w.particles, w.near.ref_pos, 0.25 * w.near_skin * w.near_skin * (1.0 - 1e-12));
+  return moved_beyond(w.particles, w.near.ref_pos, 0.25 * w.near.skin * w.near.skin * (1.0 - 1e-12));
 }
 
 // One pass over the positions on most steps: while the near list holds, a grain has moved
@@ -64,10 +64,10 @@ Staleness staleness(const World& w) {
   const Particles& p = w.particles;
   if (w.ref_pos.size() != p.n_real) return {true, true};
   if (near_outdated(w.near, w.list, w.near_skin) || w.near.ref_pos.size() != p.n_real) return {needs_rebuild(w), true};
-  if (near_keeps_all(w.near_skin, w.skin)) return {needs_rebuild(w), false};
+  if (near_keeps_all(w.near.skin, w.skin)) return {needs_rebuild(w), false};
   if (near_moved(w)) return {needs_rebuild(w), true};
   // a relative margin of 1e-12 covers the rounding of the bound
-  const bool bounded = w.near.drift + 0.5 * w.near_skin <= 0.5 * w.skin * (1.0 - 1e-12);
+  const bool bounded = w.near.drift + 0.5 * w.near.skin <= 0.5 * w.skin * (1.0 - 1e-12);
   return {!bounded && needs_rebuild(w), false};
 }
 }  // namespace
@@ -78,7 +78,28 @@ bool needs_rebuild(const World& w) {
   return moved_beyond(p, w.ref_pos, 0.25 * w.skin * w.skin);
 }
 
-void choose_near(World& w) { choose_near(w.near, w.list, w.particles, w.ref_pos, w.near_skin, w.skin); }
+namespace {
+
+// The near skin of a choice: the configured one, or wider in a fast flow. A near list lasts
+// until some grain has moved half its skin, so at a few hundredths of <d> a fast flow (the
+// quick chutes at low wall friction, with grains at ~0.025 <d> a step) chose it again every
+// step, and a choice, a pass over the whole Verlet list, costs about what checking all of it
+// does. So the skin is widened to what the fastest grain of the last step needs to go
+// kNearLifetime steps, up to the list's own skin (then the near list is the whole list), and
+// narrows again as the flow slows. Any near skin gives the same results.
+constexpr double kNearLifetime = 8.0;
+
+double near_skin_for(const World& w) {
+  if (near_keeps_all(w.near_skin, w.skin)) return w.near_skin;
+  const double travel = 2.0 * kNearLifetime * w.max_speed * w.dt;
+  return std::max(w.near_skin, std::min(travel, w.skin));
+}
+
+}  // namespace
+
+void choose_near(World& w) {
+  choose_near(w.near, w.list, w.particles, w.ref_pos, near_skin_for(w), w.skin, w.near_skin);
+}
 
 void rebuild_neighbors(World& w) {
   Particles& p = w.particles;

@@ -1,5 +1,7 @@
 #include "granflow/solver/soft_sphere/step.hpp"
 
+#include <cmath>
+
 #include "granflow/core/error.hpp"
 #include "granflow/solver/soft_sphere/force_stage.hpp"
 #include "granflow/solver/soft_sphere/integrator.hpp"
@@ -27,6 +29,7 @@ void step(World& w, const SafetyLimits& limits) {
   compute_forces(w);
   sum_body_forces(w);
   const KinematicsCheck kin = half_kick(w);
+  w.max_speed = std::sqrt(kin.max_speed2);
   ++w.step;
   w.time += w.dt;
   if (auto problem = find_blowup(w, kin, limits)) throw BlowUpError(*problem);
