@@ -21,30 +21,30 @@ std::size_t row_bound(const CellGrid& grid) {
 
 }  // namespace
 
-// Branch-light, as a fast flow rebuilds every few steps: a cell whose members all precede i
-// (they ascend, ghosts last) is passed over whole, one that follows i is taken whole, and
-// only a cell that holds i's neighbourhood in the index order is searched. Each candidate is
-// written to the next slot and kept when within reach, instead of a branch on the distance.
+// Short dependency chains, as a fast flow rebuilds every few steps. A row's candidates are
+// gathered first: a cell whose members all precede i (they ascend, ghosts last) is passed
+// over whole, one that follows i is taken whole, and only a cell that holds i's place in
+// the index order is searched. Their distances are then tested independently of each other,
+// and the kept ones written out last: one loop that tested and appended had each store wait
+// for the test before it (~20 cycles a candidate on Zen 1).
 void VerletList::build(const Particles& p, double skin, CellGrid& grid) {
   grid.build(p.pos, neighbor_cutoff(p, skin), 2 * p.size() + 64);
   const auto dims = grid.dims();
   const std::uint32_t* members = grid.members().data();
   const auto& point_cell = grid.point_cell();
   const std::size_t bound = row_bound(grid);
+  std::vector<std::uint32_t> candidate(bound);
+  std::vector<std::uint8_t> keep(bound);
 
   row_start.assign(p.n_real + 1, 0);
   std::size_t count = 0;
   for (std::uint32_t i = 0; i < p.n_real; ++i) {
     row_start[i] = static_cast<std::uint32_t>(count);
-    if (neighbor.size() < count + bound) neighbor.resize(2 * (count + bound));
-    std::uint32_t* out = neighbor.data();
     const std::size_t own = point_cell[i];
     const auto nx = static_cast<std::size_t>(dims[0]);
     const auto ny = static_cast<std::size_t>(dims[1]);
     const int c[3] = {static_cast<int>(own % nx), static_cast<int>(own / nx % ny), static_cast<int>(own / (nx * ny))};
-    const bool glued_i = p.glued[i] != 0;
-    const Vec3 x_i = p.pos[i];
-    const double r_i = p.radius[i];
+    std::size_t n = 0;
     for (int dz = -1; dz <= 1; ++dz) {
       const int cz = c[2] + dz;
       if (cz < 0 || cz >= dims[2]) continue;
@@ -59,14 +59,23 @@ void VerletList::build(const Particles& p, double skin, CellGrid& grid) {
           const std::uint32_t* last = members + grid.start(cell + 1);
           if (first == last || last[-1] <= i) continue;
           if (*first <= i) first = std::upper_bound(first, last, i);  // the partners j > i start here
-          for (const std::uint32_t* m = first; m != last; ++m) {
-            const std::uint32_t j = *m;
-            const double reach = r_i + p.radius[j] + skin;
-            out[count] = j;
-            count += (norm2(x_i - p.pos[j]) < reach * reach) & !(glued_i && p.glued[j] != 0);
-          }
+          n = static_cast<std::size_t>(std::copy(first, last, candidate.data() + n) - candidate.data());
         }
       }
+    }
+    const bool glued_i = p.glued[i] != 0;
+    const Vec3 x_i = p.pos[i];
+    const double r_i = p.radius[i];
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::uint32_t j = candidate[k];
+      const double reach = r_i + p.radius[j] + skin;
+      keep[k] = static_cast<std::uint8_t>((norm2(x_i - p.pos[j]) < reach * reach) & !(glued_i && p.glued[j] != 0));
+    }
+    if (neighbor.size() < count + n) neighbor.resize(2 * (count + bound));
+    std::uint32_t* out = neighbor.data();
+    for (std::size_t k = 0; k < n; ++k) {
+      out[count] = candidate[k];
+      count += keep[k];
     }
     // Sorted rows: the same list whatever the cell layout, so forces sum in a fixed order.
     std::sort(neighbor.begin() + row_start[i], neighbor.begin() + static_cast<std::ptrdiff_t>(count));
@@ -83,7 +92,7 @@ std::uint64_t pair_key(std::uint32_t id_a, std::uint32_t id_b) {
   return (lo << 32) | hi;
 }
 
-std::vector<HistoryRecord> collect_history(const VerletList& list, const Particles& p) {
+std::vector<HistoryRecord> collect_history(const VerletList& list, const Particles& p, HistoryOrder order) {
   std::vector<HistoryRecord> out;
   for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i) {
     for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
@@ -94,7 +103,8 @@ std::vector<HistoryRecord> collect_history(const VerletList& list, const Particl
       out.push_back({pair_key(a, b), a < b ? xi : -xi});
     }
   }
-  std::sort(out.begin(), out.end(), [](const HistoryRecord& l, const HistoryRecord& r) { return l.key < r.key; });
+  if (order == HistoryOrder::by_key)
+    std::sort(out.begin(), out.end(), [](const HistoryRecord& l, const HistoryRecord& r) { return l.key < r.key; });
   return out;
 }
 
@@ -111,7 +121,8 @@ class HistoryIndex {
     mask_ = size - 1;
     keys_.assign(size, kEmpty);
     record_.resize(size);
-    // In record order, a key seen before keeps its first record, as a binary search finds.
+    // A key seen before keeps its first record. (Only a domain shorter than two neighbour
+    // reaches could list one pair twice, directly and through a ghost.)
     for (std::uint32_t r = 0; r < records.size(); ++r) {
       std::size_t s = slot(records[r].key);
       while (keys_[s] != kEmpty && keys_[s] != records[r].key) s = (s + 1) & mask_;

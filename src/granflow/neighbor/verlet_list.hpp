@@ -42,8 +42,11 @@ struct HistoryRecord {
 };
 
 std::uint64_t pair_key(std::uint32_t id_a, std::uint32_t id_b);
-// The nonzero history of a list, sorted by key.
-std::vector<HistoryRecord> collect_history(const VerletList& list, const Particles& p);
+// The nonzero history of a list, sorted by key (for files: a canonical order), or in list
+// order (enough for restore_history, which looks keys up).
+enum class HistoryOrder { by_key, list };
+std::vector<HistoryRecord> collect_history(const VerletList& list, const Particles& p,
+                                           HistoryOrder order = HistoryOrder::by_key);
 // Puts the records' history back onto the matching entries of a freshly built list.
 void restore_history(VerletList& list, const Particles& p, const std::vector<HistoryRecord>& records);
 

@@ -103,7 +103,7 @@ void choose_near(World& w) {
 
 void rebuild_neighbors(World& w) {
   Particles& p = w.particles;
-  const std::vector<HistoryRecord> history = collect_history(w.list, p);
+  const std::vector<HistoryRecord> history = collect_history(w.list, p, HistoryOrder::list);
   p.clear_ghosts();
   for (std::size_t i = 0; i < p.n_real; ++i) p.pos[i].x = w.domain.wrap_x(p.pos[i].x);
   if (w.sort_every > 0 && w.rebuilds % static_cast<std::uint64_t>(w.sort_every) == 0) sort_by_cell(w);
