@@ -388,7 +388,8 @@ TEST(VerletList, NeverMissesAContactInADenseSimulation) {
             << " forced sorts checked, up to " << max_contacts << " contacts, " << w.grid.num_cells() << " cells for "
             << w.particles.size() << " grains and ghosts, near skin up to " << widest_near << "\n";
   EXPECT_GT(rebuild_steps, 5);
-  // The fastest grains widen the near skin at times, so the check above covers widened lists.
+  // The fastest grains widen the near skin at times (near_lifetime 8, the default), so the
+  // check above covers widened lists.
   EXPECT_GT(widest_near, w.near_skin);
   EXPECT_GT(w.near.choices, 2u * static_cast<std::uint64_t>(rebuild_steps + sorts_checked)) << "choices between rebuilds";
 }

@@ -20,13 +20,20 @@ double expected_gamma(const World& w, std::uint32_t i, std::uint32_t j) {
   return w.contact.normal.damping_factor * std::sqrt(w.contact.normal.kn * m_eff);
 }
 
+// Each entry's coefficient: near the formula above, and bit for bit what the contact law
+// computed per contact before it was kept per entry, c sqrt((1/(1/m_i + 1/m_j)) k_n).
 void expect_every_entry(const World& w) {
   const VerletList& list = w.list;
-  ASSERT_EQ(w.scratch.damping.gamma_n.size(), list.num_entries());
+  const Particles& p = w.particles;
+  const SpringDashpot& law = w.contact.normal;
+  ASSERT_EQ(w.pair_damping.gamma_n.size(), list.num_entries());
   for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i)
     for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
-      const double want = expected_gamma(w, i, list.neighbor[k]);
-      EXPECT_NEAR(w.scratch.damping.gamma_n[k], want, 1e-14 * want) << "row " << i << ", entry " << k;
+      const std::uint32_t j = list.neighbor[k];
+      const double want = expected_gamma(w, i, j);
+      EXPECT_NEAR(w.pair_damping.gamma_n[k], want, 1e-14 * want) << "row " << i << ", entry " << k;
+      const double m_eff = 1.0 / (p.inv_mass[i] + p.inv_mass[j]);
+      EXPECT_EQ(w.pair_damping.gamma_n[k], law.damping_factor * std::sqrt(m_eff * law.kn)) << "entry " << k;
     }
 }
 
@@ -43,10 +50,10 @@ TEST(PairDamping, EveryEntryHasItsPairsCoefficient) {
   expect_every_entry(w);
 
   // A stiffer, more dissipative law: every coefficient follows (kn × 4 doubles it at a fixed e_n).
-  const double before = w.scratch.damping.gamma_n[0];
+  const double before = w.pair_damping.gamma_n[0];
   w.contact = ContactModel::make(4.0e4, 0.5, test::kKtOverKn, 0.5);
   compute_forces(w);
-  EXPECT_NEAR(w.scratch.damping.gamma_n[0], 2.0 * before, 1e-13 * before);
+  EXPECT_NEAR(w.pair_damping.gamma_n[0], 2.0 * before, 1e-13 * before);
   w.contact = ContactModel::make(4.0e4, 0.2, test::kKtOverKn, 0.5);
   compute_forces(w);
   expect_every_entry(w);

@@ -156,22 +156,30 @@ TEST(PairLoop, VectorAndScalarCheckRunBitIdentical) {
 
 // The near list (neighbor/near_list.hpp) only skips entries that cannot touch: a run that
 // checks near entries is bit for bit the run that checks the whole list, through list
-// rebuilds and many near choices between them, on 1 and 2 threads.
+// rebuilds and many near choices between them, on 1 and 2 threads; with the near skin
+// pinned (near_lifetime 0) and with the widening of fast flows.
 TEST(PairLoop, NearListRunsBitIdenticalToTheWholeList) {
-  const auto run = [](double near_skin, int threads) {
+  const auto run = [](double near_skin, double lifetime, int threads) {
     omp_set_num_threads(threads);
     World w = test::dense_world();
     w.near_skin = near_skin;
+    w.near_lifetime = lifetime;
     prepare(w);
     for (int s = 0; s < 300; ++s) step(w, SafetyLimits{});
     return w;
   };
-  const World whole = run(0.0, 1);
+  const World whole = run(0.0, 0.0, 1);
   ASSERT_GT(whole.rebuilds, 1u);
   EXPECT_EQ(whole.near.num_entries(), whole.list.num_entries());
-  for (const double near_skin : {0.02, 0.005}) {
-    SCOPED_TRACE(testing::Message() << "near skin " << near_skin);
-    const World near = run(near_skin, 1);
+  struct Case {
+    double near_skin, lifetime;
+  };
+  for (const Case c : {Case{0.02, 0.0}, Case{0.005, 0.0}, Case{0.005, 8.0}}) {
+    SCOPED_TRACE(testing::Message() << "near skin " << c.near_skin << ", lifetime " << c.lifetime);
+    const World near = run(c.near_skin, c.lifetime, 1);
+    if (c.lifetime == 0.0) {
+      EXPECT_EQ(near.near.skin, c.near_skin) << "pinned";
+    }
     EXPECT_GE(near.near.choices, near.rebuilds + 5) << "choices between rebuilds";
     EXPECT_LT(near.near.num_entries(), near.list.num_entries());
     test::expect_same_motion(whole, near);
@@ -179,7 +187,7 @@ TEST(PairLoop, NearListRunsBitIdenticalToTheWholeList) {
     for (std::size_t k = 0; k < whole.list.shear.size(); ++k)
       ASSERT_EQ(whole.list.shear[k], near.list.shear[k]) << "entry " << k;
   }
-  test::expect_same_motion(run(0.0, 2), run(0.02, 2));
+  test::expect_same_motion(run(0.0, 0.0, 2), run(0.02, 0.0, 2));
 }
 
 }  // namespace

@@ -35,7 +35,7 @@ struct SpringDashpot {
     return std::numbers::pi * std::sqrt(m_eff / kn) / std::sqrt(1.0 - zeta * zeta);
   }
   // The dashpot coefficient gamma_n of a pair of effective mass m_eff. It is fixed for a
-  // pair, so the pair loop computes it when it chooses its near entries, not every step
+  // pair, so the pair loop computes it once per list build, not every step
   // (solver/soft_sphere/pair_damping.hpp).
   double damping(double m_eff) const { return damping_factor * std::sqrt(m_eff * kn); }
   // Signed normal force magnitude along n (positive: repulsive), gamma_n = damping(m_eff).

@@ -59,7 +59,8 @@ bool near_outdated(const NearList& near, const VerletList& list, double near_ski
 // Chooses the near entries of `list` at the particles' current positions (ghosts included)
 // with near skin `near_skin`, and zeroes the springs of the entries left out. list_ref: the
 // real grains' positions at the list's build (for `drift`); requested: the configured near
-// skin it stands for (>= near_skin only by widening, see NearList::requested).
+// skin it stands for (near_skin >= requested: the pair loop widens it in fast flows,
+// solver/soft_sphere/neighbor_update.cpp).
 void choose_near(NearList& near, VerletList& list, const Particles& p, const std::vector<Vec3>& list_ref,
                  double near_skin, double list_skin, double requested);
 

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "granflow/neighbor/history_index.hpp"
+
 namespace granflow {
 
 double neighbor_cutoff(const Particles& p, double skin) {
@@ -108,48 +110,6 @@ std::vector<HistoryRecord> collect_history(const VerletList& list, const Particl
   return out;
 }
 
-namespace {
-
-// The records' keys in an open-addressed table (linear probing, at most half full), for a
-// lookup per list entry in O(1) instead of a binary search over every record: a rebuild
-// of a fast flow spent more time there than in building the list.
-class HistoryIndex {
- public:
-  explicit HistoryIndex(const std::vector<HistoryRecord>& records) {
-    std::size_t size = 16;
-    while (size < 2 * records.size()) size *= 2;
-    mask_ = size - 1;
-    keys_.assign(size, kEmpty);
-    record_.resize(size);
-    // A key seen before keeps its first record. (Only a domain shorter than two neighbour
-    // reaches could list one pair twice, directly and through a ghost.)
-    for (std::uint32_t r = 0; r < records.size(); ++r) {
-      std::size_t s = slot(records[r].key);
-      while (keys_[s] != kEmpty && keys_[s] != records[r].key) s = (s + 1) & mask_;
-      if (keys_[s] == kEmpty) {
-        keys_[s] = records[r].key;
-        record_[s] = r;
-      }
-    }
-  }
-  // The record of `key`, or -1.
-  std::int64_t find(std::uint64_t key) const {
-    for (std::size_t s = slot(key); keys_[s] != kEmpty; s = (s + 1) & mask_)
-      if (keys_[s] == key) return record_[s];
-    return -1;
-  }
-
- private:
-  // No pair has this key: its two ids would be equal.
-  static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
-  std::size_t slot(std::uint64_t key) const { return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> 32) & mask_; }
-  std::size_t mask_ = 0;
-  std::vector<std::uint64_t> keys_;
-  std::vector<std::uint32_t> record_;
-};
-
-}  // namespace
-
 void restore_history(VerletList& list, const Particles& p, const std::vector<HistoryRecord>& records) {
   if (records.empty()) return;
   const HistoryIndex index(records);
@@ -157,8 +117,8 @@ void restore_history(VerletList& list, const Particles& p, const std::vector<His
     const std::uint32_t a = p.id[i];
     for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
       const std::uint32_t b = p.id[list.neighbor[k]];
-      const std::int64_t r = index.find(pair_key(a, b));
-      if (r >= 0) list.shear[k] = a < b ? records[static_cast<std::size_t>(r)].xi : -records[static_cast<std::size_t>(r)].xi;
+      const std::size_t r = index.find(pair_key(a, b));
+      if (r != HistoryIndex::kNotFound) list.shear[k] = a < b ? records[r].xi : -records[r].xi;
     }
   }
 }

@@ -22,7 +22,8 @@ void shift_copies(std::vector<Vec3>& x, std::size_t n, double lx) {
   for (std::size_t k = 0; k < x.size(); ++k) x[k].x += static_cast<double>(k / n) * lx;
 }
 
-// The springs of the copies, keyed by the new ids (sorted, as collect_history gives them).
+// The springs of the copies, keyed by the new ids (in key order, as collect_history
+// gives them for files: restore_history itself takes any order).
 std::vector<HistoryRecord> tiled_history(const World& w, int copies, std::uint32_t span) {
   const Particles& p = w.particles;
   std::vector<std::size_t> index(span, 0);

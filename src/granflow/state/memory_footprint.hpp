@@ -9,7 +9,8 @@ namespace granflow {
 
 struct MemoryFootprint {
   std::size_t grains = 0;         // the particle arrays, real grains and ghosts
-  std::size_t neighbor_list = 0;  // rows, neighbours, their contact history and dashpot coefficients; reference positions
+  // rows, neighbours, their contact history and dashpot coefficients; reference positions
+  std::size_t neighbor_list = 0;
   std::size_t cell_grid = 0;
   std::size_t walls = 0;          // per grain and wall: history, contact force
   std::size_t scratch = 0;        // thread buffers and wall candidates

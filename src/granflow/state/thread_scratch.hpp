@@ -19,14 +19,6 @@ namespace granflow {
 
 struct ContactStats;  // state/world.hpp; complete wherever the scratch is used (std::vector allows this)
 
-// The dashpot coefficient of each Verlet-list entry's pair (solver/soft_sphere/pair_damping.hpp).
-struct PairDamping {
-  std::vector<double> gamma_n;                    // [Verlet-list entry]
-  std::uint64_t list_build = ~std::uint64_t{0};   // VerletList::builds it was computed for
-  double kn = 0;                                  // the dashpot it was computed with
-  double damping_factor = 0;
-};
-
 // One thread range's additions to grains outside its rows.
 struct ThreadSpill {
   std::vector<Vec3> force;   // [real j - row_end, then ghost j - n_real + window]
@@ -43,7 +35,6 @@ struct ThreadScratch {
   std::vector<Vec3> wall_partial;                   // [thread][wall] force of the grains on the walls
   std::vector<ContactStats> pair_stats;             // [thread range]
   std::vector<ContactStats> wall_stats;             // [thread]
-  PairDamping damping;                              // [Verlet-list entry] gamma_n
 };
 
 }  // namespace granflow

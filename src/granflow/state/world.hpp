@@ -13,6 +13,7 @@
 #include "granflow/neighbor/verlet_list.hpp"
 #include "granflow/state/domain.hpp"
 #include "granflow/state/loaded_body.hpp"
+#include "granflow/state/pair_damping.hpp"
 #include "granflow/state/particles.hpp"
 #include "granflow/state/thread_scratch.hpp"
 #include "granflow/state/wall.hpp"
@@ -39,10 +40,13 @@ struct World {
   int sort_every = 20;        // reorder grains by cell every this many rebuilds (0: never)
   SimdLevel simd = detect_simd_level();  // level of the overlap check (core/simd_level.hpp): any gives the same results
   // near skin of the pair loop (neighbor/near_list.hpp), <d>: any value gives the same results.
-  // The smallest one used: a fast flow widens it (solver/soft_sphere/neighbor_update.cpp).
+  // The smallest one used: a fast flow widens it (solver/soft_sphere/neighbor_update.cpp) so
+  // that a near list lasts about near_lifetime steps (0: never widened).
   double near_skin = 0.02;
-  double max_speed = 0;       // fastest real grain after the last step, sqrt(g<d>) (widens the near skin; not state)
+  double near_lifetime = 8;
+  double max_speed = 0;  // fastest real grain after the last step, sqrt(g<d>) (for the widening; not state)
   VerletList list;
+  PairDamping pair_damping;   // gamma_n of each entry of `list` (state/pair_damping.hpp)
   NearList near;              // the entries of `list` the pair loop checks
   CellGrid grid;
   std::vector<Vec3> ref_pos;  // real grains' positions at the last build

@@ -89,14 +89,14 @@ void flush(PairBatch& b, const World& w, const ReactionSink& sink, Vec3* shear, 
 // on batches of contacts (pair_batch.hpp).
 void pair_rows(World& w, const RowRange& r, ThreadSpill& spill, ContactStats& stats_out) {
   ContactStats stats;  // on the stack: adjacent per-thread slots would share a cache line
-  PairBatch batch;     // on the stack, ~15 KB: nothing allocated per step
+  PairBatch batch;     // on the stack, ~16.6 KB: nothing allocated per step
   const Particles& p = w.particles;
   // The AVX-512 check gathers with 32-bit indices 3 j: beyond that (~700 M grains) the check is scalar.
   const bool small = 3 * p.size() < (std::size_t{1} << 31);
   const SimdLevel simd = small ? w.simd : SimdLevel::scalar;
   NearList& near = w.near;
   const ListColumns list{near.first.data(), near.neighbor.data(), near.entry.data(), near.touched.data(),
-                         w.list.shear.data(), w.scratch.damping.gamma_n.data()};
+                         w.list.shear.data(), w.pair_damping.gamma_n.data()};
   const ReactionSink sink{w.particles.force.data(), w.particles.torque.data(), spill.force.data(),
                           spill.torque.data(), r, static_cast<std::uint32_t>(p.n_real)};
   const std::uint32_t end = near.row_start[r.end];

@@ -85,14 +85,16 @@ namespace {
 // quick chutes at low wall friction, with grains at ~0.025 <d> a step) chose it again every
 // step, and a choice, a pass over the whole Verlet list, costs about what checking all of it
 // does. So the skin is widened to what the fastest grain of the last step needs to go
-// kNearLifetime steps, up to the list's own skin (then the near list is the whole list), and
-// narrows again as the flow slows. Any near skin gives the same results.
-constexpr double kNearLifetime = 8.0;
-
+// near_lifetime steps. Beyond half the list's skin the near list is the whole list: a near
+// list that wide would save few entries, and its displacement test would add a pass over
+// the positions to the list's own every step (the bound of staleness() fails). A widened
+// list narrows at its next choice, a whole one at the next build. Any near skin gives the
+// same results.
 double near_skin_for(const World& w) {
   if (near_keeps_all(w.near_skin, w.skin)) return w.near_skin;
-  const double travel = 2.0 * kNearLifetime * w.max_speed * w.dt;
-  return std::max(w.near_skin, std::min(travel, w.skin));
+  const double travel = 2.0 * w.near_lifetime * w.max_speed * w.dt;
+  if (travel > 0.5 * w.skin) return w.skin;
+  return std::max(w.near_skin, travel);
 }
 
 }  // namespace

@@ -11,7 +11,8 @@ namespace granflow {
 
 // True when some grain moved more than skin/2 since the last build.
 bool needs_rebuild(const World& w);
-// Chooses w.near from w.list at the current positions (neighbor/near_list.hpp).
+// Chooses w.near from w.list at the current positions (neighbor/near_list.hpp), with the
+// configured near skin or, in a fast flow, a wider one (neighbor_update.cpp).
 void choose_near(World& w);
 // Full rebuild (wrap, maybe sort, ghosts, list, history, near list).
 void rebuild_neighbors(World& w);

@@ -5,9 +5,9 @@
 // d = x_i - x_j. Each touching entry gets the next slot of the batch (pair_batch.hpp), in
 // list order, with everything the contact law reads: d, |d|², the radii, v_i - v_j, ω_i,
 // ω_j, the pair's dashpot coefficient gamma_n (pair_damping.hpp), its spring, and i, j, e
-// (e the Verlet-list entry, where the spring is). An entry out of contact has its spring zeroed (a broken contact forgets its
-// history): the entries flagged `touched` are zeroed, the others are zero already. Each
-// entry's flag is then set to whether it touches.
+// (e the Verlet-list entry, where the spring is). An entry out of contact has its spring
+// zeroed (a broken contact forgets its history): the entries flagged `touched` are zeroed,
+// the others are zero already. Each entry's flag is then set to whether it touches.
 //
 // A chunk is at most kCheckChunk consecutive near entries, of one row or several. The two
 // versions decide alike for every entry and compute every slot value with the same

@@ -59,6 +59,17 @@ struct PairBatch {
 // (pair_batch.cpp).
 void apply_contact_law(PairBatch& b, const ContactModel& law, double dt);
 
+// Slot m's unit normal and lever arms, from the overlap and 1/|d| of the law's first pass.
+struct SlotFrame {
+  Vec3 n;
+  double arm_i, arm_j;
+};
+
+[[gnu::always_inline]] inline SlotFrame slot_frame(const PairBatch& b, std::size_t m, double lever) {
+  const double delta = b.delta[m];
+  return {Vec3{b.dx[m], b.dy[m], b.dz[m]} * b.inv_dist[m], b.ri[m] - lever * delta, b.rj[m] - lever * delta};
+}
+
 // The loop itself, as three passes over the slots. One pass for the whole law was bound by
 // latency: a contact's chain of dependent square roots and divisions (|d|, 1/|d|, the
 // spring's rotation, the Coulomb cut: ~195 cycles for four lanes on Zen 1) is longer than
@@ -82,25 +93,19 @@ void apply_contact_law(PairBatch& b, const ContactModel& law, double dt);
   }
   // 2. The normal force and the trial spring.
   for (std::size_t m = 0; m < n_slots; ++m) {
-    const Vec3 n = Vec3{b.dx[m], b.dy[m], b.dz[m]} * b.inv_dist[m];
-    const double delta = b.delta[m];
-    const double arm_i = b.ri[m] - lever * delta;
-    const double arm_j = b.rj[m] - lever * delta;
+    const auto [n, arm_i, arm_j] = slot_frame(b, m, lever);
     const Vec3 w_i{b.wix[m], b.wiy[m], b.wiz[m]};
     const Vec3 w_j{b.wjx[m], b.wjy[m], b.wjz[m]};
     const Vec3 v_rel = Vec3{b.dvx[m], b.dvy[m], b.dvz[m]} - cross(arm_i * w_i + arm_j * w_j, n);
     const double v_n = dot(v_rel, n);
-    b.fn[m] = lw.normal.force(delta, v_n, b.gamma_n[m]);
+    b.fn[m] = lw.normal.force(b.delta[m], v_n, b.gamma_n[m]);
     const Vec3 v_t = v_rel - v_n * n;
     const Vec3 xi = TangentialSpring::rotated_and_advanced(Vec3{b.xix[m], b.xiy[m], b.xiz[m]}, n, v_t, dt);
     b.xix[m] = xi.x; b.xiy[m] = xi.y; b.xiz[m] = xi.z;
   }
   // 3. The Coulomb cut, the force on i and the torques' vectors.
   for (std::size_t m = 0; m < n_slots; ++m) {
-    const Vec3 n = Vec3{b.dx[m], b.dy[m], b.dz[m]} * b.inv_dist[m];
-    const double delta = b.delta[m];
-    const double arm_i = b.ri[m] - lever * delta;
-    const double arm_j = b.rj[m] - lever * delta;
+    const auto [n, arm_i, arm_j] = slot_frame(b, m, lever);
     const double fn = b.fn[m];
     Vec3 xi{b.xix[m], b.xiy[m], b.xiz[m]};
     const Vec3 ft = lw.tangential.coulomb_cut(xi, lw.mu_pp, std::abs(fn));

@@ -5,7 +5,7 @@
 namespace granflow {
 
 void refresh_pair_damping(World& w) {
-  PairDamping& d = w.scratch.damping;
+  PairDamping& d = w.pair_damping;
   const VerletList& list = w.list;
   const SpringDashpot& law = w.contact.normal;
   if (d.list_build == list.builds && d.gamma_n.size() == list.num_entries() && d.kn == law.kn &&
