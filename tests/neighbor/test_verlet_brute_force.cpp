@@ -275,6 +275,40 @@ TEST(VerletList, MatchesBruteForceOnRandomPeriodicConfigurations) {
   }
 }
 
+// The build, the collection and the restore of the springs split rows between threads:
+// the same list, records and springs on 1, 2 and 3 threads (odd splits included).
+TEST(VerletList, SameListAndSpringsOnAnyThreadCount) {
+  World w = random_world(3);
+  prepare(w);
+  const Particles& p = w.particles;
+  Rng rng(5);
+  for (Vec3& xi : w.list.shear) xi = rng.uniform(0, 1) < 0.5 ? Vec3{} : Vec3{rng.uniform(-1, 1), 0.25, -0.5};
+  const std::vector<HistoryRecord> records = collect_history(w.list, p, HistoryOrder::list, 1);
+  ASSERT_GT(records.size(), 16u) << "enough records to grow the lookup table";
+  VerletList one;
+  CellGrid grid;
+  one.build(p, w.skin, grid, 1);
+  restore_history(one, p, records, 1);
+  for (const int threads : {2, 3}) {
+    SCOPED_TRACE(::testing::Message() << threads << " threads");
+    const std::vector<HistoryRecord> again = collect_history(w.list, p, HistoryOrder::list, threads);
+    ASSERT_EQ(again.size(), records.size());
+    for (std::size_t r = 0; r < records.size(); ++r) {
+      EXPECT_EQ(again[r].key, records[r].key);
+      EXPECT_EQ(again[r].xi, records[r].xi);
+    }
+    VerletList many;
+    many.build(p, w.skin, grid, threads);
+    restore_history(many, p, records, threads);
+    EXPECT_EQ(many.row_start, one.row_start);
+    EXPECT_EQ(many.neighbor, one.neighbor);
+    ASSERT_EQ(many.shear.size(), one.shear.size());
+    for (std::size_t k = 0; k < one.shear.size(); ++k) EXPECT_EQ(many.shear[k], one.shear[k]) << "entry " << k;
+  }
+  // The rebuilt list holds the pairs of w.list, so every record found its entry again.
+  EXPECT_EQ(collect_history(one, p, HistoryOrder::by_key).size(), records.size());
+}
+
 // Random walks by hand (glued grains stay), with update_neighbors after every move, as the
 // detect stage does: exact set after each rebuild (each one sorts, sort_every = 1), no
 // missed pair in between.

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include <omp.h>
+
 #include "granflow/neighbor/history_index.hpp"
 
 namespace granflow {
@@ -21,28 +23,51 @@ std::size_t row_bound(const CellGrid& grid) {
   return 27 * std::size_t{fullest};
 }
 
-}  // namespace
+// Rows [begin, end) of thread t of nt: contiguous, in order.
+std::size_t row_split(std::size_t rows, int t, int nt) {
+  return rows * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
+}
 
-// Short dependency chains, as a fast flow rebuilds every few steps. A row's candidates are
-// gathered first: a cell whose members all precede i (they ascend, ghosts last) is passed
-// over whole, one that follows i is taken whole, and only a cell that holds i's place in
-// the index order is searched. Their distances are then tested independently of each other,
-// and the kept ones written out last: one loop that tested and appended had each store wait
-// for the test before it (~20 cycles a candidate on Zen 1).
-void VerletList::build(const Particles& p, double skin, CellGrid& grid) {
-  grid.build(p.pos, neighbor_cutoff(p, skin), 2 * p.size() + 64);
-  const auto dims = grid.dims();
-  const std::uint32_t* members = grid.members().data();
-  const auto& point_cell = grid.point_cell();
-  const std::size_t bound = row_bound(grid);
-  std::vector<std::uint32_t> candidate(bound);
-  std::vector<std::uint8_t> keep(bound);
+// Finds the rows of the list one at a time, with short dependency chains, as a fast flow
+// rebuilds every few steps. A row's candidates are gathered first: a cell whose members all
+// precede i (they ascend, ghosts last) is passed over whole, one that follows i is taken
+// whole, and only a cell that holds i's place in the index order is searched. Their
+// distances are then tested independently of each other, and the kept ones written out
+// last: one loop that tested and appended had each store wait for the test before it
+// (~20 cycles a candidate on Zen 1).
+class RowFinder {
+ public:
+  RowFinder(const Particles& p, double skin, const CellGrid& grid)
+      : p_(p), skin_(skin), grid_(grid), candidate_(row_bound(grid)), keep_(candidate_.size()) {}
 
-  row_start.assign(p.n_real + 1, 0);
-  std::size_t count = 0;
-  for (std::uint32_t i = 0; i < p.n_real; ++i) {
-    row_start[i] = static_cast<std::uint32_t>(count);
-    const std::size_t own = point_cell[i];
+  // Appends row i, sorted (the same list whatever the cell layout, so forces sum in a fixed order).
+  void append(std::uint32_t i, std::vector<std::uint32_t>& out) {
+    const std::size_t n = gather(i);
+    const bool glued_i = p_.glued[i] != 0;
+    const Vec3 x_i = p_.pos[i];
+    const double r_i = p_.radius[i];
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::uint32_t j = candidate_[k];
+      const double reach = r_i + p_.radius[j] + skin_;
+      keep_[k] = static_cast<std::uint8_t>((norm2(x_i - p_.pos[j]) < reach * reach) & !(glued_i && p_.glued[j] != 0));
+    }
+    const std::size_t row_begin = out.size();
+    std::size_t count = row_begin;
+    out.resize(row_begin + n);
+    for (std::size_t k = 0; k < n; ++k) {
+      out[count] = candidate_[k];
+      count += keep_[k];
+    }
+    out.resize(count);
+    std::sort(out.begin() + static_cast<std::ptrdiff_t>(row_begin), out.end());
+  }
+
+ private:
+  // The grains j > i of the 27 cells around i's, into candidate_; returns how many.
+  std::size_t gather(std::uint32_t i) {
+    const auto dims = grid_.dims();
+    const std::uint32_t* members = grid_.members().data();
+    const std::size_t own = grid_.point_cell()[i];
     const auto nx = static_cast<std::size_t>(dims[0]);
     const auto ny = static_cast<std::size_t>(dims[1]);
     const int c[3] = {static_cast<int>(own % nx), static_cast<int>(own / nx % ny), static_cast<int>(own / (nx * ny))};
@@ -56,34 +81,60 @@ void VerletList::build(const Particles& p, double skin, CellGrid& grid) {
         for (int dx = -1; dx <= 1; ++dx) {
           const int cx = c[0] + dx;
           if (cx < 0 || cx >= dims[0]) continue;
-          const std::size_t cell = grid.linear(cx, cy, cz);
-          const std::uint32_t* first = members + grid.start(cell);
-          const std::uint32_t* last = members + grid.start(cell + 1);
+          const std::size_t cell = grid_.linear(cx, cy, cz);
+          const std::uint32_t* first = members + grid_.start(cell);
+          const std::uint32_t* last = members + grid_.start(cell + 1);
           if (first == last || last[-1] <= i) continue;
           if (*first <= i) first = std::upper_bound(first, last, i);  // the partners j > i start here
-          n = static_cast<std::size_t>(std::copy(first, last, candidate.data() + n) - candidate.data());
+          n = static_cast<std::size_t>(std::copy(first, last, candidate_.data() + n) - candidate_.data());
         }
       }
     }
-    const bool glued_i = p.glued[i] != 0;
-    const Vec3 x_i = p.pos[i];
-    const double r_i = p.radius[i];
-    for (std::size_t k = 0; k < n; ++k) {
-      const std::uint32_t j = candidate[k];
-      const double reach = r_i + p.radius[j] + skin;
-      keep[k] = static_cast<std::uint8_t>((norm2(x_i - p.pos[j]) < reach * reach) & !(glued_i && p.glued[j] != 0));
-    }
-    if (neighbor.size() < count + n) neighbor.resize(2 * (count + bound));
-    std::uint32_t* out = neighbor.data();
-    for (std::size_t k = 0; k < n; ++k) {
-      out[count] = candidate[k];
-      count += keep[k];
-    }
-    // Sorted rows: the same list whatever the cell layout, so forces sum in a fixed order.
-    std::sort(neighbor.begin() + row_start[i], neighbor.begin() + static_cast<std::ptrdiff_t>(count));
+    return n;
   }
-  neighbor.resize(count);
-  row_start[p.n_real] = static_cast<std::uint32_t>(count);
+
+  const Particles& p_;
+  double skin_;
+  const CellGrid& grid_;
+  std::vector<std::uint32_t> candidate_;
+  std::vector<std::uint8_t> keep_;
+};
+
+}  // namespace
+
+// Each thread finds a contiguous range of rows into its own part; the parts are then laid
+// end to end in row order, so the list is the same on any number of threads.
+void VerletList::build(const Particles& p, double skin, CellGrid& grid, int threads) {
+  grid.build(p.pos, neighbor_cutoff(p, skin), 2 * p.size() + 64);
+  const std::size_t rows = p.n_real;
+  row_start.assign(rows + 1, 0);
+  const int team = std::max(threads, 1);
+  std::vector<std::vector<std::uint32_t>> part(static_cast<std::size_t>(team));
+  std::vector<std::size_t> part_start(static_cast<std::size_t>(team) + 1, 0);
+#pragma omp parallel num_threads(team)
+  {
+    const int t = omp_get_thread_num();
+    const int nt = omp_get_num_threads();
+    const std::size_t begin = row_split(rows, t, nt), end = row_split(rows, t + 1, nt);
+    std::vector<std::uint32_t>& out = part[static_cast<std::size_t>(t)];
+    out.reserve(8 * (end - begin));
+    RowFinder finder(p, skin, grid);
+    for (std::size_t i = begin; i < end; ++i) {
+      row_start[i] = static_cast<std::uint32_t>(out.size());  // within the part, for now
+      finder.append(static_cast<std::uint32_t>(i), out);
+    }
+#pragma omp barrier
+#pragma omp single
+    {
+      for (int u = 0; u < nt; ++u)
+        part_start[static_cast<std::size_t>(u) + 1] = part_start[static_cast<std::size_t>(u)] + part[static_cast<std::size_t>(u)].size();
+      neighbor.resize(part_start[static_cast<std::size_t>(nt)]);
+      row_start[rows] = static_cast<std::uint32_t>(neighbor.size());
+    }
+    const std::size_t offset = part_start[static_cast<std::size_t>(t)];
+    for (std::size_t i = begin; i < end; ++i) row_start[i] += static_cast<std::uint32_t>(offset);
+    std::copy(out.begin(), out.end(), neighbor.begin() + static_cast<std::ptrdiff_t>(offset));
+  }
   shear.assign(neighbor.size(), Vec3{});
   ++builds;
 }
@@ -94,26 +145,44 @@ std::uint64_t pair_key(std::uint32_t id_a, std::uint32_t id_b) {
   return (lo << 32) | hi;
 }
 
-std::vector<HistoryRecord> collect_history(const VerletList& list, const Particles& p, HistoryOrder order) {
-  std::vector<HistoryRecord> out;
-  for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i) {
-    for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
-      const Vec3& xi = list.shear[k];
-      if (xi == Vec3{}) continue;
-      const std::uint32_t a = p.id[i];
-      const std::uint32_t b = p.id[list.neighbor[k]];
-      out.push_back({pair_key(a, b), a < b ? xi : -xi});
+// Threads take contiguous row ranges and their records are laid end to end: list order on
+// any number of threads.
+std::vector<HistoryRecord> collect_history(const VerletList& list, const Particles& p, HistoryOrder order,
+                                           int threads) {
+  const std::size_t rows = list.row_start.empty() ? 0 : list.row_start.size() - 1;
+  const int team = std::max(threads, 1);
+  std::vector<std::vector<HistoryRecord>> part(static_cast<std::size_t>(team));
+  int used = 1;
+#pragma omp parallel num_threads(team)
+  {
+    const int t = omp_get_thread_num();
+    const int nt = omp_get_num_threads();
+#pragma omp single
+    used = nt;
+    std::vector<HistoryRecord>& out = part[static_cast<std::size_t>(t)];
+    for (std::size_t i = row_split(rows, t, nt); i < row_split(rows, t + 1, nt); ++i) {
+      for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
+        const Vec3& xi = list.shear[k];
+        if (xi == Vec3{}) continue;
+        const std::uint32_t a = p.id[i];
+        const std::uint32_t b = p.id[list.neighbor[k]];
+        out.push_back({pair_key(a, b), a < b ? xi : -xi});
+      }
     }
   }
+  std::vector<HistoryRecord> out = std::move(part[0]);
+  for (int t = 1; t < used; ++t) out.insert(out.end(), part[static_cast<std::size_t>(t)].begin(), part[static_cast<std::size_t>(t)].end());
   if (order == HistoryOrder::by_key)
     std::sort(out.begin(), out.end(), [](const HistoryRecord& l, const HistoryRecord& r) { return l.key < r.key; });
   return out;
 }
 
-void restore_history(VerletList& list, const Particles& p, const std::vector<HistoryRecord>& records) {
+void restore_history(VerletList& list, const Particles& p, const std::vector<HistoryRecord>& records, int threads) {
   if (records.empty()) return;
   const HistoryIndex index(records);
-  for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i) {
+  const auto rows = static_cast<std::ptrdiff_t>(list.row_start.empty() ? 0 : list.row_start.size() - 1);
+#pragma omp parallel for schedule(static) num_threads(std::max(threads, 1))
+  for (std::ptrdiff_t i = 0; i < rows; ++i) {
     const std::uint32_t a = p.id[i];
     for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
       const std::uint32_t b = p.id[list.neighbor[k]];

@@ -30,8 +30,9 @@ struct VerletList {
 
   std::size_t num_entries() const { return neighbor.size(); }
 
-  // Builds the rows from the particles' current positions (ghosts included); history is zeroed.
-  void build(const Particles& p, double skin, CellGrid& grid);
+  // Builds the rows from the particles' current positions (ghosts included); history is
+  // zeroed. The same list on any number of threads.
+  void build(const Particles& p, double skin, CellGrid& grid, int threads = 1);
 };
 
 // One active contact's history, keyed by the permanent ids of its grains so it survives
@@ -46,8 +47,9 @@ std::uint64_t pair_key(std::uint32_t id_a, std::uint32_t id_b);
 // order (enough for restore_history, which looks keys up).
 enum class HistoryOrder { by_key, list };
 std::vector<HistoryRecord> collect_history(const VerletList& list, const Particles& p,
-                                           HistoryOrder order = HistoryOrder::by_key);
+                                           HistoryOrder order = HistoryOrder::by_key, int threads = 1);
 // Puts the records' history back onto the matching entries of a freshly built list.
-void restore_history(VerletList& list, const Particles& p, const std::vector<HistoryRecord>& records);
+void restore_history(VerletList& list, const Particles& p, const std::vector<HistoryRecord>& records,
+                     int threads = 1);
 
 }  // namespace granflow

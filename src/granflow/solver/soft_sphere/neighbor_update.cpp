@@ -31,8 +31,9 @@ void build_list(World& w, const std::vector<HistoryRecord>& history) {
   // The list is built from the reference positions; ghosts start there too.
   std::copy(w.ref_pos.begin(), w.ref_pos.end(), p.pos.begin());
   create_ghosts(p, w.ref_pos, w.domain, neighbor_cutoff(w.particles, w.skin));
-  w.list.build(p, w.skin, w.grid);
-  restore_history(w.list, p, history);
+  const int threads = stage_threads(p.n_real);
+  w.list.build(p, w.skin, w.grid, threads);
+  restore_history(w.list, p, history, threads);
 }
 
 // True when some real grain is farther than sqrt(limit2) from its position in `ref`.
@@ -105,7 +106,7 @@ void choose_near(World& w) {
 
 void rebuild_neighbors(World& w) {
   Particles& p = w.particles;
-  const std::vector<HistoryRecord> history = collect_history(w.list, p, HistoryOrder::list);
+  const std::vector<HistoryRecord> history = collect_history(w.list, p, HistoryOrder::list, stage_threads(p.n_real));
   p.clear_ghosts();
   for (std::size_t i = 0; i < p.n_real; ++i) p.pos[i].x = w.domain.wrap_x(p.pos[i].x);
   if (w.sort_every > 0 && w.rebuilds % static_cast<std::uint64_t>(w.sort_every) == 0) sort_by_cell(w);
