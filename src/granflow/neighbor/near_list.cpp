@@ -15,39 +15,56 @@ bool near_outdated(const NearList& near, const VerletList& list, double near_ski
          near.row_start.size() != list.row_start.size();
 }
 
+// Two passes over the rows, each split between threads: which entries stay (and the springs
+// of the others zeroed), then, at the offsets their counts give, the kept entries written
+// out. The same near list on any number of threads.
 void choose_near(NearList& near, VerletList& list, const Particles& p, const std::vector<Vec3>& list_ref,
-                 double near_skin, double list_skin, double requested) {
+                 double near_skin, double list_skin, double requested, int threads) {
   const bool all = near_keeps_all(near_skin, list_skin);
   const std::size_t rows = list.row_start.empty() ? 0 : list.row_start.size() - 1;
+  const auto n_rows = static_cast<std::ptrdiff_t>(rows);
+  const int team = std::max(threads, 1);
   near.row_start.assign(rows + 1, 0);
-  near.first.clear();
-  near.neighbor.clear();
-  near.entry.clear();
-  near.touched.clear();
-  // room for every entry: a choice between two builds never allocates
-  near.first.reserve(list.num_entries());
-  near.neighbor.reserve(list.num_entries());
-  near.entry.reserve(list.num_entries());
-  near.touched.reserve(list.num_entries());
-  for (std::uint32_t i = 0; i < rows; ++i) {
-    near.row_start[i] = static_cast<std::uint32_t>(near.neighbor.size());
+  near.keep.resize(list.num_entries());
+#pragma omp parallel for schedule(static) num_threads(team)
+  for (std::ptrdiff_t r = 0; r < n_rows; ++r) {
+    const auto i = static_cast<std::uint32_t>(r);
     const Vec3 x_i = p.pos[i];
+    std::uint32_t kept = 0;
     for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
       const std::uint32_t j = list.neighbor[k];
       const double reach = p.radius[i] + p.radius[j] + near_skin;
       // Not (|d|² >= reach²): a NaN distance is kept, as the check counts it as touching.
-      if (all || !(norm2(x_i - p.pos[j]) >= reach * reach)) {
-        near.first.push_back(i);
-        near.neighbor.push_back(j);
-        near.entry.push_back(k);
-        // by the bits: a spring of -0 components is flagged too, so it is zeroed as before
-        near.touched.push_back(std::memcmp(&list.shear[k], &kZero, sizeof(Vec3)) == 0 ? 0 : 1);
-      } else {
-        list.shear[k] = {};
-      }
+      const bool keep = all || !(norm2(x_i - p.pos[j]) >= reach * reach);
+      near.keep[k] = static_cast<std::uint8_t>(keep);
+      kept += keep ? 1u : 0u;
+      if (!keep) list.shear[k] = {};
+    }
+    near.row_start[i + 1] = kept;
+  }
+  for (std::size_t i = 0; i < rows; ++i) near.row_start[i + 1] += near.row_start[i];
+  // room for every entry (reserved): a choice between two builds never allocates
+  const std::size_t total = near.row_start[rows];
+  for (auto* v : {&near.first, &near.neighbor, &near.entry}) {
+    v->reserve(list.num_entries());
+    v->resize(total);
+  }
+  near.touched.reserve(list.num_entries());
+  near.touched.resize(total);
+#pragma omp parallel for schedule(static) num_threads(team)
+  for (std::ptrdiff_t r = 0; r < n_rows; ++r) {
+    const auto i = static_cast<std::uint32_t>(r);
+    std::uint32_t q = near.row_start[i];
+    for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
+      if (near.keep[k] == 0) continue;
+      near.first[q] = i;
+      near.neighbor[q] = list.neighbor[k];
+      near.entry[q] = k;
+      // by the bits: a spring of -0 components is flagged too, so it is zeroed as before
+      near.touched[q] = std::memcmp(&list.shear[k], &kZero, sizeof(Vec3)) == 0 ? 0 : 1;
+      ++q;
     }
   }
-  near.row_start[rows] = static_cast<std::uint32_t>(near.neighbor.size());
   near.ref_pos.assign(p.pos.begin(), p.pos.begin() + static_cast<std::ptrdiff_t>(p.n_real));
   double drift2 = list_ref.size() == p.n_real ? 0.0 : INFINITY;
   for (std::size_t i = 0; i < list_ref.size() && i < p.n_real; ++i) drift2 = std::max(drift2, norm2(p.pos[i] - list_ref[i]));

@@ -36,6 +36,7 @@ struct NearList {
   std::vector<std::uint32_t> neighbor;   // grain j of each near entry (list.neighbor[entry])
   std::vector<std::uint32_t> entry;      // its index in the Verlet list, where its spring is
   std::vector<std::uint8_t> touched;     // 1: its spring may be nonzero (see above)
+  std::vector<std::uint8_t> keep;        // scratch of the choice, per Verlet-list entry: 1 if kept
   std::vector<Vec3> ref_pos;             // real grains' positions when it was chosen
   // largest distance of a grain's ref_pos from its position at the list's build, <d>: while
   // no grain has moved near_skin/2 since the choice, none has moved more than
@@ -62,6 +63,6 @@ bool near_outdated(const NearList& near, const VerletList& list, double near_ski
 // skin it stands for (near_skin >= requested: the pair loop widens it in fast flows,
 // solver/soft_sphere/neighbor_update.cpp).
 void choose_near(NearList& near, VerletList& list, const Particles& p, const std::vector<Vec3>& list_ref,
-                 double near_skin, double list_skin, double requested);
+                 double near_skin, double list_skin, double requested, int threads = 1);
 
 }  // namespace granflow

@@ -132,17 +132,23 @@ void split_rows(World& w, std::size_t ranges) {
     return j < p.n_real ? w.ref_pos[j] : w.ref_pos[p.ghost_owner[j - p.n_real]] - period;
   };
   const auto rows = static_cast<std::uint32_t>(p.n_real);
-  std::vector<double> cost(rows + 1, 0.0);  // cumulative cost before each row
-  for (std::uint32_t i = 0; ranges > 1 && i < rows; ++i) {
-    double c = 0.0;
-    for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
-      const std::uint32_t j = list.neighbor[k];
-      const double rsum = p.radius[i] + p.radius[j];
-      const double d2 = norm2(w.ref_pos[i] - ref_of(j));
-      const double reach = rsum + kCostReach;
-      c += d2 < rsum * rsum ? 5.0 : (d2 < reach * reach ? 1.0 : 0.0);
+  std::vector<double> cost(rows + 1, 0.0);  // each row's cost, then the cumulative cost before each row
+  if (ranges > 1) {
+    // Rows on the threads (a fast flow rebuilds every few steps), summed in order after.
+#pragma omp parallel for schedule(static) num_threads(static_cast<int>(ranges))
+    for (std::ptrdiff_t r = 0; r < static_cast<std::ptrdiff_t>(rows); ++r) {
+      const auto i = static_cast<std::uint32_t>(r);
+      double c = 0.0;
+      for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
+        const std::uint32_t j = list.neighbor[k];
+        const double rsum = p.radius[i] + p.radius[j];
+        const double d2 = norm2(w.ref_pos[i] - ref_of(j));
+        const double reach = rsum + kCostReach;
+        c += d2 < rsum * rsum ? 5.0 : (d2 < reach * reach ? 1.0 : 0.0);
+      }
+      cost[i + 1] = c;
     }
-    cost[i + 1] = cost[i] + c;
+    for (std::uint32_t i = 0; i < rows; ++i) cost[i + 1] += cost[i];
   }
   s.row_split.assign(ranges + 1, rows);
   s.row_split[0] = 0;

@@ -101,7 +101,8 @@ double near_skin_for(const World& w) {
 }  // namespace
 
 void choose_near(World& w) {
-  choose_near(w.near, w.list, w.particles, w.ref_pos, near_skin_for(w), w.skin, w.near_skin);
+  choose_near(w.near, w.list, w.particles, w.ref_pos, near_skin_for(w), w.skin, w.near_skin,
+              stage_threads(w.particles.n_real));
 }
 
 void rebuild_neighbors(World& w) {
