@@ -27,7 +27,7 @@ void expect_every_entry(const World& w) {
   const Particles& p = w.particles;
   const SpringDashpot& law = w.contact.normal;
   ASSERT_EQ(w.pair_damping.gamma_n.size(), list.num_entries());
-  for (std::uint32_t i = 0; i + 1 < list.row_start.size(); ++i)
+  for (std::uint32_t i = 0; i < list.num_rows(); ++i)
     for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
       const std::uint32_t j = list.neighbor[k];
       const double want = expected_gamma(w, i, j);

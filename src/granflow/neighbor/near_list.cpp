@@ -21,7 +21,7 @@ bool near_outdated(const NearList& near, const VerletList& list, double near_ski
 void choose_near(NearList& near, VerletList& list, const Particles& p, const std::vector<Vec3>& list_ref,
                  double near_skin, double list_skin, double requested, int threads) {
   const bool all = near_keeps_all(near_skin, list_skin);
-  const std::size_t rows = list.row_start.empty() ? 0 : list.row_start.size() - 1;
+  const std::size_t rows = list.num_rows();
   const auto n_rows = static_cast<std::ptrdiff_t>(rows);
   const int team = std::max(threads, 1);
   near.row_start.assign(rows + 1, 0);

@@ -126,9 +126,8 @@ void VerletList::build(const Particles& p, double skin, CellGrid& grid, int thre
 #pragma omp barrier
 #pragma omp single
     {
-      for (int u = 0; u < nt; ++u)
-        part_start[static_cast<std::size_t>(u) + 1] = part_start[static_cast<std::size_t>(u)] + part[static_cast<std::size_t>(u)].size();
-      neighbor.resize(part_start[static_cast<std::size_t>(nt)]);
+      for (std::size_t u = 0; u < part.size(); ++u) part_start[u + 1] = part_start[u] + part[u].size();
+      neighbor.resize(part_start[part.size()]);
       row_start[rows] = static_cast<std::uint32_t>(neighbor.size());
     }
     const std::size_t offset = part_start[static_cast<std::size_t>(t)];
@@ -149,16 +148,13 @@ std::uint64_t pair_key(std::uint32_t id_a, std::uint32_t id_b) {
 // any number of threads.
 std::vector<HistoryRecord> collect_history(const VerletList& list, const Particles& p, HistoryOrder order,
                                            int threads) {
-  const std::size_t rows = list.row_start.empty() ? 0 : list.row_start.size() - 1;
+  const std::size_t rows = list.num_rows();
   const int team = std::max(threads, 1);
-  std::vector<std::vector<HistoryRecord>> part(static_cast<std::size_t>(team));
-  int used = 1;
+  std::vector<std::vector<HistoryRecord>> part(static_cast<std::size_t>(team));  // a smaller team leaves some empty
 #pragma omp parallel num_threads(team)
   {
     const int t = omp_get_thread_num();
     const int nt = omp_get_num_threads();
-#pragma omp single
-    used = nt;
     std::vector<HistoryRecord>& out = part[static_cast<std::size_t>(t)];
     for (std::size_t i = row_split(rows, t, nt); i < row_split(rows, t + 1, nt); ++i) {
       for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
@@ -171,7 +167,7 @@ std::vector<HistoryRecord> collect_history(const VerletList& list, const Particl
     }
   }
   std::vector<HistoryRecord> out = std::move(part[0]);
-  for (int t = 1; t < used; ++t) out.insert(out.end(), part[static_cast<std::size_t>(t)].begin(), part[static_cast<std::size_t>(t)].end());
+  for (std::size_t t = 1; t < part.size(); ++t) out.insert(out.end(), part[t].begin(), part[t].end());
   if (order == HistoryOrder::by_key)
     std::sort(out.begin(), out.end(), [](const HistoryRecord& l, const HistoryRecord& r) { return l.key < r.key; });
   return out;
@@ -180,7 +176,7 @@ std::vector<HistoryRecord> collect_history(const VerletList& list, const Particl
 void restore_history(VerletList& list, const Particles& p, const std::vector<HistoryRecord>& records, int threads) {
   if (records.empty()) return;
   const HistoryIndex index(records);
-  const auto rows = static_cast<std::ptrdiff_t>(list.row_start.empty() ? 0 : list.row_start.size() - 1);
+  const auto rows = static_cast<std::ptrdiff_t>(list.num_rows());
 #pragma omp parallel for schedule(static) num_threads(std::max(threads, 1))
   for (std::ptrdiff_t i = 0; i < rows; ++i) {
     const std::uint32_t a = p.id[i];

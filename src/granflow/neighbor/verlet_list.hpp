@@ -29,6 +29,7 @@ struct VerletList {
   std::uint64_t builds = 0;              // times built: tells a near list (near_list.hpp) it is stale
 
   std::size_t num_entries() const { return neighbor.size(); }
+  std::size_t num_rows() const { return row_start.empty() ? 0 : row_start.size() - 1; }
 
   // Builds the rows from the particles' current positions (ghosts included); history is
   // zeroed. The same list on any number of threads.

@@ -237,8 +237,9 @@ void check_avx2(PairBatch& b, const Particles& p, ListColumns list, std::uint32_
   zero_broken(list, k, swap_flags_bytewise(list.touched + k, n, touch), touch, valid);
 }
 
-// The rest of slots [first, count): velocities, spins, springs and dashpot coefficients. Scalar on every
-// level: gathering these too (11 more gathers a chunk for ~1.5 contacts) was slower.
+// The rest of slots [first, count): velocities, spins, springs and dashpot coefficients.
+// Scalar on every level: gathering these too (11 more gathers a chunk for ~1.5 contacts)
+// was slower.
 void fill_motion(PairBatch& b, const Particles& p, const Vec3* shear, const double* damping, std::size_t first) {
   for (std::size_t m = first; m < b.count; ++m) {
     const std::uint32_t i = b.i[m];

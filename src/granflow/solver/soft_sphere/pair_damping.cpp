@@ -13,7 +13,7 @@ void refresh_pair_damping(World& w) {
     return;
   const Particles& p = w.particles;
   d.gamma_n.resize(list.num_entries());
-  const auto rows = static_cast<std::ptrdiff_t>(list.row_start.empty() ? 0 : list.row_start.size() - 1);
+  const auto rows = static_cast<std::ptrdiff_t>(list.num_rows());
 #pragma omp parallel for schedule(static) num_threads(stage_threads(p.n_real))
   for (std::ptrdiff_t i = 0; i < rows; ++i) {
     for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k)
