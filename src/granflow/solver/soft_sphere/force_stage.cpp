@@ -111,7 +111,10 @@ void pair_rows(World& w, const RowRange& r, ThreadSpill& spill, ContactStats& st
 // Splits the list rows into contiguous thread ranges of about equal cost; redone only
 // after a list rebuild. An entry in contact costs the contact law, a near one out of
 // contact only a distance check, one beyond the near reach nothing (the loop does not see
-// it): weights 5, 1 and 0, roughly their measured ratio. The near reach of the weights is
+// it): weights 5, 1 and 0, roughly their measured ratio. A row itself costs 4 (its grain's
+// state, gravity, the chunk and batch bookkeeping): without it the dilute top's range took
+// 19 % longer than the dense bottom's on the bench state, with it the two are within 1 %
+// (docs/performance.md, "Two threads on Zen 1"). The near reach of the weights is
 // fixed at the default near skin, not read from World::near_skin: the split fixes how
 // forces are grouped into the spill buffers, hence their rounding, and the near skin must
 // not change results. (Grains are sorted by
@@ -120,6 +123,9 @@ void pair_rows(World& w, const RowRange& r, ThreadSpill& spill, ContactStats& st
 // restarted run, which rebuilds the same list from them, makes the same split: the split
 // fixes how forces are grouped into the spill buffers, hence their rounding.
 constexpr double kCostReach = 0.02;  // <d>
+constexpr double kContactCost = 5.0;
+constexpr double kNearCost = 1.0;
+constexpr double kRowCost = 4.0;
 
 void split_rows(World& w, std::size_t ranges) {
   ThreadScratch& s = w.scratch;
@@ -138,13 +144,13 @@ void split_rows(World& w, std::size_t ranges) {
 #pragma omp parallel for schedule(static) num_threads(static_cast<int>(ranges))
     for (std::ptrdiff_t r = 0; r < static_cast<std::ptrdiff_t>(rows); ++r) {
       const auto i = static_cast<std::uint32_t>(r);
-      double c = 0.0;
+      double c = kRowCost;
       for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
         const std::uint32_t j = list.neighbor[k];
         const double rsum = p.radius[i] + p.radius[j];
         const double d2 = norm2(w.ref_pos[i] - ref_of(j));
         const double reach = rsum + kCostReach;
-        c += d2 < rsum * rsum ? 5.0 : (d2 < reach * reach ? 1.0 : 0.0);
+        c += d2 < rsum * rsum ? kContactCost : (d2 < reach * reach ? kNearCost : 0.0);
       }
       cost[i + 1] = c;
     }
