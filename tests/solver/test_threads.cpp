@@ -61,5 +61,31 @@ TEST(Threads, RestartOnTwoThreadsIsBitIdentical) {
   test::expect_same_motion(a, c);
 }
 
+// The per-grain stages take the force stage's row ranges when the split is for their team
+// (so a thread kicks the grains whose forces it summed), else even shares; either way
+// contiguous shares in thread order that cover every grain once.
+TEST(Threads, GrainSharesFollowTheRowSplitOfTheirTeam) {
+  ThreadScratch s;
+  s.row_split = {0, 3, 10};
+  const GrainRange a = grain_share(s, 10, 0, 2);
+  const GrainRange b = grain_share(s, 10, 1, 2);
+  EXPECT_EQ(a.begin, 0u);
+  EXPECT_EQ(a.end, 3u);
+  EXPECT_EQ(b.begin, 3u);
+  EXPECT_EQ(b.end, 10u);
+  // a split for another team or another grain count: even shares
+  for (const std::size_t n : {10u, 11u}) {
+    const int team = n == 10 ? 3 : 2;
+    std::size_t next = 0;
+    for (int t = 0; t < team; ++t) {
+      const GrainRange g = grain_share(s, n, t, team);
+      EXPECT_EQ(g.begin, next);
+      EXPECT_LE(g.end - g.begin, n / static_cast<std::size_t>(team) + 1);
+      next = g.end;
+    }
+    EXPECT_EQ(next, n);
+  }
+}
+
 }  // namespace
 }  // namespace granflow

@@ -20,10 +20,13 @@ void create_ghosts(Particles& p, const std::vector<Vec3>& ref, const Domain& dom
   refresh_ghosts(p, domain);
 }
 
-void refresh_ghosts(Particles& p, const Domain& domain) {
+void refresh_ghosts(Particles& p, const Domain& domain) { refresh_ghosts(p, domain, 0, p.n_real); }
+
+void refresh_ghosts(Particles& p, const Domain& domain, std::size_t begin, std::size_t end) {
   const Vec3 shift{domain.lx, 0.0, 0.0};
   for (std::size_t g = p.n_real; g < p.size(); ++g) {
     const std::uint32_t o = p.ghost_owner[g - p.n_real];
+    if (o < begin || o >= end) continue;
     p.pos[g] = p.pos[o] - shift;
     p.vel[g] = p.vel[o];
     p.omega[g] = p.omega[o];

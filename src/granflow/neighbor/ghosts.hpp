@@ -21,5 +21,7 @@ void create_ghosts(Particles& p, const std::vector<Vec3>& ref, const Domain& dom
 
 // Refreshes ghost kinematics from their owners (call after every position update).
 void refresh_ghosts(Particles& p, const Domain& domain);
+// The same for the ghosts whose owner is in [begin, end) (a thread's share of the grains).
+void refresh_ghosts(Particles& p, const Domain& domain, std::size_t begin, std::size_t end);
 
 }  // namespace granflow

@@ -180,21 +180,26 @@ RowRange range_of(const ThreadScratch& s, std::size_t t) {
   return {s.row_split[t], s.row_split[t + 1], s.spill_end[t] - s.row_split[t + 1]};
 }
 
-// Adds the spill buffers to the particle arrays, range by range in order (fixed rounding).
-// Ghost g's slot goes to its owner.
-void fold_spills(World& w) {
+// Adds the spill buffers to the grains of range `into`: range by range in order, each
+// range's window and then its ghosts, whose slot goes to the ghost's owner. A grain gets
+// its additions in the order of one pass over all ranges (fixed rounding), and the thread
+// of range `into` writes only its own grains.
+void fold_spills(World& w, const RowRange& into) {
   Particles& p = w.particles;
   ThreadScratch& s = w.scratch;
   const std::size_t ghosts = p.size() - p.n_real;
   for (std::size_t t = 0; t < s.spill.size(); ++t) {
     const RowRange r = range_of(s, t);
     const ThreadSpill& sp = s.spill[t];
-    for (std::uint32_t k = 0; k < r.window; ++k) {
-      p.force[r.end + k] += sp.force[k];
-      p.torque[r.end + k] += sp.torque[k];
+    const std::uint32_t begin = std::max(r.end, into.begin);
+    const std::uint32_t end = std::min(r.end + r.window, into.end);
+    for (std::uint32_t j = begin; j < end; ++j) {
+      p.force[j] += sp.force[j - r.end];
+      p.torque[j] += sp.torque[j - r.end];
     }
     for (std::size_t g = 0; g < ghosts; ++g) {
       const std::uint32_t o = p.ghost_owner[g];
+      if (o < into.begin || o >= into.end) continue;
       p.force[o] += sp.force[r.window + g];
       p.torque[o] += sp.torque[r.window + g];
     }
@@ -253,8 +258,16 @@ void refresh_wall_candidates(World& w) {
 // blocks of two threads, so summing them shares no line.
 std::size_t wall_stride(std::size_t walls) { return walls + 4; }
 
+// The wall contacts of the candidates among the grains of range r (its thread's grains).
+void wall_contacts_of_range(World& w, const RowRange& r, Vec3* wall_force, ContactStats& stats) {
+  const std::vector<std::uint32_t>& g = w.scratch.wall.grain;
+  for (auto c = std::lower_bound(g.begin(), g.end(), r.begin); c != g.end() && *c < r.end; ++c)
+    wall_contacts_of(w, *c, wall_force, stats);
+}
+
 // The whole stage in one parallel region (one fork/join per step): each range its gravity
-// and pair rows, then the spills in order, then the wall candidates split statically.
+// and pair rows, then into its grains the spills in order and their wall contacts. A
+// thread touches the forces of its own grains only (threading.hpp, grain_share).
 void forces_parallel(World& w, int threads) {
   ThreadScratch& s = w.scratch;
   const Particles& p = w.particles;
@@ -267,7 +280,6 @@ void forces_parallel(World& w, int threads) {
   s.wall_stats.assign(ranges, ContactStats{});
   s.wall_partial.assign(ranges * wall_stride(nw), Vec3{});
   const std::size_t ghosts = p.size() - p.n_real;
-  const auto candidates = static_cast<std::ptrdiff_t>(s.wall.grain.size());
 #pragma omp parallel num_threads(threads)
   {
     // Range t is done by thread t mod team size: OpenMP may grant a smaller team
@@ -282,12 +294,13 @@ void forces_parallel(World& w, int threads) {
       pair_rows(w, r, s.spill[t], s.pair_stats[t]);
     }
 #pragma omp barrier
-#pragma omp single
-    fold_spills(w);
     ContactStats wall_stats;
     Vec3* wall_force = s.wall_partial.data() + me * wall_stride(nw);
-#pragma omp for schedule(static)
-    for (std::ptrdiff_t c = 0; c < candidates; ++c) wall_contacts_of(w, s.wall.grain[c], wall_force, wall_stats);
+    for (std::size_t t = me; t < ranges; t += team) {
+      const RowRange r = range_of(s, t);
+      fold_spills(w, r);
+      wall_contacts_of_range(w, r, wall_force, wall_stats);
+    }
     s.wall_stats[me] = wall_stats;
   }
 }

@@ -50,12 +50,14 @@ void half_kick_and_drift(World& w) {
   Particles& p = w.particles;
   const double h = 0.5 * w.dt;
   kick_bodies(w, h);
-  const auto n = static_cast<std::ptrdiff_t>(p.n_real);
-#pragma omp parallel for schedule(static) num_threads(stage_threads(p.n_real))
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    p.vel[i] += (h * p.inv_mass[i]) * p.force[i];
-    p.omega[i] += (h * p.inv_inertia[i]) * p.torque[i];
-    p.pos[i] += w.dt * p.vel[i];
+#pragma omp parallel num_threads(stage_threads(p.n_real))
+  {
+    const GrainRange g = grain_share(w.scratch, p.n_real, omp_get_thread_num(), omp_get_num_threads());
+    for (std::size_t i = g.begin; i < g.end; ++i) {
+      p.vel[i] += (h * p.inv_mass[i]) * p.force[i];
+      p.omega[i] += (h * p.inv_inertia[i]) * p.torque[i];
+      p.pos[i] += w.dt * p.vel[i];
+    }
   }
   drift_bodies(w);
 }
@@ -64,19 +66,19 @@ KinematicsCheck half_kick(World& w) {
   Particles& p = w.particles;
   const double h = 0.5 * w.dt;
   kick_bodies(w, h);
-  const auto n = static_cast<std::ptrdiff_t>(p.n_real);
   KinematicsCheck all;
 #pragma omp parallel num_threads(stage_threads(p.n_real))
   {
     KinematicsCheck c;  // thread-local: adjacent slots would share a cache line
-#pragma omp for schedule(static)
-    for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const GrainRange g = grain_share(w.scratch, p.n_real, omp_get_thread_num(), omp_get_num_threads());
+    for (std::size_t i = g.begin; i < g.end; ++i) {
       p.vel[i] += (h * p.inv_mass[i]) * p.force[i];
       p.omega[i] += (h * p.inv_inertia[i]) * p.torque[i];
-      inspect(c, p, static_cast<std::size_t>(i));
+      inspect(c, p, i);
     }
     // Merged in thread order (iteration t is thread t's, run in order): deterministic,
-    // and no per-step buffer of the threads' checks.
+    // and no per-step buffer of the threads' checks. The shares are contiguous and in
+    // order, so the merge names the grain a single pass would (the first of the fastest).
     const int team = omp_get_num_threads();
 #pragma omp for ordered schedule(static, 1)
     for (int t = 0; t < team; ++t) {

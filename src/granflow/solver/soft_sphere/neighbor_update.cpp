@@ -37,12 +37,26 @@ void build_list(World& w, const std::vector<HistoryRecord>& history) {
 }
 
 // True when some real grain is farther than sqrt(limit2) from its position in `ref`.
-bool moved_beyond(const Particles& p, const std::vector<Vec3>& ref, double limit2) {
-  const auto n = static_cast<std::ptrdiff_t>(p.n_real);
+bool moved_beyond(const World& w, const std::vector<Vec3>& ref, double limit2) {
+  const Particles& p = w.particles;
   bool moved = false;
-#pragma omp parallel for schedule(static) reduction(|| : moved) num_threads(stage_threads(p.n_real))
-  for (std::ptrdiff_t i = 0; i < n; ++i) moved = moved || norm2(p.pos[i] - ref[i]) > limit2;
+#pragma omp parallel reduction(|| : moved) num_threads(stage_threads(p.n_real))
+  {
+    const GrainRange g = grain_share(w.scratch, p.n_real, omp_get_thread_num(), omp_get_num_threads());
+    for (std::size_t i = g.begin; i < g.end && !moved; ++i) moved = norm2(p.pos[i] - ref[i]) > limit2;
+  }
   return moved;
+}
+
+// The ghosts' kinematics from their owners, each thread its share's owners.
+void refresh_ghosts_threaded(World& w) {
+  Particles& p = w.particles;
+  if (p.size() == p.n_real) return;
+#pragma omp parallel num_threads(stage_threads(p.n_real))
+  {
+    const GrainRange g = grain_share(w.scratch, p.n_real, omp_get_thread_num(), omp_get_num_threads());
+    refresh_ghosts(p, w.domain, g.begin, g.end);
+  }
 }
 
 // Which of the two lists the motion since they were made has outdated.
@@ -54,7 +68,7 @@ struct Staleness {
 // True when some grain moved more than near_skin/2 since the near list's choice.
 bool near_moved(const World& w) {
   // a relative margin of 1e-12 covers the rounding of the distances
-  return moved_beyond(w.particles, w.near.ref_pos, 0.25 * w.near.skin * w.near.skin * (1.0 - 1e-12));
+  return moved_beyond(w, w.near.ref_pos, 0.25 * w.near.skin * w.near.skin * (1.0 - 1e-12));
 }
 
 // One pass over the positions on most steps: while the near list holds, a grain has moved
@@ -76,7 +90,7 @@ Staleness staleness(const World& w) {
 bool needs_rebuild(const World& w) {
   const Particles& p = w.particles;
   if (w.ref_pos.size() != p.n_real) return true;
-  return moved_beyond(p, w.ref_pos, 0.25 * w.skin * w.skin);
+  return moved_beyond(w, w.ref_pos, 0.25 * w.skin * w.skin);
 }
 
 namespace {
@@ -132,7 +146,7 @@ void update_neighbors(World& w) {
     rebuild_neighbors(w);
     return;
   }
-  refresh_ghosts(w.particles, w.domain);
+  refresh_ghosts_threaded(w);
   if (stale.near) choose_near(w);
 }
 
