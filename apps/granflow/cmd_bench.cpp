@@ -103,7 +103,7 @@ Command add_bench_command(CLI::App& app) {
     const std::uint64_t rebuilds0 = w.rebuilds;
     const std::uint64_t choices0 = w.near.choices;
     const double skin = w.skin;
-    for (std::uint64_t s = 0; s < args->steps; ++s) step(w, SafetyLimits{});
+    steps(w, args->steps, SafetyLimits{});
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double rate = static_cast<double>(n * args->steps) / secs;
     std::cout << fmt::format(

@@ -43,6 +43,11 @@ class Measurement {
 
   void observe(const World& w, std::ostream& log);
   bool finished(std::uint64_t step) const { return averaging() && step >= end_step_; }
+  // The first step after `step` at which observe or finished has something to do.
+  std::uint64_t next_event_after(std::uint64_t step) const {
+    const std::uint64_t sample = trigger_.next_after(step);
+    return averaging() && end_step_ > step && end_step_ < sample ? end_step_ : sample;
+  }
   bool sfd_reached() const { return detector_.steady(); }
   double sfd_time() const { return detector_.steady_time(); }
   // Averaging has begun: at the SFD time, or unsteady at unsteady_averaging_start.

@@ -15,6 +15,10 @@ struct PeriodicTrigger {
     return {steps < 1.0 ? 1 : static_cast<std::uint64_t>(steps)};
   }
   bool operator()(std::uint64_t step) const { return period != 0 && step % period == 0; }
+  // The first step after `step` at which it fires (never: the largest step).
+  std::uint64_t next_after(std::uint64_t step) const {
+    return period == 0 ? UINT64_MAX : (step / period + 1) * period;
+  }
 };
 
 }  // namespace granflow

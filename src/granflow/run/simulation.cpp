@@ -1,5 +1,6 @@
 #include "granflow/run/simulation.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -74,6 +75,13 @@ class RunOutputs {
     open_logs(restart_dir);
   }
 
+  // The first step after `step` at which observe or measurement_finished acts: the run
+  // loop advances the world that far at once (solver/soft_sphere/step.hpp, steps).
+  std::uint64_t next_event_after(std::uint64_t step) const {
+    std::uint64_t next = std::min({thermo_.next_after(step), snapshot_.next_after(step), checkpoint_.next_after(step)});
+    if (measure_) next = std::min(next, measure_->next_event_after(step));
+    return next;
+  }
   void observe(const World& w) {
     if (measure_) measure_->observe(w, log_);
     if (thermo_(w.step)) add_thermo(w);
@@ -266,8 +274,10 @@ RunOutcome run_simulation(const SimulationSpec& spec, const std::optional<fs::pa
   const auto t0 = std::chrono::steady_clock::now();
   const std::uint64_t first_step = w.step;
   while (w.step < end_step && !out.measurement_finished(w.step)) {
+    // Up to the next step anything looks at the world (the guard's copy included).
+    const std::uint64_t until = std::min({end_step, out.next_event_after(w.step), guard.next_after(w.step)});
     try {
-      stepper.advance(w);
+      stepper.advance(w, until - w.step);
     } catch (const BlowUpError& e) {
       outcome.blew_up = true;
       outcome.message = e.what();

@@ -47,14 +47,16 @@ void Stepper::restore(const RunRecord& record, const std::string& where) {
   cd_state_ = cd_state_from_records(decode_cd_records(record.solver_state, where));
 }
 
-void Stepper::advance(World& w) {
+void Stepper::advance(World& w, std::uint64_t n) {
   if (!contact_dynamics()) {
-    step(w, limits_);
+    steps(w, n, limits_);
     return;
   }
-  const CdStepReport r = cd_step(w, cd_state_, cd_);
-  log_.add(fmt::format("{},{:.10g},{},{:.6g},{},{},{},{},{},{:.6g}\n", w.step, w.time, r.iterations, r.error,
-                       r.converged ? 1 : 0, r.contacts, r.active, r.colours, r.serial, r.max_penetration));
+  for (std::uint64_t k = 0; k < n; ++k) {
+    const CdStepReport r = cd_step(w, cd_state_, cd_);
+    log_.add(fmt::format("{},{:.10g},{},{:.6g},{},{},{},{},{},{:.6g}\n", w.step, w.time, r.iterations, r.error,
+                         r.converged ? 1 : 0, r.contacts, r.active, r.colours, r.serial, r.max_penetration));
+  }
 }
 
 void Stepper::save(RunRecord& record) const {

@@ -26,8 +26,9 @@ class Stepper {
   void prepare_fresh(World& w);
   // A restart: the solver's state from the checkpoint's run record.
   void restore(const RunRecord& record, const std::string& where);
-  // One step; throws BlowUpError as the solver's guard finds one.
-  void advance(World& w);
+  // n steps (none looks at the world in between); throws BlowUpError as the solver's guard
+  // finds one.
+  void advance(World& w, std::uint64_t n);
   // The solver's state and the length of its step log into a record for a checkpoint.
   void save(RunRecord& record) const;
   // solver.csv in `dir` (contact dynamics only): new, or on a restart continued from the

@@ -1,6 +1,7 @@
 #include "granflow/solver/soft_sphere/integrator.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 
 #include <omp.h>
@@ -11,14 +12,17 @@
 namespace granflow {
 
 namespace {
-// Folds grain i's state into a check. One probe carries both tests: v² plus zero times
-// the other components is v² when all are finite and NaN when any is not (inf × 0 = NaN),
-// so the common grain costs one comparison.
-void inspect(KinematicsCheck& c, const Particles& p, std::size_t i) {
+// Folds grain i's state (position x, velocity v, spin w) into a check. One probe carries
+// both tests: v² plus zero times the other components is v² when all are finite and NaN
+// when any is not (inf × 0 = NaN), so the common grain costs one comparison.
+// Inlined: as a call, the values it takes went through the stack as 8-byte stores read
+// back 16 bytes at a time, which the store buffer cannot forward (the fused kick pass of
+// half_kick_and_next_drift ran at half speed).
+[[gnu::always_inline]] inline void inspect(KinematicsCheck& c, const Particles& p, std::size_t i, const Vec3& x,
+                                           const Vec3& v, const Vec3& w) {
   c.min_radius = std::min(c.min_radius, p.radius[i]);
-  const Vec3& x = p.pos[i];
-  const double v2 = norm2(p.vel[i]);
-  const double probe = v2 + (norm2(p.omega[i]) + x.x + x.y + x.z) * 0.0;
+  const double v2 = norm2(v);
+  const double probe = v2 + (norm2(w) + x.x + x.y + x.z) * 0.0;
   if (probe <= c.max_speed2) return;  // finite and not the fastest so far
   if (!std::isfinite(probe)) {
     if (c.finite) c.fastest_grain = p.id[i];
@@ -27,6 +31,10 @@ void inspect(KinematicsCheck& c, const Particles& p, std::size_t i) {
   }
   c.max_speed2 = v2;
   if (c.finite) c.fastest_grain = p.id[i];
+}
+
+[[gnu::always_inline]] inline void inspect(KinematicsCheck& c, const Particles& p, std::size_t i) {
+  inspect(c, p, i, p.pos[i], p.vel[i], p.omega[i]);
 }
 
 // Merges per-thread checks in thread order: the first non-finite grain wins, else the fastest.
@@ -42,6 +50,18 @@ void merge(KinematicsCheck& into, const KinematicsCheck& c) {
   if (c.max_speed2 > into.max_speed2) {
     into.max_speed2 = c.max_speed2;
     into.fastest_grain = c.fastest_grain;
+  }
+}
+// Called by every thread of a parallel region with its check: merged in thread order
+// (iteration t is thread t's, run in order), deterministic, and no per-step buffer of the
+// threads' checks. The shares are contiguous and in order, so the merge names the grain a
+// single pass would (the first of the fastest).
+void merge_in_thread_order(KinematicsCheck& all, const KinematicsCheck& c) {
+  const int team = omp_get_num_threads();
+#pragma omp for ordered schedule(static, 1)
+  for (int t = 0; t < team; ++t) {
+#pragma omp ordered
+    merge(all, c);
   }
 }
 }  // namespace
@@ -76,15 +96,40 @@ KinematicsCheck half_kick(World& w) {
       p.omega[i] += (h * p.inv_inertia[i]) * p.torque[i];
       inspect(c, p, i);
     }
-    // Merged in thread order (iteration t is thread t's, run in order): deterministic,
-    // and no per-step buffer of the threads' checks. The shares are contiguous and in
-    // order, so the merge names the grain a single pass would (the first of the fastest).
-    const int team = omp_get_num_threads();
-#pragma omp for ordered schedule(static, 1)
-    for (int t = 0; t < team; ++t) {
-#pragma omp ordered
-      merge(all, c);
+    merge_in_thread_order(all, c);
+  }
+  return all;
+}
+
+KinematicsCheck half_kick_and_next_drift(World& w) {
+  assert(w.bodies.empty());
+  Particles& p = w.particles;
+  const double h = 0.5 * w.dt;
+  const double dt = w.dt;
+  KinematicsCheck all;
+#pragma omp parallel num_threads(stage_threads(p.n_real))
+  {
+    KinematicsCheck c;
+    const GrainRange g = grain_share(w.scratch, p.n_real, omp_get_thread_num(), omp_get_num_threads());
+    for (std::size_t i = g.begin; i < g.end; ++i) {
+      const Vec3 f = p.force[i];
+      const Vec3 t = p.torque[i];
+      // the step's end: v(t) = v(t - dt/2) + (dt/2) F(t)/m
+      Vec3 v = p.vel[i];
+      Vec3 w_i = p.omega[i];
+      v += (h * p.inv_mass[i]) * f;
+      w_i += (h * p.inv_inertia[i]) * t;
+      Vec3 x = p.pos[i];
+      inspect(c, p, i, x, v, w_i);
+      // the next step's start: v(t + dt/2) = v(t) + (dt/2) F(t)/m, x(t + dt) = x(t) + dt v(t + dt/2)
+      v += (h * p.inv_mass[i]) * f;
+      w_i += (h * p.inv_inertia[i]) * t;
+      x += dt * v;
+      p.vel[i] = v;
+      p.omega[i] = w_i;
+      p.pos[i] = x;
     }
+    merge_in_thread_order(all, c);
   }
   return all;
 }

@@ -29,5 +29,10 @@ struct KinematicsCheck {
 
 void half_kick_and_drift(World& w);
 KinematicsCheck half_kick(World& w);
+// half_kick, then the next step's half_kick_and_drift, in one pass over the grains (for a
+// world without loaded bodies): the same operations in the same order per grain, so the
+// same bits as the two stages, with each grain's force, velocity and spin read once. The
+// check sees the velocities of the step's end, as half_kick's does.
+KinematicsCheck half_kick_and_next_drift(World& w);
 
 }  // namespace granflow

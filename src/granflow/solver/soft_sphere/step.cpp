@@ -23,16 +23,37 @@ void prepare(World& w) {
   w.dt = dt;
 }
 
-void step(World& w, const SafetyLimits& limits) {
-  half_kick_and_drift(w);
+namespace {
+
+// The step's stages after the first half-kick and drift; `fuse`: end with the next step's
+// first half-kick and drift as well.
+void finish_step(World& w, const SafetyLimits& limits, bool fuse) {
   update_neighbors(w);
   compute_forces(w);
   sum_body_forces(w);
-  const KinematicsCheck kin = half_kick(w);
+  const KinematicsCheck kin = fuse ? half_kick_and_next_drift(w) : half_kick(w);
   w.max_speed = std::sqrt(kin.max_speed2);
   ++w.step;
   w.time += w.dt;
   if (auto problem = find_blowup(w, kin, limits)) throw BlowUpError(*problem);
+}
+
+}  // namespace
+
+void step(World& w, const SafetyLimits& limits) {
+  half_kick_and_drift(w);
+  finish_step(w, limits, false);
+}
+
+void steps(World& w, std::uint64_t n, const SafetyLimits& limits) {
+  if (n == 0) return;
+  const bool fuse = w.bodies.empty();
+  half_kick_and_drift(w);
+  for (std::uint64_t k = 1; k < n; ++k) {
+    finish_step(w, limits, fuse);
+    if (!fuse) half_kick_and_drift(w);
+  }
+  finish_step(w, limits, false);
 }
 
 }  // namespace granflow

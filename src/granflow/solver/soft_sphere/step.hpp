@@ -6,6 +6,8 @@
 //
 // The "measure" stage belongs to the run loop (run/), which calls its observers after
 // the step; contact dynamics will share detect and measure.
+#include <cstdint>
+
 #include "granflow/solver/soft_sphere/blowup_guard.hpp"
 #include "granflow/state/world.hpp"
 
@@ -16,5 +18,11 @@ namespace granflow {
 void prepare(World& w);
 // Advances one step; throws BlowUpError (the world then holds the bad state).
 void step(World& w, const SafetyLimits& limits);
+// Advances n steps, with the same bits as n calls of step. Between two of them nobody
+// looks at the world, so each step's second half-kick and the next one's first half-kick
+// and drift are one pass over the grains (half_kick_and_next_drift; a world with loaded
+// bodies takes the steps one by one). The run loop calls it up to its next observer.
+// Throws BlowUpError as step does, with the world then part-way into the next step.
+void steps(World& w, std::uint64_t n, const SafetyLimits& limits);
 
 }  // namespace granflow
