@@ -248,6 +248,10 @@ void describe(const World& w, std::uint64_t end_step, const Stepper& stepper, st
 
 }  // namespace
 
+// The longest run of steps between two looks at the progress (a step of a small world
+// takes microseconds, one of the paper's chutes ~1 ms on one core).
+constexpr std::uint64_t kProgressSteps = 1000;
+
 RunOutcome run_simulation(const SimulationSpec& spec, const std::optional<fs::path>& restart, std::ostream& log) {
   Stepper stepper(spec);
   Start s = start_world(spec, restart, stepper, log);
@@ -274,8 +278,11 @@ RunOutcome run_simulation(const SimulationSpec& spec, const std::optional<fs::pa
   const auto t0 = std::chrono::steady_clock::now();
   const std::uint64_t first_step = w.step;
   while (w.step < end_step && !out.measurement_finished(w.step)) {
-    // Up to the next step anything looks at the world (the guard's copy included).
-    const std::uint64_t until = std::min({end_step, out.next_event_after(w.step), guard.next_after(w.step)});
+    // Up to the next step anything looks at the world (the guard's copy included), and at
+    // most kProgressSteps at once, so that the progress line moves even in a run with
+    // no outputs.
+    const std::uint64_t until =
+        std::min({end_step, out.next_event_after(w.step), guard.next_after(w.step), w.step + kProgressSteps});
     try {
       stepper.advance(w, until - w.step);
     } catch (const BlowUpError& e) {

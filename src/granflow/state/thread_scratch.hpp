@@ -5,10 +5,10 @@
 // different threads. Thread range t owns list rows [row_split[t], row_split[t+1]) and
 // writes the forces of those grains straight into the particle arrays. What it adds to
 // grains beyond its rows (real j up to spill_end[t], and every ghost) goes to its small
-// spill buffers, which are added to the particle arrays after all threads are done, in
-// thread order: results are bit-identical run to run at a fixed thread count (and equal
-// up to round-off across thread counts) without atomics, and no buffer of the size of the
-// whole system is zeroed and summed each step.
+// spill buffers. After all threads are done, each range adds every range's spills to its
+// own grains (a ghost's to its owner), in range order: results are bit-identical run to
+// run at a fixed thread count (and equal up to round-off across thread counts) without
+// atomics, and no buffer of the size of the whole system is zeroed and summed each step.
 #include <cstdint>
 #include <vector>
 

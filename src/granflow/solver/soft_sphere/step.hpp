@@ -5,7 +5,8 @@
 //   -> integrate (second half-kick) -> check (blow-up guard)
 //
 // The "measure" stage belongs to the run loop (run/), which calls its observers after
-// the step; contact dynamics will share detect and measure.
+// each run of steps up to the next step one of them acts on (steps() below); contact
+// dynamics shares detect and measure.
 #include <cstdint>
 
 #include "granflow/solver/soft_sphere/blowup_guard.hpp"
