@@ -30,6 +30,7 @@ struct BenchArgs {
   double near_skin = -1;  // < 0: World's default (neighbor/near_list.hpp)
   int tile = 1;     // copies of the state along x (scene/tile_along_x.hpp)
   std::string save_file;  // the measured state (tiled) as a checkpoint, for export
+  std::string save_end_file;  // the state after the measured steps (to compare two builds bit for bit)
   std::string simd = "auto";  // level of the overlap check (core/simd_level.hpp)
 };
 
@@ -75,6 +76,9 @@ Command add_bench_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--save", args->save_file,
                   "Also write the measured state (after --tile) to this checkpoint, e.g. for export --lammps");
+  sub->add_option("--save-end", args->save_end_file,
+                  "Write the state after the measured steps as a checkpoint (two builds, or thread counts, "
+                  "compared byte for byte)");
   sub->add_option("--kn", args->recipe.kn, "Normal stiffness of the measured state")->capture_default_str();
   sub->add_option("--steps", args->steps, "Steps timed")->capture_default_str();
   sub->add_option("--state", args->state_file, "Prepared state (made once, then reused)")->capture_default_str();
@@ -106,6 +110,7 @@ Command add_bench_command(CLI::App& app) {
     steps(w, args->steps, SafetyLimits{});
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double rate = static_cast<double>(n * args->steps) / secs;
+    if (!args->save_end_file.empty()) save_state(args->save_end_file, w);
     std::cout << fmt::format(
         "bench: {} grains (glued included), {} threads, simd {}, {} steps, {} contacts, skin {}, {:.2f} list entries "
         "per grain, {} list rebuilds, near skin {}: {:.2f} near entries per grain, {} near choices, {:.3f} s: {:.4g} "
