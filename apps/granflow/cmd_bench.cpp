@@ -27,6 +27,8 @@ struct BenchArgs {
   std::string state_file = "results/bench/dense_chute.gfc";
   int threads = 0;
   double skin = 0;  // 0: the state's own
+  double skin_max = 0;  // > 0: the skin of fast flows' lists grows up to this (state/world.hpp)
+  int rebuild_steps = 10;
   double near_skin = -1;  // < 0: World's default (neighbor/near_list.hpp)
   int tile = 1;     // copies of the state along x (scene/tile_along_x.hpp)
   std::string save_file;  // the measured state (tiled) as a checkpoint, for export
@@ -84,6 +86,11 @@ Command add_bench_command(CLI::App& app) {
   sub->add_option("--state", args->state_file, "Prepared state (made once, then reused)")->capture_default_str();
   sub->add_option("--threads", args->threads, "OpenMP threads (default: OMP_NUM_THREADS, else all cores)");
   sub->add_option("--skin", args->skin, "Verlet skin, <d> (default: the state's; the list is rebuilt with it)");
+  sub->add_option("--skin-max", args->skin_max,
+                  "Let each new list's skin grow up to this, <d>, so that it lasts about --rebuild-steps steps "
+                  "(neighbor.skin_max)");
+  sub->add_option("--rebuild-steps", args->rebuild_steps, "Steps a list should last with --skin-max")
+      ->capture_default_str();
   sub->add_option("--near-skin", args->near_skin,
                   "Near skin of the pair loop, <d> (neighbor/near_list.hpp; same results; 0: check the whole list; "
                   "default: the built-in one)");
@@ -101,6 +108,13 @@ Command add_bench_command(CLI::App& app) {
     if (args->skin > 0.0) {
       w.skin = args->skin;
       rebuild_neighbors(w);
+    }
+    if (args->skin_max > 0.0) {
+      if (!(args->skin_max >= w.skin && args->rebuild_steps >= 1))
+        throw InputError("bench --skin-max", fmt::format("must be >= the skin ({}) with --rebuild-steps >= 1", w.skin));
+      w.skin_base = w.skin;
+      w.skin_max = args->skin_max;
+      w.rebuild_steps = args->rebuild_steps;
     }
     const std::size_t n = w.particles.n_real;
     const auto t0 = std::chrono::steady_clock::now();

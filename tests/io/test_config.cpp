@@ -30,6 +30,8 @@ void expect_same(const SimulationSpec& a, const SimulationSpec& b) {
   EXPECT_EQ(a.contact.mu_pw, b.contact.mu_pw);
   EXPECT_EQ(a.neighbor.skin, b.neighbor.skin);
   EXPECT_EQ(a.neighbor.sort_every, b.neighbor.sort_every);
+  EXPECT_EQ(a.neighbor.skin_max, b.neighbor.skin_max);
+  EXPECT_EQ(a.neighbor.rebuild_steps, b.neighbor.rebuild_steps);
   EXPECT_EQ(a.chute.n_grains, b.chute.n_grains);
   EXPECT_EQ(a.chute.theta_deg, b.chute.theta_deg);
   EXPECT_EQ(a.chute.lx, b.chute.lx);
@@ -84,6 +86,8 @@ SimulationSpec unusual_spec() {
   s.contact.mu_pw = 1.0 / 7.0;
   s.neighbor.skin = 0.123456789012345678;
   s.neighbor.sort_every = 0;
+  s.neighbor.skin_max = 0.5;
+  s.neighbor.rebuild_steps = 7;
   s.chute.n_grains = 123'457;
   s.chute.theta_deg = 89.999999999999986;
   s.chute.lx = 40.0;
@@ -383,6 +387,10 @@ const BadCase bad_cases[] = {
     // [neighbor].
     {"SkinOfOneDiameter", "[neighbor]\nskin = 1.0\n", "neighbor.skin", "(0, 1)"},
     {"NegativeSortEvery", "[neighbor]\nsort_every = -1\n", "neighbor.sort_every", ">= 0"},
+    {"SkinMaxBelowSkin", "[neighbor]\nskin_max = 0.1\n", "neighbor.skin_max", "[neighbor.skin, 1)"},
+    {"SkinMaxOfOneDiameter", "[neighbor]\nskin_max = 1.0\n", "neighbor.skin_max", "[neighbor.skin, 1)"},
+    {"ZeroRebuildSteps", "[neighbor]\nskin_max = 0.5\nrebuild_steps = 0\n", "neighbor.rebuild_steps", ">= 1"},
+    {"LxSeesOwnImageAtSkinMax", "[neighbor]\nskin_max = 0.9\n[chute]\nlx = 6.2\n", "chute.lx", "periodic"},
     // [chute].
     {"NoGrains", "[chute]\nn_grains = 0\n", "chute.n_grains", "[1, 50000000]"},
     {"TooManyGrains", "[chute]\nn_grains = 50000001\n", "chute.n_grains", "50000001"},

@@ -79,7 +79,15 @@ void check_restart_matches(const SimulationSpec& spec, const World& w, const std
   } else {
     require_same("run.dt_divisor (dt)", shortest_collision_time(w) / spec.run.dt_divisor, w.dt, checkpoint_name);
   }
-  require_same("neighbor.skin", spec.neighbor.skin, w.skin, checkpoint_name);
+  if (spec.neighbor.skin_max > spec.neighbor.skin) {
+    if (!(w.skin >= spec.neighbor.skin && w.skin <= spec.neighbor.skin_max))
+      throw InputError("neighbor.skin", fmt::format("the checkpoint's skin {:.17g} is outside [neighbor.skin, "
+                                                    "neighbor.skin_max] = [{}, {}] of the config; a restart "
+                                                    "continues the same physics",
+                                                    w.skin, spec.neighbor.skin, spec.neighbor.skin_max));
+  } else {
+    require_same("neighbor.skin", spec.neighbor.skin, w.skin, checkpoint_name);
+  }
   require_same("neighbor.sort_every", spec.neighbor.sort_every, w.sort_every, checkpoint_name);
 }
 

@@ -15,6 +15,10 @@ namespace granflow {
 struct NeighborSpec {
   double skin = 0.2;   // Verlet skin, <d>
   int sort_every = 20; // reorder grains by cell every this many list rebuilds (0: never)
+  // > skin: in a fast flow the skin of each new list grows up to this, so that the list
+  // lasts about rebuild_steps steps (state/world.hpp); 0: the skin stays `skin`
+  double skin_max = 0.0;
+  int rebuild_steps = 10;
 };
 
 enum class ProgressMode { automatic, bar, lines, none };

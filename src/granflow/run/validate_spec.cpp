@@ -1,3 +1,4 @@
+#include <algorithm>
 #include "granflow/run/validate_spec.hpp"
 
 #include <cmath>
@@ -52,6 +53,9 @@ void check_neighbor(const NeighborSpec& n) {
   // The skin is compared with the grain size: beyond one diameter the lists get huge.
   check_real("neighbor.skin", n.skin, n.skin > 0 && n.skin < 1, "in (0, 1) (length, <d>)");
   check_integer("neighbor.sort_every", n.sort_every, n.sort_every >= 0, ">= 0");
+  check_real("neighbor.skin_max", n.skin_max, n.skin_max == 0 || (n.skin_max >= n.skin && n.skin_max < 1),
+             "0 (a fixed skin) or in [neighbor.skin, 1) (length, <d>)");
+  check_integer("neighbor.rebuild_steps", n.rebuild_steps, n.rebuild_steps >= 1, ">= 1");
 }
 
 void check_bumpy_walls(const BumpyBaseSpec& b, const char* table) {
@@ -74,9 +78,9 @@ void check_chute(const ChuteSpec& c, const NeighborSpec& n) {
              fmt::format("> chute.d_max = {} so that a grain fits between the sidewalls (length, <d>)", c.d_max));
   // A grain's periodic image must lie beyond its own interaction range (d_max + skin) on
   // both sides with a margin, or the ghost layer would make a grain touch its own image.
-  const double min_lx = 3 * (c.d_max + n.skin);
+  const double min_lx = 3 * (c.d_max + std::max(n.skin, n.skin_max));
   check_real("chute.lx", c.lx, c.lx > min_lx,
-             fmt::format("> 3 * (chute.d_max + neighbor.skin) = {} so that no grain sees its own periodic "
+             fmt::format("> 3 * (chute.d_max + the largest neighbor.skin) = {} so that no grain sees its own periodic "
                          "image (length, <d>)",
                          min_lx));
   check_real("chute.initial_speed", c.initial_speed, c.initial_speed >= 0, ">= 0 (velocity, sqrt(g<d>))");
@@ -91,9 +95,9 @@ void check_shear_cell(const ShearCellSpec& c, const NeighborSpec& n) {
              fmt::format("in (0, shear_cell.d_max = {}] (length, <d>)", c.d_max));
   check_real("shear_cell.width", c.width, c.width > c.d_max,
              fmt::format("> shear_cell.d_max = {} so that a grain fits between the sidewalls (length, <d>)", c.d_max));
-  const double min_lx = 3 * (c.d_max + n.skin);
+  const double min_lx = 3 * (c.d_max + std::max(n.skin, n.skin_max));
   check_real("shear_cell.lx", c.lx, c.lx > min_lx,
-             fmt::format("> 3 * (shear_cell.d_max + neighbor.skin) = {} so that no grain sees its own periodic "
+             fmt::format("> 3 * (shear_cell.d_max + the largest neighbor.skin) = {} so that no grain sees its own periodic "
                          "image (length, <d>)",
                          min_lx));
   check_real("shear_cell.en", c.en, c.en > 0 && c.en <= 1, "in (0, 1]");

@@ -1,3 +1,4 @@
+#include "granflow/scene/neighbor_settings.hpp"
 #include "granflow/scene/chute.hpp"
 
 #include <cmath>
@@ -24,8 +25,7 @@ World build_chute(const SimulationSpec& spec) {
   w.walls = chute_walls(chute, spec.contact);
   w.gravity = chute_gravity(chute.theta_deg);
   w.contact = ContactModel::make(spec.contact.kn, spec.contact.en, spec.contact.kt_over_kn, spec.contact.mu_pp);
-  w.skin = spec.neighbor.skin;
-  w.sort_every = spec.neighbor.sort_every;
+  apply_neighbor_settings(w, spec.neighbor);
 
   w.particles = make_bumpy_base(chute, spec.contact, spec.run.dt_divisor, rng);
   double base_top = 0.0;

@@ -1,3 +1,4 @@
+#include "granflow/scene/neighbor_settings.hpp"
 #include "granflow/scene/from_lammps_data.hpp"
 
 #include <algorithm>
@@ -23,8 +24,7 @@ World build_from_lammps_data(const SimulationSpec& spec, const LammpsData& data,
   w.gravity = chute_gravity(spec.chute.theta_deg);
   w.contact = ContactModel::make(spec.contact.kn, spec.contact.en, spec.contact.kt_over_kn, spec.contact.mu_pp);
   w.contact.lever_overlap_fraction = lever_overlap_fraction(spec.lever_arm);
-  w.skin = spec.neighbor.skin;
-  w.sort_every = spec.neighbor.sort_every;
+  apply_neighbor_settings(w, spec.neighbor);
 
   const auto& glued_types = spec.input.glued_types;
   const double half_width = 0.5 * spec.chute.width;

@@ -1,3 +1,4 @@
+#include "granflow/scene/neighbor_settings.hpp"
 #include "granflow/scene/shear_cell.hpp"
 
 #include <algorithm>
@@ -83,8 +84,7 @@ World build_shear_cell(const SimulationSpec& spec) {
   w.domain.lx = cell.lx;
   w.gravity = {0.0, 0.0, -1.0};
   w.contact = ContactModel::make(spec.contact.kn, cell.en, spec.contact.kt_over_kn, spec.contact.mu_pp);
-  w.skin = spec.neighbor.skin;
-  w.sort_every = spec.neighbor.sort_every;
+  apply_neighbor_settings(w, spec.neighbor);
 
   const ChuteSpec box = pour_box(cell);
   const Particles bottom = make_bumpy_base(box, spec.contact, spec.run.dt_divisor, rng);

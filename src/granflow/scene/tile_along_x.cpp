@@ -74,6 +74,9 @@ World tile_along_x(const World& w, int copies) {
   out.gravity = w.gravity;
   out.contact = w.contact;
   out.skin = w.skin;
+  out.skin_base = w.skin_base;
+  out.skin_max = w.skin_max;
+  out.rebuild_steps = w.rebuild_steps;
   out.sort_every = w.sort_every;
   out.near_skin = w.near_skin;
   out.rebuilds = 0;  // a new world: its first rebuild sorts the copies by cell (neighbor_update.cpp)

@@ -36,7 +36,16 @@ struct World {
   ContactModel contact;
 
   // neighbour search
-  double skin = 0.2;          // Verlet skin, <d>
+  double skin = 0.2;          // Verlet skin of the current list, <d>
+  // A fast flow rebuilds the list every few steps, while a longer list costs little per
+  // step (the pair loop reads the near list). With skin_max > skin_base each new list gets
+  // the skin that the fastest grain of the last step needs to go rebuild_steps steps before
+  // the list is stale, within [skin_base, skin_max] (neighbor_update.cpp, next_skin). The
+  // skin changes the cell size, hence the order of the sums: it is part of the results, and
+  // a pure function of the state at the rebuild, so a restart follows the same skins.
+  double skin_base = 0.2;     // <d>: the configured skin, the smallest
+  double skin_max = 0;        // <d>; 0 (or <= skin_base): the skin stays skin_base
+  double rebuild_steps = 10;  // steps a list should last
   int sort_every = 20;        // reorder grains by cell every this many rebuilds (0: never)
   SimdLevel simd = detect_simd_level();  // level of the overlap check (core/simd_level.hpp): any gives the same results
   // near skin of the pair loop (neighbor/near_list.hpp), <d>: any value gives the same results.

@@ -1,6 +1,7 @@
 #include "granflow/solver/soft_sphere/neighbor_update.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 #include "granflow/neighbor/ghosts.hpp"
@@ -119,9 +120,21 @@ void choose_near(World& w) {
               stage_threads(w.particles.n_real));
 }
 
+namespace {
+
+// The skin of the next list (World::skin_max). The list is stale once a grain has gone
+// skin/2: at its last speed the fastest grain goes that far in rebuild_steps steps.
+double next_skin(const World& w) {
+  if (!(w.skin_max > w.skin_base)) return w.skin;
+  return std::clamp(2.0 * w.rebuild_steps * w.max_speed * w.dt, w.skin_base, w.skin_max);
+}
+
+}  // namespace
+
 void rebuild_neighbors(World& w) {
   Particles& p = w.particles;
   const std::vector<HistoryRecord> history = collect_history(w.list, p, HistoryOrder::list, stage_threads(p.n_real));
+  w.skin = next_skin(w);
   p.clear_ghosts();
   for (std::size_t i = 0; i < p.n_real; ++i) p.pos[i].x = w.domain.wrap_x(p.pos[i].x);
   if (w.sort_every > 0 && w.rebuilds % static_cast<std::uint64_t>(w.sort_every) == 0) sort_by_cell(w);
@@ -133,6 +146,10 @@ void rebuild_neighbors(World& w) {
 
 void rebuild_from_reference(World& w, const std::vector<HistoryRecord>& history) {
   Particles& p = w.particles;
+  // The fastest grain's speed, as the step's check found it (it sizes the next skin).
+  double v2 = 0.0;
+  for (std::size_t i = 0; i < p.n_real; ++i) v2 = std::max(v2, norm2(p.vel[i]));
+  w.max_speed = std::sqrt(v2);
   std::vector<Vec3> current(p.pos.begin(), p.pos.begin() + static_cast<std::ptrdiff_t>(p.n_real));
   build_list(w, history);
   std::copy(current.begin(), current.end(), p.pos.begin());

@@ -14,10 +14,12 @@ bool needs_rebuild(const World& w);
 // Chooses w.near from w.list at the current positions (neighbor/near_list.hpp), with the
 // configured near skin or, in a fast flow, a wider one (neighbor_update.cpp).
 void choose_near(World& w);
-// Full rebuild (wrap, maybe sort, ghosts, list, history, near list).
+// Full rebuild (the next skin when World::skin_max is set, wrap, maybe sort, ghosts, list,
+// history, near list).
 void rebuild_neighbors(World& w);
 // Rebuilds ghosts and list from the stored reference positions without moving or
-// reordering any grain: the list of the last build again (used after a restart).
+// reordering any grain: the list of the last build again (used after a restart). Also
+// sets World::max_speed from the velocities, as the last step's check had it.
 void rebuild_from_reference(World& w, const std::vector<HistoryRecord>& history);
 // The detect stage of one step: rebuild if needed, else refresh the ghosts and, if needed,
 // re-choose the near list.
