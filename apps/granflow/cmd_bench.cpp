@@ -110,8 +110,12 @@ Command add_bench_command(CLI::App& app) {
       rebuild_neighbors(w);
     }
     if (args->skin_max > 0.0) {
-      if (!(args->skin_max >= w.skin && args->rebuild_steps >= 1))
-        throw InputError("bench --skin-max", fmt::format("must be >= the skin ({}) with --rebuild-steps >= 1", w.skin));
+      if (!(args->skin_max >= w.skin && args->skin_max < 1.0 && args->rebuild_steps >= 1 &&
+            w.domain.lx > 2.0 * neighbor_cutoff(w.particles, args->skin_max)))
+        throw InputError("bench --skin-max",
+                         fmt::format("must be in [the skin ({}), 1), with --rebuild-steps >= 1 and the period ({}) "
+                                     "above twice the neighbour reach at skin_max",
+                                     w.skin, w.domain.lx));
       w.skin_base = w.skin;
       w.skin_max = args->skin_max;
       w.rebuild_steps = args->rebuild_steps;

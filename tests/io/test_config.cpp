@@ -390,6 +390,8 @@ const BadCase bad_cases[] = {
     {"SkinMaxBelowSkin", "[neighbor]\nskin_max = 0.1\n", "neighbor.skin_max", "[neighbor.skin, 1)"},
     {"SkinMaxOfOneDiameter", "[neighbor]\nskin_max = 1.0\n", "neighbor.skin_max", "[neighbor.skin, 1)"},
     {"ZeroRebuildSteps", "[neighbor]\nskin_max = 0.5\nrebuild_steps = 0\n", "neighbor.rebuild_steps", ">= 1"},
+    {"SkinMaxWithContactDynamics", "[run]\nmethod = \"contact_dynamics\"\n[neighbor]\nskin_max = 0.5\n",
+     "neighbor.skin_max", "contact_dynamics"},
     {"LxSeesOwnImageAtSkinMax", "[neighbor]\nskin_max = 0.9\n[chute]\nlx = 6.2\n", "chute.lx", "periodic"},
     // [chute].
     {"NoGrains", "[chute]\nn_grains = 0\n", "chute.n_grains", "[1, 50000000]"},

@@ -80,6 +80,11 @@ void check_restart_matches(const SimulationSpec& spec, const World& w, const std
     require_same("run.dt_divisor (dt)", shortest_collision_time(w) / spec.run.dt_divisor, w.dt, checkpoint_name);
   }
   if (spec.neighbor.skin_max > spec.neighbor.skin) {
+    // a LAMMPS-data world's period was checked against the skins of the config it started with
+    if (!(w.domain.lx > 2.0 * neighbor_cutoff(w.particles, spec.neighbor.skin_max)))
+      throw InputError("neighbor.skin_max", fmt::format("{} is too large for the checkpoint's period {}: a grain would "
+                                                        "see its own periodic image",
+                                                        spec.neighbor.skin_max, w.domain.lx));
     if (!(w.skin >= spec.neighbor.skin && w.skin <= spec.neighbor.skin_max))
       throw InputError("neighbor.skin", fmt::format("the checkpoint's skin {:.17g} is outside [neighbor.skin, "
                                                     "neighbor.skin_max] = [{}, {}] of the config; a restart "

@@ -123,6 +123,9 @@ void check_scene_and_method(const SimulationSpec& spec) {
                                    spec.contact_dynamics.alert_distance));
     if (!spec.input.lammps_data.empty())
       throw InputError("input.lammps_data", "must be \"\" with run.method = \"contact_dynamics\"");
+    // The skin follows the soft-sphere step's fastest grain; contact dynamics has no such check.
+    if (spec.neighbor.skin_max != 0.0)
+      throw InputError("neighbor.skin_max", "must be 0 with run.method = \"contact_dynamics\" (a soft-sphere option)");
   } else if (spec.run.method != Method::soft_sphere) {
     throw InputError("run.method", fmt::format("must be \"soft_sphere\" or \"contact_dynamics\", got enum value {}",
                                                static_cast<int>(spec.run.method)));

@@ -51,10 +51,11 @@ World build_from_lammps_data(const SimulationSpec& spec, const LammpsData& data,
   if (!any_mobile) throw InputError(source, "every grain is glued (input.glued_types): nothing would move");
   // The ghost layer needs a grain's periodic image beyond its interaction range on both
   // sides (the same bound validate_spec puts on chute.lx).
-  const double min_lx = 3.0 * (d_max + spec.neighbor.skin);
+  const double min_lx = 3.0 * (d_max + std::max(spec.neighbor.skin, spec.neighbor.skin_max));
   if (!(w.domain.lx > min_lx)) {
     throw InputError(source, fmt::format("the box is {} long along x (xhi - xlo); it must exceed 3 * (largest diameter "
-                                         "{} + neighbor.skin) = {} so that no grain sees its own periodic image",
+                                         "{} + the largest of neighbor.skin and neighbor.skin_max) = {} so that no "
+                                         "grain sees its own periodic image",
                                          w.domain.lx, d_max, min_lx));
   }
   w.dt = shortest_collision_time(w) / spec.run.dt_divisor;

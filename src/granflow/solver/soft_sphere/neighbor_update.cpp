@@ -146,9 +146,11 @@ void rebuild_neighbors(World& w) {
 
 void rebuild_from_reference(World& w, const std::vector<HistoryRecord>& history) {
   Particles& p = w.particles;
-  // The fastest grain's speed, as the step's check found it (it sizes the next skin).
+  // The fastest grain's speed, as the last step's check found it (it sizes the next skin).
+  // At step 0 no step has checked yet, and a fresh run starts from 0.
   double v2 = 0.0;
-  for (std::size_t i = 0; i < p.n_real; ++i) v2 = std::max(v2, norm2(p.vel[i]));
+  if (w.step > 0)
+    for (std::size_t i = 0; i < p.n_real; ++i) v2 = std::max(v2, norm2(p.vel[i]));
   w.max_speed = std::sqrt(v2);
   std::vector<Vec3> current(p.pos.begin(), p.pos.begin() + static_cast<std::ptrdiff_t>(p.n_real));
   build_list(w, history);
