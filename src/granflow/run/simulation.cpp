@@ -24,6 +24,7 @@
 #include "granflow/run/stepper.hpp"
 #include "granflow/scene/chute.hpp"
 #include "granflow/scene/from_lammps_data.hpp"
+#include "granflow/scene/neighbor_settings.hpp"
 #include "granflow/scene/shear_cell.hpp"
 #include "granflow/solver/soft_sphere/step.hpp"
 #include "granflow/solver/soft_sphere/time_step.hpp"
@@ -197,10 +198,10 @@ Start start_world(const SimulationSpec& spec, const std::optional<fs::path>& res
     Start s{std::move(ck.world), RunRecord::parse(ck.run_blob, restart->string()), false};
     stepper.restore(s.record, restart->string());  // first: a different method explains every other mismatch
     check_restart_matches(spec, s.world, restart->string());
-    // The skin's bounds are the config's (the checkpoint holds the current skin).
-    s.world.skin_base = spec.neighbor.skin;
-    s.world.skin_max = spec.neighbor.skin_max;
-    s.world.rebuild_steps = spec.neighbor.rebuild_steps;
+    // The skin's bounds are the config's; the skin of the current list is the checkpoint's.
+    const double skin = s.world.skin;
+    apply_neighbor_settings(s.world, spec.neighbor);
+    s.world.skin = skin;
     log << fmt::format("restarting from {} at step {} (t = {:.6g})\n", restart->string(), s.world.step, s.world.time);
     return s;
   }

@@ -1,6 +1,6 @@
-#include <algorithm>
 #include "granflow/run/validate_spec.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>

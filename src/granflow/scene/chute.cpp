@@ -1,4 +1,3 @@
-#include "granflow/scene/neighbor_settings.hpp"
 #include "granflow/scene/chute.hpp"
 
 #include <cmath>
@@ -8,6 +7,7 @@
 #include "granflow/scene/bumpy_base.hpp"
 #include "granflow/scene/chute_walls.hpp"
 #include "granflow/scene/lattice_insertion.hpp"
+#include "granflow/scene/neighbor_settings.hpp"
 #include "granflow/solver/soft_sphere/time_step.hpp"
 
 namespace granflow {

@@ -1,4 +1,3 @@
-#include "granflow/scene/neighbor_settings.hpp"
 #include "granflow/scene/from_lammps_data.hpp"
 
 #include <algorithm>
@@ -10,6 +9,7 @@
 #include "granflow/core/error.hpp"
 #include "granflow/scene/chute.hpp"
 #include "granflow/scene/chute_walls.hpp"
+#include "granflow/scene/neighbor_settings.hpp"
 #include "granflow/solver/soft_sphere/step.hpp"
 #include "granflow/solver/soft_sphere/time_step.hpp"
 

@@ -1,4 +1,3 @@
-#include "granflow/scene/neighbor_settings.hpp"
 #include "granflow/scene/shear_cell.hpp"
 
 #include <algorithm>
@@ -6,6 +5,7 @@
 #include "granflow/core/rng.hpp"
 #include "granflow/scene/bumpy_base.hpp"
 #include "granflow/scene/lattice_insertion.hpp"
+#include "granflow/scene/neighbor_settings.hpp"
 #include "granflow/scene/shear_cell_walls.hpp"
 #include "granflow/solver/soft_sphere/time_step.hpp"
 

@@ -53,7 +53,9 @@ struct World {
   // that a near list lasts about near_lifetime steps (0: never widened).
   double near_skin = 0.02;
   double near_lifetime = 8;
-  double max_speed = 0;  // fastest real grain after the last step, sqrt(g<d>) (for the widening; not state)
+  // fastest real grain after the last step, sqrt(g<d>): widens the near skin and sizes the
+  // next list's skin; not in checkpoints (rebuild_from_reference recomputes it)
+  double max_speed = 0;
   VerletList list;
   PairDamping pair_damping;   // gamma_n of each entry of `list` (state/pair_damping.hpp)
   NearList near;              // the entries of `list` the pair loop checks

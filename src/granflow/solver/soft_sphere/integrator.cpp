@@ -112,18 +112,16 @@ KinematicsCheck half_kick_and_next_drift(World& w) {
     KinematicsCheck c;
     const GrainRange g = grain_share(w.scratch, p.n_real, omp_get_thread_num(), omp_get_num_threads());
     for (std::size_t i = g.begin; i < g.end; ++i) {
-      const Vec3 f = p.force[i];
-      const Vec3 t = p.torque[i];
+      const Vec3 dv = (h * p.inv_mass[i]) * p.force[i];       // (dt/2) F(t)/m
+      const Vec3 dw = (h * p.inv_inertia[i]) * p.torque[i];  // (dt/2) T(t)/I
       // the step's end: v(t) = v(t - dt/2) + (dt/2) F(t)/m
-      Vec3 v = p.vel[i];
-      Vec3 w_i = p.omega[i];
-      v += (h * p.inv_mass[i]) * f;
-      w_i += (h * p.inv_inertia[i]) * t;
+      Vec3 v = p.vel[i] + dv;
+      Vec3 w_i = p.omega[i] + dw;
       Vec3 x = p.pos[i];
       inspect(c, p, i, x, v, w_i);
       // the next step's start: v(t + dt/2) = v(t) + (dt/2) F(t)/m, x(t + dt) = x(t) + dt v(t + dt/2)
-      v += (h * p.inv_mass[i]) * f;
-      w_i += (h * p.inv_inertia[i]) * t;
+      v += dv;
+      w_i += dw;
       x += dt * v;
       p.vel[i] = v;
       p.omega[i] = w_i;

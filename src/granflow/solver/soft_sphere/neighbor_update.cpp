@@ -106,11 +106,21 @@ namespace {
 // the positions to the list's own every step (the bound of staleness() fails). A widened
 // list narrows at its next choice, a whole one at the next build. Any near skin gives the
 // same results.
+// The skin a list needs to last `steps` steps: it is stale once a grain has gone skin/2,
+// and the fastest grain of the last step, at its speed, goes that far in that many steps.
+double skin_lasting(const World& w, double steps) { return 2.0 * steps * w.max_speed * w.dt; }
+
 double near_skin_for(const World& w) {
   if (near_keeps_all(w.near_skin, w.skin)) return w.near_skin;
-  const double travel = 2.0 * w.near_lifetime * w.max_speed * w.dt;
+  const double travel = skin_lasting(w, w.near_lifetime);
   if (travel > 0.5 * w.skin) return w.skin;
   return std::max(w.near_skin, travel);
+}
+
+// The skin of the next list (World::skin_max): one lasting rebuild_steps steps, within bounds.
+double next_skin(const World& w) {
+  if (!(w.skin_max > w.skin_base)) return w.skin;
+  return std::clamp(skin_lasting(w, w.rebuild_steps), w.skin_base, w.skin_max);
 }
 
 }  // namespace
@@ -119,17 +129,6 @@ void choose_near(World& w) {
   choose_near(w.near, w.list, w.particles, w.ref_pos, near_skin_for(w), w.skin, w.near_skin,
               stage_threads(w.particles.n_real));
 }
-
-namespace {
-
-// The skin of the next list (World::skin_max). The list is stale once a grain has gone
-// skin/2: at its last speed the fastest grain goes that far in rebuild_steps steps.
-double next_skin(const World& w) {
-  if (!(w.skin_max > w.skin_base)) return w.skin;
-  return std::clamp(2.0 * w.rebuild_steps * w.max_speed * w.dt, w.skin_base, w.skin_max);
-}
-
-}  // namespace
 
 void rebuild_neighbors(World& w) {
   Particles& p = w.particles;
