@@ -1,14 +1,15 @@
 // The vectorised sweep (solver/contact_dynamics/contact_lanes.hpp, lane_solve.hpp), checked
 // against the contact-by-contact sweep it replaces:
-// - the packing, recomputed by brute force from the contacts: every contact of a block is
-//   in exactly one lane of that block's batches, with its own fields; the lanes of a batch
-//   share no mobile grain; two contacts of one mobile grain keep their block order;
-// - sweeps of the batches give bit for bit the velocities and impulses of solve_contact
-//   over the blocks in order, at both vector levels, with and without relaxation, and the
-//   two levels give the same check sums and per-contact residuals (DVDVRR, equal to
-//   solve_contact's); the plain-order sums agree to round-off;
+// - the packing, at widths 8 and 4, recomputed by brute force from the contacts: every
+//   contact of a block is in exactly one lane of that block's batches, with its own fields
+//   and slot; the lanes of a group share no mobile grain; two contacts of one mobile grain
+//   keep their block order;
+// - sweeps of the batches give bit for bit the velocities, impulses, check sums and
+//   per-contact residuals (DVDVRR) of solve_contact over the blocks in order, at every
+//   level and in groups of eight or of four lanes, with and without relaxation;
 // - a period so short that a grain would touch its own image is refused;
-// - whole runs at the scalar and every vector level the CPU runs (AVX2, AVX-512) are bit-identical.
+// - whole runs at the scalar level (groups of 8) and every vector level the CPU runs (AVX2
+//   in groups of 4, AVX-512 in groups of 8) are bit-identical.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -27,51 +28,68 @@ namespace {
 
 bool mobile(const SolverVelocities& vel, std::uint32_t g) { return vel.g[g].im > 0.0; }
 
+// Group g of a batch: lanes [g × width, (g + 1) × width); its index in the schedule is
+// batch × (8 / width) + g.
 void check_packing(const ContactSet& set, const SolverVelocities& vel, const ContactLanes& lanes, bool independent) {
   const std::size_t blocks = set.block_start.size() - 1;
   ASSERT_EQ(lanes.batch_start.size(), blocks + 1);
+  const int width = lanes.width;
+  const int per_batch = kLanes / width;
+  const unsigned group_mask = (1u << width) - 1u;
+  ASSERT_EQ(lanes.slot.size(), set.block_start.back());
   std::size_t packed = 0;
   for (std::size_t blk = 0; blk < blocks; ++blk) {
-    std::map<std::uint32_t, std::uint32_t> batch_of;  // contact → its batch
+    std::map<std::uint32_t, std::uint32_t> group_of;  // contact → its group
+    std::vector<int> fills;  // contacts of each non-empty group, in schedule order
     for (std::uint32_t b = lanes.batch_start[blk]; b < lanes.batch_start[blk + 1]; ++b) {
       const CdLanes& lb = lanes.batch[b];
-      const int used = std::popcount(lb.active);
-      ASSERT_GT(used, 0);
-      ASSERT_EQ(lb.active, (1u << used) - 1u) << "lanes are filled from lane 0";
-      std::set<std::uint32_t> grains;
-      for (int l = 0; l < used; ++l) {
-        const std::uint32_t k = lb.contact[l];
-        ASSERT_GE(k, set.block_start[blk]);
-        ASSERT_LT(k, set.block_start[blk + 1]);
-        ASSERT_TRUE(batch_of.emplace(k, b).second) << "contact " << k << " packed twice";
-        const CdContact& c = set.hot[k];
-        EXPECT_EQ(lb.i[l], c.i);
-        EXPECT_EQ(lb.j[l], c.j);
-        EXPECT_EQ(lb.nx[l], c.n.x);
-        EXPECT_EQ(lb.rtz[l], c.rt.z);
-        EXPECT_EQ(lb.rn[l], c.rn);
-        EXPECT_EQ(lb.bias[l], c.bias);
-        EXPECT_EQ(lb.inv_wtt[l], c.inv_wtt);
-        EXPECT_EQ(((lb.write_j >> l) & 1u) != 0, mobile(vel, c.j));
-        ASSERT_TRUE(grains.insert(c.i).second) << "batch " << b << " has grain " << c.i << " twice";
-        if (mobile(vel, c.j)) {
-          ASSERT_TRUE(grains.insert(c.j).second) << "batch " << b << " has grain " << c.j << " twice";
+      ASSERT_NE(lb.active & 1u, 0u) << "lane 0 holds a contact";
+      for (int g = 0; g < per_batch; ++g) {
+        const unsigned bits = (static_cast<unsigned>(lb.active) >> (g * width)) & group_mask;
+        const int used = std::popcount(bits);
+        ASSERT_EQ(bits, (1u << used) - 1u) << "a group is filled from its first lane";
+        if (used == 0) {
+          EXPECT_EQ(b + 1, lanes.batch_start[blk + 1]) << "only the block's last batch has an empty group";
+          continue;
         }
-      }
-      if (independent && b + 1 < lanes.batch_start[blk + 1]) {
-        EXPECT_EQ(used, kLanes) << "a colour's block is cut in eights";
+        const std::uint32_t group = b * static_cast<std::uint32_t>(per_batch) + static_cast<std::uint32_t>(g);
+        std::set<std::uint32_t> grains;
+        for (int l = g * width; l < g * width + used; ++l) {
+          const std::uint32_t k = lb.contact[l];
+          ASSERT_GE(k, set.block_start[blk]);
+          ASSERT_LT(k, set.block_start[blk + 1]);
+          ASSERT_TRUE(group_of.emplace(k, group).second) << "contact " << k << " packed twice";
+          EXPECT_EQ(lanes.slot[k], b * kLanes + static_cast<std::uint32_t>(l)) << "slot of contact " << k;
+          const CdContact& c = set.hot[k];
+          EXPECT_EQ(lb.i[l], c.i);
+          EXPECT_EQ(lb.j[l], c.j);
+          EXPECT_EQ(lb.nx[l], c.n.x);
+          EXPECT_EQ(lb.rtz[l], c.rt.z);
+          EXPECT_EQ(lb.rn[l], c.rn);
+          EXPECT_EQ(lb.bias[l], c.bias);
+          EXPECT_EQ(lb.inv_wtt[l], c.inv_wtt);
+          EXPECT_EQ(((lb.write_j >> l) & 1u) != 0, mobile(vel, c.j));
+          ASSERT_TRUE(grains.insert(c.i).second) << "group " << group << " has grain " << c.i << " twice";
+          if (mobile(vel, c.j)) {
+            ASSERT_TRUE(grains.insert(c.j).second) << "group " << group << " has grain " << c.j << " twice";
+          }
+        }
+        fills.push_back(used);
       }
     }
-    ASSERT_EQ(batch_of.size(), set.block_start[blk + 1] - set.block_start[blk]);
-    packed += batch_of.size();
-    // two contacts of one mobile grain: the earlier one in the block is in an earlier batch
+    if (independent) {
+      for (std::size_t g = 0; g + 1 < fills.size(); ++g) EXPECT_EQ(fills[g], width) << "a colour's block is cut in groups";
+    }
+    ASSERT_EQ(group_of.size(), set.block_start[blk + 1] - set.block_start[blk]);
+    packed += group_of.size();
+    // two contacts of one mobile grain: the earlier one in the block is in an earlier group
     for (std::uint32_t a = set.block_start[blk]; a < set.block_start[blk + 1]; ++a)
       for (std::uint32_t b = a + 1; b < set.block_start[blk + 1]; ++b) {
         const CdContact& x = set.hot[a];
         const CdContact& y = set.hot[b];
         const auto shares = [&](std::uint32_t g) { return mobile(vel, g) && (g == y.i || g == y.j); };
         if (shares(x.i) || shares(x.j)) {
-          ASSERT_LT(batch_of[a], batch_of[b]) << "contacts " << a << ", " << b;
+          ASSERT_LT(group_of[a], group_of[b]) << "contacts " << a << ", " << b;
         }
       }
   }
@@ -79,18 +97,21 @@ void check_packing(const ContactSet& set, const SolverVelocities& vel, const Con
 }
 
 TEST(CdContactLanes, PackingKeepsEachGrainsOrderAndLanesIndependent) {
-  for (const CdOrder order : {CdOrder::Slabs, CdOrder::RandomColours}) {
-    ContactDynamicsState st = settled_heap(order);
-    ContactLanes lanes;
-    pack_lanes(st.contacts, st.velocities, lanes);
-    ASSERT_GT(st.contacts.size(), 500u);
-    check_packing(st.contacts, st.velocities, lanes, order != CdOrder::Slabs);
-    std::printf("%s: %zu contacts in %zu batches, lanes %.3f full\n", order == CdOrder::Slabs ? "slabs" : "colours",
-                st.contacts.size(), lanes.batch.size(), lanes.occupancy());
-    if (order != CdOrder::Slabs) {
-      EXPECT_GT(lanes.occupancy(), 0.9);
+  for (const CdOrder order : {CdOrder::Slabs, CdOrder::RandomColours})
+    for (const int width : {8, 4}) {
+      SCOPED_TRACE(width);
+      ContactDynamicsState st = settled_heap(order);
+      ContactLanes lanes;
+      pack_lanes(st.contacts, st.velocities, lanes, width);
+      ASSERT_GT(st.contacts.size(), 500u);
+      check_packing(st.contacts, st.velocities, lanes, order != CdOrder::Slabs);
+      std::printf("%s, groups of %d: %zu contacts in %zu batches, lanes %.3f full\n",
+                  order == CdOrder::Slabs ? "slabs" : "colours", width, st.contacts.size(), lanes.batch.size(),
+                  lanes.occupancy());
+      if (order != CdOrder::Slabs) {
+        EXPECT_GT(lanes.occupancy(), 0.9);
+      }
     }
-  }
 }
 
 struct Swept {
@@ -112,31 +133,35 @@ SolverVelocities disturbed(const SolverVelocities& v) {
   return out;
 }
 
-// Three sweeps over the blocks in order, the last one checking.
+// Three sweeps over the blocks in order, the last one checking; its sums are each block's
+// in contact order, merged in block order (as run_nlgs does).
 Swept sweep_in_block_order(const ContactDynamicsState& st, double relax) {
   Swept out{disturbed(st.velocities), st.contacts, {}, {}};
   const std::uint32_t end = out.set.block_start.back();
   out.residual.resize(end);
   for (int sweep = 0; sweep < 3; ++sweep)
-    for (std::uint32_t k = 0; k < end; ++k)
-      if (sweep < 2) solve_contact<false>(out.set.hot[k], out.vel, relax, out.sums);
-      else out.residual[k] = solve_contact<true>(out.set.hot[k], out.vel, relax, out.sums);
+    for (std::size_t blk = 0; blk + 1 < out.set.block_start.size(); ++blk) {
+      CheckSums block;
+      for (std::uint32_t k = out.set.block_start[blk]; k < out.set.block_start[blk + 1]; ++k)
+        if (sweep < 2) solve_contact<false>(out.set.hot[k], out.vel, relax, block);
+        else out.residual[k] = solve_contact<true>(out.set.hot[k], out.vel, relax, block);
+      if (sweep == 2) merge(out.sums, block);
+    }
   return out;
 }
 
-Swept sweep_in_lanes(const ContactDynamicsState& st, double relax, SimdLevel level) {
+Swept sweep_in_lanes(const ContactDynamicsState& st, double relax, SimdLevel level, int width) {
   Swept out{disturbed(st.velocities), st.contacts, {}, {}};
   ContactLanes lanes;
-  pack_lanes(out.set, out.vel, lanes);
+  pack_lanes(out.set, out.vel, lanes, width);
   for (int sweep = 0; sweep < 3; ++sweep)
-    for (std::size_t blk = 0; blk + 1 < lanes.batch_start.size(); ++blk)
-      sweep_lanes(level, lanes.batch.data() + lanes.batch_start[blk], lanes.batch.data() + lanes.batch_start[blk + 1],
-                  lanes.residual.data() + kLanes * lanes.batch_start[blk], out.vel, relax, sweep == 2, out.sums);
+    for (std::size_t blk = 0; blk + 1 < lanes.batch_start.size(); ++blk) {
+      sweep_lanes(level, lanes, blk, out.vel, relax, sweep == 2);
+      if (sweep == 2) merge(out.sums, sum_terms(lanes, out.set.block_start[blk], out.set.block_start[blk + 1]));
+    }
   unpack_impulses(lanes, out.set);
   out.residual.resize(out.set.block_start.back());
-  for (std::size_t b = 0; b < lanes.batch.size(); ++b)
-    for (int l = 0; l < std::popcount(lanes.batch[b].active); ++l)
-      out.residual[lanes.batch[b].contact[l]] = lanes.residual[b * kLanes + static_cast<std::size_t>(l)];
+  for (std::uint32_t k = 0; k < out.residual.size(); ++k) out.residual[k] = lanes.residual(k);
   return out;
 }
 
@@ -148,21 +173,9 @@ void expect_same_bits(const Swept& a, const Swept& b) {
     ASSERT_EQ(std::memcmp(&a.set.hot[k].rn, &b.set.hot[k].rn, sizeof(double)), 0) << "contact " << k;
     ASSERT_EQ(std::memcmp(&a.set.hot[k].rt, &b.set.hot[k].rt, sizeof(Vec3)), 0) << "contact " << k;
   }
-}
-
-void expect_same_sums(const CheckSums& a, const CheckSums& b) {
-  EXPECT_EQ(std::memcmp(&a, &b, sizeof(CheckSums)), 0);
-}
-
-void expect_close_sums(const CheckSums& a, const CheckSums& b) {
-  EXPECT_EQ(a.active, b.active);
-  EXPECT_EQ(a.max_dvdv, b.max_dvdv);  // maxima do not depend on the order
-  EXPECT_EQ(a.max_dvdvrr, b.max_dvdvrr);
-  EXPECT_NEAR(a.sum_dvdv, b.sum_dvdv, 1e-12 * a.sum_dvdv);
-  EXPECT_NEAR(a.sum_dvdvrr, b.sum_dvdvrr, 1e-12 * a.sum_dvdvrr);
-  EXPECT_NEAR(a.sum_wrr, b.sum_wrr, 1e-12 * a.sum_wrr);
-  EXPECT_NEAR(a.sum_wrwr, b.sum_wrwr, 1e-12 * a.sum_wrwr);
-  EXPECT_NEAR(a.sum_dvor, b.sum_dvor, 1e-9 * a.sum_wrr);  // a signed sum: its scale is ΣWRR
+  EXPECT_EQ(std::memcmp(&a.sums, &b.sums, sizeof(CheckSums)), 0) << "check sums";
+  ASSERT_EQ(a.residual.size(), b.residual.size());
+  EXPECT_EQ(std::memcmp(a.residual.data(), b.residual.data(), a.residual.size() * sizeof(double)), 0) << "residuals";
 }
 
 TEST(CdContactLanes, SweepEqualsTheContactByContactSweep) {
@@ -171,24 +184,22 @@ TEST(CdContactLanes, SweepEqualsTheContactByContactSweep) {
     for (const double relax : {1.0, 1.8}) {
       SCOPED_TRACE(std::string(order == CdOrder::Slabs ? "slabs" : "colours") + ", relaxation " + std::to_string(relax));
       const Swept plain = sweep_in_block_order(st, relax);
-      const Swept scalar = sweep_in_lanes(st, relax, SimdLevel::scalar);
-      expect_same_bits(plain, scalar);
-      expect_close_sums(plain.sums, scalar.sums);
-      // each contact's DVDVRR, the focus sweeps' ranking, is its own check quantity
-      ASSERT_EQ(plain.residual.size(), scalar.residual.size());
-      EXPECT_EQ(std::memcmp(plain.residual.data(), scalar.residual.data(), plain.residual.size() * sizeof(double)), 0);
-      EXPECT_GT(*std::max_element(scalar.residual.begin(), scalar.residual.end()), 0.0);
-      EXPECT_GT(scalar.sums.active, 200u);
-      EXPECT_GT(scalar.sums.sum_dvdv, 0.0);  // the disturbance left work to do
-      for (const SimdLevel level : kVectorLevels) {
-        if (!cpu_runs(level)) {
-          std::printf("this CPU has no %s: that level is not checked\n", simd_name(level));
-          continue;
+      EXPECT_GT(*std::max_element(plain.residual.begin(), plain.residual.end()), 0.0);
+      EXPECT_GT(plain.sums.active, 200u);
+      EXPECT_GT(plain.sums.sum_dvdv, 0.0);  // the disturbance left work to do
+      // velocities, impulses, check sums and each contact's DVDVRR (the focus sweeps'
+      // ranking): the same bits at every level and both widths
+      for (const int width : {8, 4}) {
+        SCOPED_TRACE(width);
+        expect_same_bits(plain, sweep_in_lanes(st, relax, SimdLevel::scalar, width));
+        for (const SimdLevel level : kVectorLevels) {
+          if (level == SimdLevel::avx512 && width != kLanes) continue;  // eight independent lanes only
+          if (!cpu_runs(level)) {
+            std::printf("this CPU has no %s: that level is not checked\n", simd_name(level));
+            continue;
+          }
+          expect_same_bits(plain, sweep_in_lanes(st, relax, level, width));
         }
-        const Swept vector = sweep_in_lanes(st, relax, level);
-        expect_same_bits(scalar, vector);
-        expect_same_sums(scalar.sums, vector.sums);
-        EXPECT_EQ(std::memcmp(scalar.residual.data(), vector.residual.data(), scalar.residual.size() * sizeof(double)), 0);
       }
     }
   }

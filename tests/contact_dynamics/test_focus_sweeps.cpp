@@ -3,10 +3,13 @@
 //   as hold no more than k contacts (the first k of the top class if it alone holds more),
 //   NaN at the top, zeros never: recomputed here with std::frexp and a sort over hand-made
 //   batches;
-// - a focus sweep is solve_contact on the chosen contacts in storage order, M times over:
+// - the choice and the focus sweeps follow the contact order, not the storage order of the
+//   lanes (which depends on the packing width);
+// - a focus sweep is solve_contact on the chosen contacts in contact order, M times over:
 //   the same bits as that loop written out on a contact copy of each lane;
 // - on a settled heap they cut the sweeps of a step (the reason they exist), and whole runs
-//   with them agree bit for bit at both vector levels and on 1 and 2 threads.
+//   with them agree bit for bit at every level (and so at both packing widths) and on 1 and
+//   2 threads.
 // That their results satisfy Signorini and Coulomb is asserted in test_contact_laws.cpp.
 #include <gtest/gtest.h>
 
@@ -26,11 +29,13 @@
 namespace granflow::test {
 namespace {
 
+// Hand-made batches whose contacts are numbered in a shuffled order (slot), so that the
+// contact order differs from the storage order.
 ContactLanes random_lanes(std::uint64_t seed, std::size_t batches) {
   Rng rng(seed);
   ContactLanes lanes;
   lanes.batch.resize(batches);
-  lanes.residual.resize(batches * kLanes);
+  lanes.terms.resize(batches);
   for (std::size_t q = 0; q < batches; ++q) {
     CdLanes& b = lanes.batch[q];
     const int used = 1 + static_cast<int>(rng.next_u64() % kLanes);
@@ -39,43 +44,51 @@ ContactLanes random_lanes(std::uint64_t seed, std::size_t batches) {
       // coarse values, so that ties occur; some zeros; padding lanes get large values
       // that must never be chosen
       const double r = static_cast<double>(rng.next_u64() % 20) * 0.25;
-      lanes.residual[q * kLanes + static_cast<std::size_t>(l)] = l < used ? r : 1e300;
+      lanes.terms[q].dvdvrr[l] = l < used ? r : 1e300;
+      b.rn[l] = static_cast<double>(q * kLanes + static_cast<std::size_t>(l));
+      if (l < used) lanes.slot.push_back(static_cast<std::uint32_t>(q * kLanes + static_cast<std::size_t>(l)));
     }
   }
-  lanes.residual[3 * kLanes] = std::numeric_limits<double>::quiet_NaN();
-  lanes.residual[5 * kLanes] = std::numeric_limits<double>::infinity();
-  lanes.residual[7 * kLanes] = std::numeric_limits<double>::denorm_min();  // subnormals: one class
-  lanes.residual[9 * kLanes] = 4.0 * std::numeric_limits<double>::denorm_min();
+  for (std::size_t k = lanes.slot.size(); k > 1; --k)
+    std::swap(lanes.slot[k - 1], lanes.slot[static_cast<std::size_t>(rng.next_u64() % k)]);
+  const auto set = [&lanes](std::uint32_t k, double r) {
+    lanes.terms[lanes.slot[k] / kLanes].dvdvrr[lanes.slot[k] % kLanes] = r;
+  };
+  set(3, std::numeric_limits<double>::quiet_NaN());
+  set(5, std::numeric_limits<double>::infinity());
+  set(7, std::numeric_limits<double>::denorm_min());  // subnormals: one class
+  set(9, 4.0 * std::numeric_limits<double>::denorm_min());
   return lanes;
 }
 
+// The chosen lanes, in contact order.
 std::vector<std::uint32_t> brute_force_choice(const ContactLanes& lanes, std::size_t k) {
-  std::vector<std::pair<int, std::uint32_t>> all;  // (−class, code)
-  for (std::size_t b = 0; b < lanes.batch.size(); ++b)
-    for (int l = 0; l < std::popcount(lanes.batch[b].active); ++l) {
-      const double r = lanes.residual[b * kLanes + static_cast<std::size_t>(l)];
-      if (r == 0.0) continue;
-      int e = std::numeric_limits<int>::max();  // inf and NaN: the top class
-      if (std::isfinite(r)) std::frexp(r, &e);
-      if (r < std::numeric_limits<double>::min()) e = std::numeric_limits<int>::min() + 1;  // below every normal
-      all.emplace_back(e == std::numeric_limits<int>::max() ? std::numeric_limits<int>::min() : -e,
-                       static_cast<std::uint32_t>(b * kLanes + static_cast<std::size_t>(l)));
-    }
+  std::vector<std::pair<int, std::uint32_t>> all;  // (−class, contact)
+  for (std::uint32_t c = 0; c < lanes.slot.size(); ++c) {
+    const double r = lanes.residual(c);
+    if (r == 0.0) continue;
+    int e = std::numeric_limits<int>::max();  // inf and NaN: the top class
+    if (std::isfinite(r)) std::frexp(r, &e);
+    if (r < std::numeric_limits<double>::min()) e = std::numeric_limits<int>::min() + 1;  // below every normal
+    all.emplace_back(e == std::numeric_limits<int>::max() ? std::numeric_limits<int>::min() : -e, c);
+  }
   std::sort(all.begin(), all.end());
-  std::vector<std::uint32_t> out;
+  std::vector<std::uint32_t> chosen;
   std::size_t q = 0;
   while (q < all.size()) {
     std::size_t end = q;
     while (end < all.size() && all[end].first == all[q].first) ++end;
-    if (out.size() + (end - q) > k) {
-      if (out.empty())
-        for (std::size_t t = q; t < q + k; ++t) out.push_back(all[t].second);
+    if (chosen.size() + (end - q) > k) {
+      if (chosen.empty())
+        for (std::size_t t = q; t < q + k; ++t) chosen.push_back(all[t].second);
       break;
     }
-    for (std::size_t t = q; t < end; ++t) out.push_back(all[t].second);
+    for (std::size_t t = q; t < end; ++t) chosen.push_back(all[t].second);
     q = end;
   }
-  std::sort(out.begin(), out.end());
+  std::sort(chosen.begin(), chosen.end());
+  std::vector<std::uint32_t> out;
+  for (const std::uint32_t c : chosen) out.push_back(lanes.slot[c]);
   return out;
 }
 
@@ -92,31 +105,31 @@ TEST(CdFocusSweeps, ChoiceIsTheLargestResidualsByExponentClass) {
     for (std::size_t q = 0; q < focus.lanes.size(); ++q) {
       const CdLanes& b = lanes.batch[focus.lanes[q] / kLanes];
       EXPECT_EQ(focus.contacts[q].rn, b.rn[focus.lanes[q] % kLanes]);
-      EXPECT_EQ(focus.contacts[q].i, b.i[focus.lanes[q] % kLanes]);
+      EXPECT_EQ(focus.contacts[q].rn, static_cast<double>(focus.lanes[q])) << "the lane's own contact";
     }
     most = std::max(most, focus.lanes.size());
   }
   choose_focus(lanes, 2, focus);
-  EXPECT_EQ(focus.lanes, (std::vector<std::uint32_t>{3u * kLanes, 5u * kLanes})) << "NaN and inf rank first";
+  EXPECT_EQ(focus.lanes, (std::vector<std::uint32_t>{lanes.slot[3], lanes.slot[5]})) << "NaN and inf rank first";
   choose_focus(lanes, 1, focus);
-  EXPECT_EQ(focus.lanes, (std::vector<std::uint32_t>{3u * kLanes})) << "the top class alone overflows: its first";
+  EXPECT_EQ(focus.lanes, (std::vector<std::uint32_t>{lanes.slot[3]}))
+      << "the top class alone overflows: its first in contact order";
   choose_focus(lanes, 3, focus);
   EXPECT_EQ(focus.lanes.size(), 2u) << "the next class (4.0-4.75) holds more than the one place left: not taken";
-  EXPECT_LT(most, 40u * kLanes) << "zeros and padding lanes are never chosen";
+  EXPECT_LT(most, lanes.slot.size()) << "zeros and padding lanes are never chosen";
 }
 
 TEST(CdFocusSweeps, AFocusSweepIsSolveContactOnTheChosenContactsInOrder) {
   const ContactDynamicsState st = settled_heap(CdOrder::Slabs);
   ASSERT_GT(st.lanes.batch.size(), 20u);
-  // every other active lane of every third batch, in storage order
+  // every third contact, in contact order
   FocusSet focus;
-  for (std::size_t b = 0; b < st.lanes.batch.size(); b += 3)
-    for (int l = 0; l < std::popcount(st.lanes.batch[b].active); l += 2)
-    {
-      focus.lanes.push_back(static_cast<std::uint32_t>(b * kLanes + static_cast<std::size_t>(l)));
-      focus.contacts.push_back(lane_contact(st.lanes.batch[b], l));
-      focus.contacts.back().rn = 1e3;  // stale: a focus sweep starts from the lanes' impulses
-    }
+  for (std::size_t k = 0; k < st.lanes.slot.size(); k += 3) {
+    const std::uint32_t code = st.lanes.slot[k];
+    focus.lanes.push_back(code);
+    focus.contacts.push_back(lane_contact(st.lanes.batch[code / kLanes], static_cast<int>(code % kLanes)));
+    focus.contacts.back().rn = 1e3;  // stale: a focus sweep starts from the lanes' impulses
+  }
   ContactLanes lanes = st.lanes;
   SolverVelocities vel = st.velocities;
   sweep_focus(focus, lanes, vel, 3, 1.8);

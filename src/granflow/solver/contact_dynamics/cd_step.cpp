@@ -9,6 +9,7 @@
 #include "granflow/core/error.hpp"
 #include "granflow/neighbor/ghosts.hpp"
 #include "granflow/solver/contact_dynamics/colouring.hpp"
+#include "granflow/solver/contact_dynamics/lane_solve.hpp"
 #include "granflow/solver/contact_dynamics/nlgs.hpp"
 #include "granflow/solver/contact_dynamics/slab_order.hpp"
 #include "granflow/solver/soft_sphere/neighbor_update.hpp"
@@ -215,7 +216,7 @@ CdStepReport cd_step(World& w, ContactDynamicsState& st, const ContactDynamicsSe
   if (s.order == CdOrder::Slabs) order_in_slabs(set, w, s.alert_distance);
   else colour_contacts(set, st.velocities, s.order == CdOrder::RandomColours ? seed : 0);
   apply_impulses(set, st.velocities);
-  pack_lanes(set, st.velocities, st.lanes);
+  pack_lanes(set, st.velocities, st.lanes, pack_width(w.simd));
   const NlgsResult solved = run_nlgs(set, st.lanes, st.velocities, s, seed, w.simd, st.focus);
   unpack_impulses(st.lanes, set);
   integrate(w, s, st);

@@ -39,9 +39,14 @@ struct CheckNorms {
   double error = 0;
 };
 
-// Adds contact c's quantities (impulses r_b = c's stored one, r_a = (rn, rt)); returns its
-// DVDVRR (0 when its mean impulse is zero), the share of QuadDVR the focus sweeps rank by.
-inline double add_check(CheckSums& s, const CdContact& c, double rn, const Vec3& rt, double drn, const Vec3& drt) {
+// One contact's quantities of the check, for the update of its impulse from r_b (c's stored
+// one) to r_a = (rn, rt); counted = false (and every quantity 0) when the mean impulse is zero.
+struct CheckTerms {
+  double dvdv = 0, dvdvrr = 0, dvor = 0, wrr = 0, wrwr = 0;
+  bool counted = false;
+};
+
+inline CheckTerms check_terms(const CdContact& c, double rn, const Vec3& rt, double drn, const Vec3& drt) {
   const double wnn = 1.0 / c.inv_wnn;
   const double wtt = 1.0 / c.inv_wtt;
   const double mrn = 0.5 * (c.rn + rn);
@@ -49,18 +54,29 @@ inline double add_check(CheckSums& s, const CdContact& c, double rn, const Vec3&
   const double dvn = -wnn * drn;
   const Vec3 dvt = -wtt * drt;
   const double rr = mrn * mrn + norm2(mrt);
-  if (rr == 0.0) return 0.0;
-  const double dvdv = dvn * dvn + norm2(dvt);
-  s.sum_dvdv += dvdv;
-  s.max_dvdv = dvdv > s.max_dvdv ? dvdv : s.max_dvdv;
-  s.sum_dvdvrr += dvdv * rr;
-  s.max_dvdvrr = dvdv * rr > s.max_dvdvrr ? dvdv * rr : s.max_dvdvrr;
-  s.sum_dvor += mrn * dvn + dot(mrt, dvt);
+  if (rr == 0.0) return {};
+  CheckTerms t;
+  t.dvdv = dvn * dvn + norm2(dvt);
+  t.dvdvrr = t.dvdv * rr;
+  t.dvor = mrn * dvn + dot(mrt, dvt);
   const double rb_n2 = c.rn * c.rn, rb_t2 = norm2(c.rt), ra_n2 = rn * rn, ra_t2 = norm2(rt);
-  s.sum_wrr += 0.5 * (wnn * (rb_n2 + ra_n2) + wtt * (rb_t2 + ra_t2));
-  s.sum_wrwr += 0.5 * (wnn * wnn * (rb_n2 + ra_n2) + wtt * wtt * (rb_t2 + ra_t2));
+  t.wrr = 0.5 * (wnn * (rb_n2 + ra_n2) + wtt * (rb_t2 + ra_t2));
+  t.wrwr = 0.5 * (wnn * wnn * (rb_n2 + ra_n2) + wtt * wtt * (rb_t2 + ra_t2));
+  t.counted = true;
+  return t;
+}
+
+// Adds one contact's terms to the sums (nothing when it is not counted).
+inline void add(CheckSums& s, const CheckTerms& t) {
+  if (!t.counted) return;
+  s.sum_dvdv += t.dvdv;
+  s.max_dvdv = t.dvdv > s.max_dvdv ? t.dvdv : s.max_dvdv;
+  s.sum_dvdvrr += t.dvdvrr;
+  s.max_dvdvrr = t.dvdvrr > s.max_dvdvrr ? t.dvdvrr : s.max_dvdvrr;
+  s.sum_dvor += t.dvor;
+  s.sum_wrr += t.wrr;
+  s.sum_wrwr += t.wrwr;
   ++s.active;
-  return dvdv * rr;
 }
 
 // Sums b into a (sums add, maxima take the larger: order-independent up to the sums' rounding).

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstdint>
 
 #include "granflow/solver/contact_dynamics/local_solve.hpp"
 
@@ -22,12 +23,10 @@ void choose_focus(const ContactLanes& lanes, std::size_t k, FocusSet& out) {
   out.lanes.clear();
   out.contacts.clear();
   std::fill(out.per_exponent.begin(), out.per_exponent.end(), 0u);
-  for (std::size_t b = 0; b < lanes.batch.size(); ++b) {
-    const double* r = lanes.residual.data() + b * kLanes;
-    for (int l = 0; l < active_lanes(lanes.batch[b]); ++l) {
-      const int e = exponent_class(r[l]);
-      if (e >= 0) ++out.per_exponent[static_cast<std::size_t>(e)];
-    }
+  const auto contacts = static_cast<std::uint32_t>(lanes.slot.size());
+  for (std::uint32_t c = 0; c < contacts; ++c) {
+    const int e = exponent_class(lanes.residual(c));
+    if (e >= 0) ++out.per_exponent[static_cast<std::size_t>(e)];
   }
   // e*: the smallest exponent whose class and those above hold no more than k contacts
   int lowest = 2048;
@@ -42,14 +41,11 @@ void choose_focus(const ContactLanes& lanes, std::size_t k, FocusSet& out) {
     taken += n;
     lowest = e;
   }
-  for (std::size_t b = 0; b < lanes.batch.size() && out.lanes.size() < k; ++b) {
-    const CdLanes& batch = lanes.batch[b];
-    const double* r = lanes.residual.data() + b * kLanes;
-    for (int l = 0; l < active_lanes(batch) && out.lanes.size() < k; ++l) {
-      if (exponent_class(r[l]) < lowest) continue;
-      out.lanes.push_back(static_cast<std::uint32_t>(b * kLanes + static_cast<std::size_t>(l)));
-      out.contacts.push_back(lane_contact(batch, l));
-    }
+  for (std::uint32_t c = 0; c < contacts && out.lanes.size() < k; ++c) {
+    if (exponent_class(lanes.residual(c)) < lowest) continue;
+    const std::uint32_t code = lanes.slot[c];
+    out.lanes.push_back(code);
+    out.contacts.push_back(lane_contact(lanes.batch[code / kLanes], static_cast<int>(code % kLanes)));
   }
 }
 

@@ -11,11 +11,11 @@
 // What: at every check that does not stop, up to K = focus_fraction × contacts contacts
 // with the largest DVDVRR of that checking sweep are chosen, by binary exponent: every
 // contact whose DVDVRR has an exponent of at least e*, the smallest e* for which they are
-// no more than K (if the top exponent alone has more than K, its first K in storage order).
-// Whole exponent classes keep the choice a counting pass and a selecting pass in storage
+// no more than K (if the top exponent alone has more than K, its first K in contact order).
+// Whole exponent classes keep the choice a counting pass and a selecting pass in contact
 // order, with no sort; the class that would overflow K is left out whole, so fewer than K
 // may be chosen (as few as the top class). After each following full sweep, except the
-// last one a step may take, the chosen contacts are solved M more times in storage order
+// last one a step may take, the chosen contacts are solved M more times in contact order
 // by the projected step of local_solve.hpp at their own relaxation ω_f, on the same
 // velocities, so the fixed points are those of the plain sweep. The check is still on full
 // sweeps, and the loop stops only after one (converged or at the cap), so the verdict and
@@ -24,9 +24,10 @@
 // The chosen contacts are copied into a compact list, so that a focus solve reads two
 // contiguous records rather than the fourteen cache lines of its batch.
 //
-// Determinism: the choice depends on the check's values and the storage order only, and
-// the focus sweeps run on one thread, so the iterates are the same on any thread count and
-// at any vector level (the residuals are the same bits at both, lane_solve.hpp).
+// Determinism: the choice depends on the check's values and the contact order only, and
+// the focus sweeps run on one thread, so the iterates are the same on any thread count, at
+// any vector level and at either packing width (the residuals are the same bits at all of
+// them, lane_solve.hpp; the contact order is the ContactSet's, not the lanes').
 #include <cstdint>
 #include <vector>
 
@@ -36,13 +37,13 @@
 namespace granflow {
 
 struct FocusSet {
-  std::vector<std::uint32_t> lanes;  // chosen lanes as batch * 8 + lane, in storage order
+  std::vector<std::uint32_t> lanes;  // chosen lanes as batch * 8 + lane, in contact order
   std::vector<CdContact> contacts;   // their contacts (impulses loaded at each focus sweep)
   // scratch of the choice: contacts per binary exponent of DVDVRR (2047: inf and NaN)
   std::vector<std::uint32_t> per_exponent = std::vector<std::uint32_t>(2048);
 };
 
-// Chooses at most k active lanes of `lanes` with residual > 0 (or NaN) by exponent, as above.
+// Chooses at most k contacts of `lanes`' blocks with residual > 0 (or NaN) by exponent, as above.
 void choose_focus(const ContactLanes& lanes, std::size_t k, FocusSet& out);
 // Solves the chosen contacts `sweeps` times over, in order, with relaxation ω = relax, and
 // writes their impulses back into their lanes.

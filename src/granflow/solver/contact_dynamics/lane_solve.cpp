@@ -1,6 +1,6 @@
 #include "granflow/solver/contact_dynamics/lane_solve.hpp"
 
-#include <bit>
+#include <cassert>
 #include <cstddef>
 #include <cstdint>
 
@@ -21,15 +21,15 @@ namespace {
 // ---- lane by lane: solve_contact on each lane's contact --------------------------------
 
 template <bool kCheck>
-void sweep_scalar(CdLanes* first, CdLanes* last, double* residual, SolverVelocities& vel, double relax,
-                  CheckSums (&lane)[kLanes]) {
-  for (CdLanes* b = first; b != last; ++b, residual += kLanes)
-    for (int l = 0; l < active_lanes(*b); ++l) {
+void sweep_scalar(CdLanes* first, CdLanes* last, LaneTerms* terms, SolverVelocities& vel, double relax) {
+  for (CdLanes* b = first; b != last; ++b, ++terms)
+    for_each_lane(*b, [&](int l) {
       CdContact c = lane_contact(*b, l);
-      const double r = solve_contact<kCheck>(c, vel, relax, lane[l]);
-      if constexpr (kCheck) residual[l] = r;
+      CheckTerms t;
+      solve_contact<kCheck>(c, vel, relax, t);
+      if constexpr (kCheck) store_terms(*terms, l, t);
       store_impulse(*b, l, c);
-    }
+    });
 }
 
 // ---- AVX-512: one contact per lane ------------------------------------------------------
@@ -121,26 +121,10 @@ struct LaneImpulse {
   return r;
 }
 
-// CheckSums of convergence_norms.hpp, one per lane.
-struct LaneSums {
-  __m512d sum_dvdv, max_dvdv, sum_dvdvrr, max_dvdvrr, sum_dvor, sum_wrr, sum_wrwr;
-  __m512i active;
-};
-
-[[gnu::target("avx512f")]] inline LaneSums zero_sums() {
-  const __m512d z = _mm512_setzero_pd();
-  return {z, z, z, z, z, z, z, _mm512_setzero_si512()};
-}
-
-[[gnu::target("avx512f")]] inline void add_max(__m512d& sum, __m512d& max, __mmask8 m, __m512d x) {
-  sum = _mm512_mask_add_pd(sum, m, sum, x);
-  max = _mm512_mask_mov_pd(max, _mm512_mask_cmp_pd_mask(m, x, max, _CMP_GT_OQ), x);
-}
-
-// add_check() of convergence_norms.hpp on the lanes in `lanes`, for the update c → g; returns
-// each lane's DVDVRR (0 in the lanes not counted).
-[[gnu::target("avx512f")]] inline __m512d add_check(LaneSums& s, __mmask8 lanes, const LaneContacts& c,
-                                                    const LaneImpulse& g) {
+// check_terms() of convergence_norms.hpp on the lanes in `lanes`, for the update c → g,
+// stored into t (0 in the lanes not counted).
+[[gnu::target("avx512f")]] inline void store_check(LaneTerms& t, __mmask8 lanes, const LaneContacts& c,
+                                                   const LaneImpulse& g) {
   const __m512d one = _mm512_set1_pd(1.0), half = _mm512_set1_pd(0.5);
   const __m512d wnn = _mm512_div_pd(one, c.inv_wnn), wtt = _mm512_div_pd(one, c.inv_wtt);
   const __m512d mrn = _mm512_mul_pd(half, _mm512_add_pd(c.rn, g.rn));
@@ -153,19 +137,17 @@ struct LaneSums {
   const __m512d rr = _mm512_add_pd(_mm512_mul_pd(mrn, mrn), dot(mrt, mrt));
   const __mmask8 m = _mm512_mask_cmp_pd_mask(lanes, rr, _mm512_setzero_pd(), _CMP_NEQ_UQ);  // skip rr == 0
   const __m512d dvdv = _mm512_add_pd(_mm512_mul_pd(dvn, dvn), dot(dvt, dvt));
-  add_max(s.sum_dvdv, s.max_dvdv, m, dvdv);
-  const __m512d dvdvrr = _mm512_mul_pd(dvdv, rr);
-  add_max(s.sum_dvdvrr, s.max_dvdvrr, m, dvdvrr);
-  s.sum_dvor = _mm512_mask_add_pd(s.sum_dvor, m, s.sum_dvor, _mm512_add_pd(_mm512_mul_pd(mrn, dvn), dot(mrt, dvt)));
   const __m512d n2 = _mm512_add_pd(_mm512_mul_pd(c.rn, c.rn), _mm512_mul_pd(g.rn, g.rn));
   const __m512d t2 = _mm512_add_pd(dot(c.rt, c.rt), dot(g.rt, g.rt));
   const __m512d wrr = _mm512_mul_pd(half, _mm512_add_pd(_mm512_mul_pd(wnn, n2), _mm512_mul_pd(wtt, t2)));
   const __m512d wrwr = _mm512_mul_pd(
       half, _mm512_add_pd(_mm512_mul_pd(_mm512_mul_pd(wnn, wnn), n2), _mm512_mul_pd(_mm512_mul_pd(wtt, wtt), t2)));
-  s.sum_wrr = _mm512_mask_add_pd(s.sum_wrr, m, s.sum_wrr, wrr);
-  s.sum_wrwr = _mm512_mask_add_pd(s.sum_wrwr, m, s.sum_wrwr, wrwr);
-  s.active = _mm512_mask_add_epi64(s.active, m, s.active, _mm512_set1_epi64(1));
-  return _mm512_maskz_mov_pd(m, dvdvrr);
+  _mm512_store_pd(t.dvdv, _mm512_maskz_mov_pd(m, dvdv));
+  _mm512_store_pd(t.dvdvrr, _mm512_maskz_mov_pd(m, _mm512_mul_pd(dvdv, rr)));
+  _mm512_store_pd(t.dvor, _mm512_maskz_mov_pd(m, _mm512_add_pd(_mm512_mul_pd(mrn, dvn), dot(mrt, dvt))));
+  _mm512_store_pd(t.wrr, _mm512_maskz_mov_pd(m, wrr));
+  _mm512_store_pd(t.wrwr, _mm512_maskz_mov_pd(m, wrwr));
+  _mm512_store_pd(t.counted, _mm512_maskz_mov_pd(m, one));
 }
 
 // One side's update in solve_contact(): v ± (1/m) dr (+ for i, − for j), ω − k (n × dr)
@@ -182,8 +164,8 @@ template <bool kPlus>
 
 // solve_contact() of local_solve.hpp on the batch's lanes (no LoadedBody contact here).
 template <bool kCheck>
-[[gnu::target("avx512f")]] void solve_batch(CdLanes& b, double* residual, SolverGrain* grains, __m512d relax, bool relaxed,
-                                            LaneSums& sums) {
+[[gnu::target("avx512f")]] void solve_batch(CdLanes& b, LaneTerms& terms, SolverGrain* grains, __m512d relax,
+                                            bool relaxed) {
   __m512d gi[kLanes], gj[kLanes];
   for (int l = 0; l < kLanes; ++l) {
     gi[l] = _mm512_load_pd(reinterpret_cast<const double*>(grains + b.i[l]));
@@ -204,7 +186,7 @@ template <bool kCheck>
   const LaneImpulse r = projected_step(c, un, ut, relax);
   if constexpr (kCheck) {
     const LaneImpulse g = relaxed ? projected_step(c, un, ut, _mm512_set1_pd(1.0)) : r;
-    _mm512_storeu_pd(residual, add_check(sums, b.active, c, g));
+    store_check(terms, b.active, c, g);
   }
   _mm512_store_pd(b.rn, r.rn);
   _mm512_store_pd(b.rtx, r.rt.x);
@@ -226,49 +208,30 @@ template <bool kCheck>
   }
 }
 
-[[gnu::target("avx512f")]] void store_lanes(const LaneSums& s, CheckSums (&lane)[kLanes]) {
-  alignas(64) double v[7][kLanes];
-  alignas(64) std::uint64_t active[kLanes];
-  _mm512_store_pd(v[0], s.sum_dvdv);
-  _mm512_store_pd(v[1], s.max_dvdv);
-  _mm512_store_pd(v[2], s.sum_dvdvrr);
-  _mm512_store_pd(v[3], s.max_dvdvrr);
-  _mm512_store_pd(v[4], s.sum_dvor);
-  _mm512_store_pd(v[5], s.sum_wrr);
-  _mm512_store_pd(v[6], s.sum_wrwr);
-  _mm512_store_si512(active, s.active);
-  for (int l = 0; l < kLanes; ++l)
-    lane[l] = {v[0][l], v[1][l], v[2][l], v[3][l], v[4][l], v[5][l], v[6][l], active[l]};
-}
-
 template <bool kCheck>
-[[gnu::target("avx512f")]] void sweep_avx512(CdLanes* first, CdLanes* last, double* residual, SolverVelocities& vel, double relax,
-                                             CheckSums (&lane)[kLanes]) {
-  LaneSums sums = zero_sums();
+[[gnu::target("avx512f")]] void sweep_avx512(CdLanes* first, CdLanes* last, LaneTerms* terms, SolverVelocities& vel,
+                                             double relax) {
   const __m512d w = _mm512_set1_pd(relax);
-  for (CdLanes* b = first; b != last; ++b, residual += kLanes)
-    solve_batch<kCheck>(*b, residual, vel.g.data(), w, relax != 1.0, sums);
-  if constexpr (kCheck) store_lanes(sums, lane);
+  for (CdLanes* b = first; b != last; ++b, ++terms) solve_batch<kCheck>(*b, *terms, vel.g.data(), w, relax != 1.0);
 }
 
 }  // namespace
 
-void sweep_lanes(SimdLevel level, CdLanes* first, CdLanes* last, double* residual, SolverVelocities& vel, double relax,
-                 bool check, CheckSums& sums) {
-  CheckSums lane[kLanes] = {};
+void sweep_lanes(SimdLevel level, ContactLanes& lanes, std::size_t block, SolverVelocities& vel, double relax,
+                 bool check) {
+  assert(level != SimdLevel::avx512 || lanes.width == kLanes);
+  CdLanes* first = lanes.batch.data() + lanes.batch_start[block];
+  CdLanes* last = lanes.batch.data() + lanes.batch_start[block + 1];
+  LaneTerms* terms = lanes.terms.data() + lanes.batch_start[block];
   if (level == SimdLevel::avx512) {
-    if (check) sweep_avx512<true>(first, last, residual, vel, relax, lane);
-    else sweep_avx512<false>(first, last, residual, vel, relax, lane);
+    if (check) sweep_avx512<true>(first, last, terms, vel, relax);
+    else sweep_avx512<false>(first, last, terms, vel, relax);
   } else if (level == SimdLevel::avx2) {
-    sweep_lanes_avx2(first, last, residual, vel, relax, check, lane);
+    sweep_lanes_avx2(first, last, terms, vel, relax, check);
   } else {
-    if (check) sweep_scalar<true>(first, last, residual, vel, relax, lane);
-    else sweep_scalar<false>(first, last, residual, vel, relax, lane);
+    if (check) sweep_scalar<true>(first, last, terms, vel, relax);
+    else sweep_scalar<false>(first, last, terms, vel, relax);
   }
-  if (!check) return;
-  CheckSums block;
-  for (const CheckSums& l : lane) merge(block, l);
-  merge(sums, block);
 }
 
 }  // namespace granflow

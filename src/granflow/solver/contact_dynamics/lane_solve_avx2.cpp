@@ -119,31 +119,16 @@ struct LaneImpulse {
   return r;
 }
 
-// CheckSums of convergence_norms.hpp, one per lane.
-struct LaneSums {
-  __m256d sum_dvdv, max_dvdv, sum_dvdvrr, max_dvdvrr, sum_dvor, sum_wrr, sum_wrwr;
-  __m256i active;
-};
-
-[[gnu::target("avx2")]] inline LaneSums zero_sums() {
-  const __m256d z = _mm256_setzero_pd();
-  return {z, z, z, z, z, z, z, _mm256_setzero_si256()};
-}
-
-[[gnu::target("avx2")]] inline void add_max(__m256d& sum, __m256d& max, __m256d m, __m256d x) {
-  sum = select(m, sum, _mm256_add_pd(sum, x));
-  max = select(_mm256_and_pd(m, _mm256_cmp_pd(x, max, _CMP_GT_OQ)), max, x);
-}
-
 // All ones in lane l when bit l of `bits` is set.
 [[gnu::target("avx2")]] inline __m256d lane_mask(unsigned bits) {
   const __m256i bit = _mm256_setr_epi64x(1, 2, 4, 8);
   return _mm256_castsi256_pd(_mm256_cmpeq_epi64(_mm256_and_si256(_mm256_set1_epi64x(bits), bit), bit));
 }
 
-// add_check() of convergence_norms.hpp on the lanes of `lanes`, for the update c → g; returns
-// each lane's DVDVRR (0 in the lanes not counted).
-[[gnu::target("avx2")]] inline __m256d add_check(LaneSums& s, __m256d lanes, const LaneContacts& c, const LaneImpulse& g) {
+// check_terms() of convergence_norms.hpp on the lanes of `lanes`, for the update c → g,
+// stored into lanes at, …, at + 3 of t (0 in the lanes not counted).
+[[gnu::target("avx2")]] inline void store_check(LaneTerms& t, int at, __m256d lanes, const LaneContacts& c,
+                                                const LaneImpulse& g) {
   const __m256d one = _mm256_set1_pd(1.0), half = _mm256_set1_pd(0.5);
   const __m256d wnn = _mm256_div_pd(one, c.inv_wnn), wtt = _mm256_div_pd(one, c.inv_wtt);
   const __m256d mrn = _mm256_mul_pd(half, _mm256_add_pd(c.rn, g.rn));
@@ -156,19 +141,17 @@ struct LaneSums {
   const __m256d rr = _mm256_add_pd(_mm256_mul_pd(mrn, mrn), dot(mrt, mrt));
   const __m256d m = _mm256_and_pd(lanes, _mm256_cmp_pd(rr, _mm256_setzero_pd(), _CMP_NEQ_UQ));  // skip rr == 0
   const __m256d dvdv = _mm256_add_pd(_mm256_mul_pd(dvn, dvn), dot(dvt, dvt));
-  add_max(s.sum_dvdv, s.max_dvdv, m, dvdv);
-  const __m256d dvdvrr = _mm256_mul_pd(dvdv, rr);
-  add_max(s.sum_dvdvrr, s.max_dvdvrr, m, dvdvrr);
-  s.sum_dvor = select(m, s.sum_dvor, _mm256_add_pd(s.sum_dvor, _mm256_add_pd(_mm256_mul_pd(mrn, dvn), dot(mrt, dvt))));
   const __m256d n2 = _mm256_add_pd(_mm256_mul_pd(c.rn, c.rn), _mm256_mul_pd(g.rn, g.rn));
   const __m256d t2 = _mm256_add_pd(dot(c.rt, c.rt), dot(g.rt, g.rt));
   const __m256d wrr = _mm256_mul_pd(half, _mm256_add_pd(_mm256_mul_pd(wnn, n2), _mm256_mul_pd(wtt, t2)));
   const __m256d wrwr = _mm256_mul_pd(
       half, _mm256_add_pd(_mm256_mul_pd(_mm256_mul_pd(wnn, wnn), n2), _mm256_mul_pd(_mm256_mul_pd(wtt, wtt), t2)));
-  s.sum_wrr = select(m, s.sum_wrr, _mm256_add_pd(s.sum_wrr, wrr));
-  s.sum_wrwr = select(m, s.sum_wrwr, _mm256_add_pd(s.sum_wrwr, wrwr));
-  s.active = _mm256_sub_epi64(s.active, _mm256_castpd_si256(m));  // a set lane is -1
-  return _mm256_and_pd(m, dvdvrr);
+  _mm256_store_pd(t.dvdv + at, _mm256_and_pd(m, dvdv));
+  _mm256_store_pd(t.dvdvrr + at, _mm256_and_pd(m, _mm256_mul_pd(dvdv, rr)));
+  _mm256_store_pd(t.dvor + at, _mm256_and_pd(m, _mm256_add_pd(_mm256_mul_pd(mrn, dvn), dot(mrt, dvt))));
+  _mm256_store_pd(t.wrr + at, _mm256_and_pd(m, wrr));
+  _mm256_store_pd(t.wrwr + at, _mm256_and_pd(m, wrwr));
+  _mm256_store_pd(t.counted + at, _mm256_and_pd(m, one));
 }
 
 // One side's update in solve_contact(): v ± (1/m) dr (+ for i, − for j), ω − k (n × dr)
@@ -186,8 +169,8 @@ template <bool kPlus>
 // solve_contact() of local_solve.hpp on lanes at, …, at + 3 of the batch (`bits`: those of
 // them that hold a contact).
 template <bool kCheck>
-[[gnu::target("avx2")]] void solve_half(CdLanes& b, int at, unsigned bits, double* residual, SolverGrain* grains,
-                                        __m256d relax, bool relaxed, LaneSums& sums) {
+[[gnu::target("avx2")]] void solve_half(CdLanes& b, int at, unsigned bits, LaneTerms& terms, SolverGrain* grains,
+                                        __m256d relax, bool relaxed) {
   Fields gi = load_grains(grains, b.i + at);
   Fields gj = load_grains(grains, b.j + at);
   const LaneContacts c = load(b, at);
@@ -203,7 +186,7 @@ template <bool kCheck>
   const LaneImpulse r = projected_step(c, un, ut, relax);
   if constexpr (kCheck) {
     const LaneImpulse g = relaxed ? projected_step(c, un, ut, _mm256_set1_pd(1.0)) : r;
-    _mm256_storeu_pd(residual, add_check(sums, lane_mask(bits), c, g));
+    store_check(terms, at, lane_mask(bits), c, g);
   }
   _mm256_store_pd(b.rn + at, r.rn);
   _mm256_store_pd(b.rtx + at, r.rt.x);
@@ -221,48 +204,24 @@ template <bool kCheck>
   store_grains(gj, grains, b.j + at, (static_cast<unsigned>(b.write_j) >> at) & 0xFu);
 }
 
-[[gnu::target("avx2")]] void store_lanes(const LaneSums& s, CheckSums* lane) {
-  alignas(32) double v[7][kHalf];
-  alignas(32) std::int64_t active[kHalf];
-  _mm256_store_pd(v[0], s.sum_dvdv);
-  _mm256_store_pd(v[1], s.max_dvdv);
-  _mm256_store_pd(v[2], s.sum_dvdvrr);
-  _mm256_store_pd(v[3], s.max_dvdvrr);
-  _mm256_store_pd(v[4], s.sum_dvor);
-  _mm256_store_pd(v[5], s.sum_wrr);
-  _mm256_store_pd(v[6], s.sum_wrwr);
-  _mm256_store_si256(reinterpret_cast<__m256i*>(active), s.active);
-  for (int l = 0; l < kHalf; ++l)
-    lane[l] = {v[0][l], v[1][l], v[2][l], v[3][l], v[4][l], v[5][l], v[6][l], static_cast<std::uint64_t>(active[l])};
-}
-
+// The halves in order: with groups of four (pack_lanes at width 4) the second may depend on
+// the first, whose records it then loads after they were stored.
 template <bool kCheck>
-[[gnu::target("avx2")]] void sweep(CdLanes* first, CdLanes* last, double* residual, SolverVelocities& vel, double relax,
-                                   CheckSums (&lane)[kLanes]) {
-  LaneSums sums[2] = {zero_sums(), zero_sums()};
+[[gnu::target("avx2")]] void sweep(CdLanes* first, CdLanes* last, LaneTerms* terms, SolverVelocities& vel, double relax) {
   const __m256d w = _mm256_set1_pd(relax);
-  for (CdLanes* b = first; b != last; ++b, residual += kLanes)
+  for (CdLanes* b = first; b != last; ++b, ++terms)
     for (int h = 0; h < 2; ++h) {
       const int at = h * kHalf;
       const unsigned bits = (static_cast<unsigned>(b->active) >> at) & 0xFu;
-      if (bits == 0) {
-        if constexpr (kCheck) _mm256_storeu_pd(residual + at, _mm256_setzero_pd());
-        continue;
-      }
-      solve_half<kCheck>(*b, at, bits, residual + at, vel.g.data(), w, relax != 1.0, sums[h]);
+      if (bits != 0) solve_half<kCheck>(*b, at, bits, *terms, vel.g.data(), w, relax != 1.0);
     }
-  if constexpr (kCheck) {
-    store_lanes(sums[0], lane);
-    store_lanes(sums[1], lane + kHalf);
-  }
 }
 
 }  // namespace
 
-void sweep_lanes_avx2(CdLanes* first, CdLanes* last, double* residual, SolverVelocities& vel, double relax, bool check,
-                      CheckSums (&lane)[kLanes]) {
-  if (check) sweep<true>(first, last, residual, vel, relax, lane);
-  else sweep<false>(first, last, residual, vel, relax, lane);
+void sweep_lanes_avx2(CdLanes* first, CdLanes* last, LaneTerms* terms, SolverVelocities& vel, double relax, bool check) {
+  if (check) sweep<true>(first, last, terms, vel, relax);
+  else sweep<false>(first, last, terms, vel, relax);
 }
 
 }  // namespace granflow

@@ -58,10 +58,10 @@ inline LocalImpulse projected_step(const CdContact& c, double un, const Vec3& ut
 }
 
 // Solves contact c given the current velocities, updates its impulse and the velocities.
-// With kCheck, adds the contact's LMGC90 check quantities to `sums` and returns its DVDVRR
-// (add_check); returns 0 otherwise.
+// With kCheck, `terms` gets the contact's LMGC90 check quantities (check_terms); it is left
+// as it was otherwise.
 template <bool kCheck>
-inline double solve_contact(CdContact& c, SolverVelocities& s, double relax, CheckSums& sums) {
+inline void solve_contact(CdContact& c, SolverVelocities& s, double relax, CheckTerms& terms) {
   const Vec3& n = c.n;
   const bool on_body = c.body >= 0;
   const auto b = static_cast<std::size_t>(on_body ? c.body : 0);
@@ -73,12 +73,11 @@ inline double solve_contact(CdContact& c, SolverVelocities& s, double relax, Che
   const Vec3 ut = u - un * n;
 
   const LocalImpulse r = projected_step(c, un, ut, relax);
-  double residual = 0.0;
   if constexpr (kCheck) {
     // The check measures the plain Gauss–Seidel update at this iterate (LMGC90's
     // quantity), not the relaxed step, which is ω times longer near the fixed point.
     const LocalImpulse g = relax == 1.0 ? r : projected_step(c, un, ut, 1.0);
-    residual = add_check(sums, c, g.rn, g.rt, g.rn - c.rn, g.rt - c.rt);
+    terms = check_terms(c, g.rn, g.rt, g.rn - c.rn, g.rt - c.rt);
   }
   const double drn = r.rn - c.rn;
   const Vec3 drt = r.rt - c.rt;
@@ -95,7 +94,16 @@ inline double solve_contact(CdContact& c, SolverVelocities& s, double relax, Che
     gj.v -= gj.im * dr;
     gj.w -= (c.arm_j * gj.ii) * n_x_dr;
   }
-  return residual;
+}
+
+// The same, with kCheck adding the terms to `sums`; returns the contact's DVDVRR (0 when it
+// is not counted, or without kCheck), the share of QuadDVR the focus sweeps rank by.
+template <bool kCheck>
+inline double solve_contact(CdContact& c, SolverVelocities& s, double relax, CheckSums& sums) {
+  CheckTerms t;
+  solve_contact<kCheck>(c, s, relax, t);
+  if constexpr (kCheck) add(sums, t);
+  return t.dvdvrr;
 }
 
 }  // namespace granflow

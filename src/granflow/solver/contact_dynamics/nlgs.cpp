@@ -121,12 +121,9 @@ NlgsResult run_nlgs(ContactSet& set, ContactLanes& lanes, SolverVelocities& vel,
         // 20.6, docs/performance.md). Blocks are independent: the result is the same.
 #pragma omp for schedule(static)
         for (std::ptrdiff_t b = first; b < last; ++b) {
-          CheckSums local;
           const auto k = static_cast<std::size_t>(b);
-          CdLanes* batches = lanes.batch.data();
-          sweep_lanes(level, batches + lanes.batch_start[k], batches + lanes.batch_start[k + 1],
-                      lanes.residual.data() + std::size_t{kLanes} * lanes.batch_start[k], vel, relax, check, local);
-          block_sums[k] = local;
+          sweep_lanes(level, lanes, k, vel, relax, check);
+          if (check) block_sums[k] = sum_terms(lanes, set.block_start[k], set.block_start[k + 1]);
         }
       }
       if (!check) continue;
