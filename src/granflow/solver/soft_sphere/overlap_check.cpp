@@ -118,7 +118,7 @@ void zero_broken(ListColumns list, std::uint32_t k, unsigned was, unsigned touch
 // The same compare as check_avx512, four lanes at a time, on positions and radii loaded
 // without gathers. AVX2 has no compress: the touching lanes are moved to the front by
 // permutations looked up from the lane mask, then stored whole; the caller's 8 free slots
-// take the overhang. The flags go byte by byte: BMI2's pext and pdep are microcode on the
+// take the overhang. The flags go without BMI2: its pext and pdep are microcode on the
 // AMD CPUs before Zen 3, which are the AVX2-only ones this level is for.
 
 // The uint32 lanes of a touch mask moved to the front: _mm_shuffle_epi8 bytes per mask of
@@ -229,12 +229,36 @@ struct Grains4 {
   return touch;
 }
 
+// The flag bytes (0 or 1) of touch masks of eight lanes: byte l of kFlagBytes[mask] is bit l.
+struct FlagBytes {
+  std::uint64_t of[256];
+};
+
+constexpr FlagBytes make_flag_bytes() {
+  FlagBytes t{};
+  for (unsigned mask = 0; mask < 256; ++mask)
+    for (unsigned l = 0; l < 8; ++l) t.of[mask] |= static_cast<std::uint64_t>((mask >> l) & 1u) << (8 * l);
+  return t;
+}
+
+constexpr FlagBytes kFlagBytes = make_flag_bytes();
+
+// swap_flags for AVX2-only CPUs, whose pext and pdep are microcode: a full chunk's 8 flag
+// bytes read as one vector (bit l of the mask: byte l nonzero) and written from a table.
+[[gnu::target("avx2")]] unsigned swap_flags_avx2(std::uint8_t* flags, std::uint32_t n, unsigned touch) {
+  if (n != kCheckChunk) return swap_flags_bytewise(flags, n, touch);
+  const __m128i bytes = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(flags));
+  const auto was = static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpgt_epi8(bytes, _mm_setzero_si128()))) & 0xFFu;
+  std::memcpy(flags, &kFlagBytes.of[touch], sizeof(std::uint64_t));
+  return was;
+}
+
 void check_avx2(PairBatch& b, const Particles& p, ListColumns list, std::uint32_t k, std::uint32_t n) {
   const std::uint32_t low = n < 4 ? n : 4;
   unsigned touch = check_half_avx2(b, p, list, k, low);
   if (n > 4) touch |= check_half_avx2(b, p, list, k + 4, n - 4) << 4;
   const unsigned valid = (1u << n) - 1u;
-  zero_broken(list, k, swap_flags_bytewise(list.touched + k, n, touch), touch, valid);
+  zero_broken(list, k, swap_flags_avx2(list.touched + k, n, touch), touch, valid);
 }
 
 // The rest of slots [first, count): velocities, spins, springs and dashpot coefficients.

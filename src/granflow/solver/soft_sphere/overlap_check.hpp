@@ -20,8 +20,8 @@
 //   that broke since the last check zeroed one by one (few lanes break in a step).
 // - avx2: the same in two halves of four lanes, with the positions and radii loaded
 //   (128-bit pairs and scalar halves, no gathers); the touching lanes are moved to the
-//   front by permutations looked up from the lane mask (AVX2 has no compress), and the
-//   flags are read and written byte by byte.
+//   front by permutations looked up from the lane mask (AVX2 has no compress), and a
+//   full chunk's flags are read by one vector compare and written from a table.
 // The motion part of each slot (velocities, spins, spring, gamma_n) is then copied entry
 // by entry on every level.
 // The caller keeps kCheckChunk slots free before each chunk (the vector version writes 8).
