@@ -58,11 +58,12 @@ struct Fields {
   return g;
 }
 
-// Writes back the records of the lanes whose bit is set in `mask`.
+// Writes back v and ω (pairs 0–2 of each record; 1/m and 1/I, pair 3, never change) of the
+// lanes whose bit is set in `mask`.
 [[gnu::target("avx2")]] inline void store_grains(const Fields& g, SolverGrain* grains, const std::uint32_t* index,
                                                  unsigned mask) {
-  __m256d ac[4], bd[4];  // pair p of grains A and C, B and D
-  for (int p = 0; p < 4; ++p) {
+  __m256d ac[3], bd[3];  // pair p of grains A and C, B and D
+  for (int p = 0; p < 3; ++p) {
     ac[p] = _mm256_unpacklo_pd(g.f[2 * p], g.f[2 * p + 1]);
     bd[p] = _mm256_unpackhi_pd(g.f[2 * p], g.f[2 * p + 1]);
   }
@@ -70,7 +71,7 @@ struct Fields {
     if (((mask >> l) & 1u) == 0) continue;
     auto* rec = reinterpret_cast<double*>(grains + index[l]);
     const __m256d* pairs = (l & 1) ? bd : ac;
-    for (int p = 0; p < 4; ++p)
+    for (int p = 0; p < 3; ++p)
       _mm_store_pd(rec + 2 * p, (l & 2) ? _mm256_extractf128_pd(pairs[p], 1) : _mm256_castpd256_pd128(pairs[p]));
   }
 }
