@@ -46,15 +46,23 @@ struct Fields {
   __m256d f[8];
 };
 
-[[gnu::target("avx2")]] inline Fields load_grains(const SolverGrain* grains, const std::uint32_t* index) {
+// Fields [first, last) (pairs of them) of four grains' records.
+[[gnu::target("avx2")]] inline void load_fields(Fields& g, const SolverGrain* grains, const std::uint32_t* index,
+                                                int first, int last) {
   const double* rec[kHalf];
   for (int l = 0; l < kHalf; ++l) rec[l] = reinterpret_cast<const double*>(grains + index[l]);
-  Fields g;
-  for (int p = 0; p < 8; p += 2) {
+  for (int p = first; p < last; p += 2) {
     const __m256d ac = load_halves(rec[0] + p, rec[2] + p), bd = load_halves(rec[1] + p, rec[3] + p);
     g.f[p] = _mm256_unpacklo_pd(ac, bd);
     g.f[p + 1] = _mm256_unpackhi_pd(ac, bd);
   }
+}
+
+// v and ω (fields 0–5); 1/m and 1/I (6, 7) are loaded only for the update, so that they do
+// not hold four of the sixteen registers through the solve.
+[[gnu::target("avx2")]] inline Fields load_grains(const SolverGrain* grains, const std::uint32_t* index) {
+  Fields g;
+  load_fields(g, grains, index, 0, 6);
   return g;
 }
 
@@ -199,7 +207,9 @@ template <bool kCheck>
               _mm256_add_pd(_mm256_mul_pd(c.n.y, drn), _mm256_sub_pd(r.rt.y, c.rt.y)),
               _mm256_add_pd(_mm256_mul_pd(c.n.z, drn), _mm256_sub_pd(r.rt.z, c.rt.z))};
   const V3 n_x_dr = cross(c.n, dr);
+  load_fields(gi, grains, b.i + at, 6, 8);
   kick<true>(gi, dr, n_x_dr, _mm256_mul_pd(c.arm_i, gi.f[7]));
+  load_fields(gj, grains, b.j + at, 6, 8);
   kick<false>(gj, dr, n_x_dr, _mm256_mul_pd(c.arm_j, gj.f[7]));
   store_grains(gi, grains, b.i + at, bits);
   store_grains(gj, grains, b.j + at, (static_cast<unsigned>(b.write_j) >> at) & 0xFu);
