@@ -154,7 +154,7 @@ void run_case(benchmark::State& state, const ContactDynamicsSettings& s, bool wa
   state.counters["contacts"] = contacts / n;
   state.counters["sweeps"] = sweeps / n;
   state.counters["max_sweeps"] = most;  // the slowest step's
-  state.counters["lanes"] = occupancy / n;  // fraction of the 8 vector lanes in use
+  state.counters["lanes"] = occupancy / n;  // lanes in use over 8 per batch (of 4 per group with AVX2)
   state.counters["updates/s"] = benchmark::Counter(updates, benchmark::Counter::kIsRate);
   state.counters["ns/update"] = benchmark::Counter(updates, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["top_z"] = c.world.bodies[0].displacement;

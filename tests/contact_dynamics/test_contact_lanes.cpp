@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -27,6 +28,25 @@ namespace granflow::test {
 namespace {
 
 bool mobile(const SolverVelocities& vel, std::uint32_t g) { return vel.g[g].im > 0.0; }
+
+// The batches whose second group (lanes 4–7) shares a mobile grain with the first: there
+// the halves must be solved in order.
+int dependent_batches(const ContactLanes& lanes, const SolverVelocities& vel) {
+  int dependent = 0;
+  for (const CdLanes& lb : lanes.batch) {
+    std::set<std::uint32_t> low;
+    bool shares = false;
+    for_each_lane(lb, [&](int l) {
+      for (const std::uint32_t x : {lb.i[l], lb.j[l]}) {
+        if (!mobile(vel, x)) continue;
+        if (l < kLanes / 2) low.insert(x);
+        else shares = shares || low.count(x) > 0;
+      }
+    });
+    dependent += shares ? 1 : 0;
+  }
+  return dependent;
+}
 
 // Group g of a batch: lanes [g × width, (g + 1) × width); its index in the schedule is
 // batch × (8 / width) + g.
@@ -94,6 +114,9 @@ void check_packing(const ContactSet& set, const SolverVelocities& vel, const Con
       }
   }
   EXPECT_EQ(packed + (set.group_start.back() - set.group_start[set.groups() - 1]), set.size());
+  if (lanes.width == kLanes) {
+    EXPECT_EQ(dependent_batches(lanes, vel), 0) << "a batch of eight is one group";
+  }
 }
 
 TEST(CdContactLanes, PackingKeepsEachGrainsOrderAndLanesIndependent) {
@@ -105,6 +128,10 @@ TEST(CdContactLanes, PackingKeepsEachGrainsOrderAndLanesIndependent) {
       pack_lanes(st.contacts, st.velocities, lanes, width);
       ASSERT_GT(st.contacts.size(), 500u);
       check_packing(st.contacts, st.velocities, lanes, order != CdOrder::Slabs);
+      if (order == CdOrder::Slabs && width == 4) {
+        EXPECT_GT(dependent_batches(lanes, st.velocities), 0)
+            << "no batch whose second half depends on its first: the order of the halves is untested";
+      }
       std::printf("%s, groups of %d: %zu contacts in %zu batches, lanes %.3f full\n",
                   order == CdOrder::Slabs ? "slabs" : "colours", width, st.contacts.size(), lanes.batch.size(),
                   lanes.occupancy());
@@ -150,10 +177,19 @@ Swept sweep_in_block_order(const ContactDynamicsState& st, double relax) {
   return out;
 }
 
+LaneTerms nan_terms() {
+  LaneTerms t;
+  for (double* f : {t.dvdv, t.dvdvrr, t.dvor, t.wrr, t.wrwr, t.counted})
+    std::fill(f, f + kLanes, std::numeric_limits<double>::quiet_NaN());
+  return t;
+}
+
 Swept sweep_in_lanes(const ContactDynamicsState& st, double relax, SimdLevel level, int width) {
   Swept out{disturbed(st.velocities), st.contacts, {}, {}};
   ContactLanes lanes;
   pack_lanes(out.set, out.vel, lanes, width);
+  // a lane the checking sweep fails to write would show as NaN in the sums
+  std::fill(lanes.terms.begin(), lanes.terms.end(), nan_terms());
   for (int sweep = 0; sweep < 3; ++sweep)
     for (std::size_t blk = 0; blk + 1 < lanes.batch_start.size(); ++blk) {
       sweep_lanes(level, lanes, blk, out.vel, relax, sweep == 2);
@@ -186,6 +222,7 @@ TEST(CdContactLanes, SweepEqualsTheContactByContactSweep) {
       const Swept plain = sweep_in_block_order(st, relax);
       EXPECT_GT(*std::max_element(plain.residual.begin(), plain.residual.end()), 0.0);
       EXPECT_GT(plain.sums.active, 200u);
+      EXPECT_LT(plain.sums.active, plain.set.block_start.back()) << "some contacts are not counted (zero impulse)";
       EXPECT_GT(plain.sums.sum_dvdv, 0.0);  // the disturbance left work to do
       // velocities, impulses, check sums and each contact's DVDVRR (the focus sweeps'
       // ranking): the same bits at every level and both widths

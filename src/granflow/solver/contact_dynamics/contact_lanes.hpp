@@ -52,7 +52,8 @@ struct alignas(64) CdLanes {
 };
 
 // The check quantities (convergence_norms.hpp) of a batch's lanes at the last checking
-// sweep; counted is 1 or 0 (then every quantity is 0). Only the active lanes are written.
+// sweep; counted is 1 or 0 (then every quantity is 0). Every checking sweep writes every
+// active lane (the vector levels write whole halves or batches, unused lanes as 0).
 struct alignas(64) LaneTerms {
   double dvdv[kLanes], dvdvrr[kLanes], dvor[kLanes], wrr[kLanes], wrwr[kLanes], counted[kLanes];
 };

@@ -1,6 +1,5 @@
 #include "granflow/solver/contact_dynamics/lane_solve.hpp"
 
-#include <cassert>
 #include <cstddef>
 #include <cstdint>
 
@@ -219,7 +218,9 @@ template <bool kCheck>
 
 void sweep_lanes(SimdLevel level, ContactLanes& lanes, std::size_t block, SolverVelocities& vel, double relax,
                  bool check) {
-  assert(level != SimdLevel::avx512 || lanes.width == kLanes);
+  // Groups of four hold dependent halves, which one eight-lane step would solve at once:
+  // an AVX-512 CPU sweeps them with the AVX2 code, which goes half after half.
+  if (level == SimdLevel::avx512 && lanes.width != kLanes) level = SimdLevel::avx2;
   CdLanes* first = lanes.batch.data() + lanes.batch_start[block];
   CdLanes* last = lanes.batch.data() + lanes.batch_start[block + 1];
   LaneTerms* terms = lanes.terms.data() + lanes.batch_start[block];

@@ -20,8 +20,8 @@
 namespace granflow {
 
 // Sweeps block `block` of `lanes` (its batches in order) with relaxation ω; with `check`,
-// writes each active lane's LMGC90 check terms to lanes.terms. The avx512 level needs
-// groups of eight (pack_lanes at width 8); the others sweep either width.
+// writes each active lane's LMGC90 check terms to lanes.terms. Every level sweeps either
+// width (the avx512 level sweeps groups of four with the avx2 code).
 void sweep_lanes(SimdLevel level, ContactLanes& lanes, std::size_t block, SolverVelocities& vel, double relax,
                  bool check);
 
