@@ -31,6 +31,10 @@ struct ThreadScratch {
   std::vector<std::uint32_t> spill_end;  // 1 + the largest real grain index range t adds to (>= its row end)
   std::uint64_t split_rebuild = ~std::uint64_t{0};  // World::rebuilds the split was made for
   std::size_t split_ghosts = 0;                     // ghosts when the split was made
+  // The ghosts whose owner is a grain of range t, ascending: [ghost_start[t], ghost_start[t+1])
+  // of range_ghosts (made with the split; the fold of the spills reads them)
+  std::vector<std::uint32_t> ghost_start;
+  std::vector<std::uint32_t> range_ghosts;
   WallCandidates wall;                              // grains near a wall (neighbor/wall_candidates.hpp)
   std::vector<Vec3> wall_partial;                   // [thread][wall] force of the grains on the walls
   std::vector<ContactStats> pair_stats;             // [thread range]

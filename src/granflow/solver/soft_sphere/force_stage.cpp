@@ -127,6 +127,23 @@ constexpr double kContactCost = 5.0;
 constexpr double kNearCost = 1.0;
 constexpr double kRowCost = 4.0;
 
+// The ghosts of each range's grains (ThreadScratch::range_ghosts), each range's ascending.
+void group_ghosts_by_range(World& w) {
+  ThreadScratch& s = w.scratch;
+  const Particles& p = w.particles;
+  const std::size_t ranges = s.row_split.size() - 1;
+  const std::size_t ghosts = p.size() - p.n_real;
+  const auto range_of_grain = [&s](std::uint32_t o) {
+    return static_cast<std::size_t>(std::upper_bound(s.row_split.begin(), s.row_split.end(), o) - s.row_split.begin()) - 1;
+  };
+  s.ghost_start.assign(ranges + 1, 0);
+  for (std::size_t g = 0; g < ghosts; ++g) ++s.ghost_start[range_of_grain(p.ghost_owner[g]) + 1];
+  for (std::size_t t = 0; t < ranges; ++t) s.ghost_start[t + 1] += s.ghost_start[t];
+  s.range_ghosts.resize(ghosts);
+  std::vector<std::uint32_t> next(s.ghost_start.begin(), s.ghost_start.end() - 1);
+  for (std::size_t g = 0; g < ghosts; ++g) s.range_ghosts[next[range_of_grain(p.ghost_owner[g])]++] = static_cast<std::uint32_t>(g);
+}
+
 void split_rows(World& w, std::size_t ranges) {
   ThreadScratch& s = w.scratch;
   const Particles& p = w.particles;
@@ -172,6 +189,7 @@ void split_rows(World& w, std::size_t ranges) {
       if (list.neighbor[k] < rows) end = std::max(end, list.neighbor[k] + 1);
     s.spill_end[t] = end;
   }
+  group_ghosts_by_range(w);
   s.split_rebuild = w.rebuilds;
   s.split_ghosts = p.size() - p.n_real;
 }
@@ -181,13 +199,16 @@ RowRange range_of(const ThreadScratch& s, std::size_t t) {
 }
 
 // Adds the spill buffers to the grains of range `into`: range by range in order, each
-// range's window and then its ghosts, whose slot goes to the ghost's owner. A grain gets
-// its additions in the order of one pass over all ranges (fixed rounding), and the thread
-// of range `into` writes only its own grains.
-void fold_spills(World& w, const RowRange& into) {
+// range's window and then its ghosts (those of `into`'s grains, ascending), whose slot goes
+// to the ghost's owner. A grain gets its additions in the order of one pass over all
+// ranges (fixed rounding), and the thread of range `into` writes only its own grains.
+void fold_spills(World& w, std::size_t into_range) {
   Particles& p = w.particles;
   ThreadScratch& s = w.scratch;
-  const std::size_t ghosts = p.size() - p.n_real;
+  const RowRange into = range_of(s, into_range);
+  const std::uint32_t* ghost = s.range_ghosts.data();
+  const std::uint32_t ghosts_begin = s.ghost_start[into_range];
+  const std::uint32_t ghosts_end = s.ghost_start[into_range + 1];
   for (std::size_t t = 0; t < s.spill.size(); ++t) {
     const RowRange r = range_of(s, t);
     const ThreadSpill& sp = s.spill[t];
@@ -197,9 +218,9 @@ void fold_spills(World& w, const RowRange& into) {
       p.force[j] += sp.force[j - r.end];
       p.torque[j] += sp.torque[j - r.end];
     }
-    for (std::size_t g = 0; g < ghosts; ++g) {
+    for (std::uint32_t q = ghosts_begin; q < ghosts_end; ++q) {
+      const std::uint32_t g = ghost[q];
       const std::uint32_t o = p.ghost_owner[g];
-      if (o < into.begin || o >= into.end) continue;
       p.force[o] += sp.force[r.window + g];
       p.torque[o] += sp.torque[r.window + g];
     }
@@ -298,7 +319,7 @@ void forces_parallel(World& w, int threads) {
     Vec3* wall_force = s.wall_partial.data() + me * wall_stride(nw);
     for (std::size_t t = me; t < ranges; t += team) {
       const RowRange r = range_of(s, t);
-      fold_spills(w, r);
+      fold_spills(w, t);
       wall_contacts_of_range(w, r, wall_force, wall_stats);
     }
     s.wall_stats[me] = wall_stats;
