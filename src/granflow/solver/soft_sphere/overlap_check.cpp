@@ -184,6 +184,13 @@ struct Grains4 {
           scalars4(r + g[0], r + g[1], r + g[2], r + g[3])};
 }
 
+// Four list indices from `at`; past n (< 4) masked, so that the load stays in bounds. A full
+// half is a plain load: the masked one is the slower on Zen 1.
+[[gnu::target("avx2")]] inline __m128i load_indices(const std::uint32_t* at, std::uint32_t n, __m128i valid32) {
+  if (n == 4) return _mm_loadu_si128(reinterpret_cast<const __m128i*>(at));
+  return _mm_maskload_epi32(reinterpret_cast<const int*>(at), valid32);
+}
+
 // Entries [k, k + n) with n <= 4 into the slots from b.count; returns their touch bits.
 // Lanes past n repeat entry k (their loads stay in bounds) and never touch.
 [[gnu::target("avx2,popcnt")]] unsigned check_half_avx2(PairBatch& b, const Particles& p, ListColumns list,
@@ -191,8 +198,8 @@ struct Grains4 {
   const __m128i lane = _mm_setr_epi32(0, 1, 2, 3);
   const __m128i valid32 = _mm_cmpgt_epi32(_mm_set1_epi32(static_cast<int>(n)), lane);
   const __m256d valid = _mm256_castsi256_pd(_mm256_cvtepi32_epi64(valid32));
-  const __m128i i = _mm_maskload_epi32(reinterpret_cast<const int*>(list.first + k), valid32);
-  const __m128i j = _mm_maskload_epi32(reinterpret_cast<const int*>(list.neighbor + k), valid32);
+  const __m128i i = load_indices(list.first + k, n, valid32);
+  const __m128i j = load_indices(list.neighbor + k, n, valid32);
   // The same indices read again as scalars for the loads below: reading them back from i
   // and j (a store and four reloads) was 3 % slower a step on Zen 1, since these loads
   // run beside the vector ones while the reload waits for them.
@@ -224,7 +231,7 @@ struct Grains4 {
   put4(b.rj + m, touch, r_j);
   put4(b.i + m, touch, i);
   put4(b.j + m, touch, j);
-  put4(b.entry + m, touch, _mm_maskload_epi32(reinterpret_cast<const int*>(list.entry + k), valid32));
+  put4(b.entry + m, touch, load_indices(list.entry + k, n, valid32));
   b.count = m + static_cast<std::size_t>(_mm_popcnt_u32(touch));
   return touch;
 }
