@@ -176,9 +176,12 @@ template <bool kPlus>
 }
 
 // solve_contact() of local_solve.hpp on lanes at, …, at + 3 of the batch (`bits`: those of
-// them that hold a contact).
+// them that hold a contact). The batch, its terms and the grain records are distinct
+// objects: with __restrict the compiler may move the batch's loads across the records'
+// stores (1.9 % a step on Zen 1).
 template <bool kCheck>
-[[gnu::target("avx2")]] void solve_half(CdLanes& b, int at, unsigned bits, LaneTerms& terms, SolverGrain* grains,
+[[gnu::target("avx2")]] void solve_half(CdLanes& __restrict b, int at, unsigned bits, LaneTerms& __restrict terms,
+                                        SolverGrain* __restrict grains,
                                         __m256d relax, bool relaxed) {
   Fields gi = load_grains(grains, b.i + at);
   Fields gj = load_grains(grains, b.j + at);
