@@ -103,24 +103,13 @@ void pack_lanes(const ContactSet& set, const SolverVelocities& vel, ContactLanes
   out.terms.resize(out.batch.size());
 }
 
-// Branch-free: a lane not counted holds +0 in every quantity, and s + (+0) = s for every
-// sum s (a sum that starts at +0 is never −0), so adding it changes no bit; the maxima are
-// of non-negative quantities. A branch on `counted` mispredicted about every other contact
-// (4.6 % of a run on the reference shear cell).
 CheckSums sum_terms(const ContactLanes& lanes, std::uint32_t begin, std::uint32_t end) {
   CheckSums s;
   for (std::uint32_t k = begin; k < end; ++k) {
     const std::uint32_t code = lanes.slot[k];
     const LaneTerms& t = lanes.terms[code / kLanes];
     const std::uint32_t l = code % kLanes;
-    s.sum_dvdv += t.dvdv[l];
-    s.max_dvdv = t.dvdv[l] > s.max_dvdv ? t.dvdv[l] : s.max_dvdv;
-    s.sum_dvdvrr += t.dvdvrr[l];
-    s.max_dvdvrr = t.dvdvrr[l] > s.max_dvdvrr ? t.dvdvrr[l] : s.max_dvdvrr;
-    s.sum_dvor += t.dvor[l];
-    s.sum_wrr += t.wrr[l];
-    s.sum_wrwr += t.wrwr[l];
-    s.active += t.counted[l] != 0.0 ? 1u : 0u;
+    add(s, {t.dvdv[l], t.dvdvrr[l], t.dvor[l], t.wrr[l], t.wrwr[l], t.counted[l] != 0.0});
   }
   return s;
 }

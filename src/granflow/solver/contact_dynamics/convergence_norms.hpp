@@ -66,9 +66,12 @@ inline CheckTerms check_terms(const CdContact& c, double rn, const Vec3& rt, dou
   return t;
 }
 
-// Adds one contact's terms to the sums (nothing when it is not counted).
+// Adds one contact's terms to the sums. Without a branch: a contact not counted has +0 in
+// every quantity, and s + (+0) = s for every sum s (a sum that starts at +0 is never −0),
+// so adding it changes no bit; the maxima are of non-negative quantities. (A branch on
+// `counted` mispredicted about every other contact in sum_terms: 4.6 % of a run on the
+// reference shear cell.)
 inline void add(CheckSums& s, const CheckTerms& t) {
-  if (!t.counted) return;
   s.sum_dvdv += t.dvdv;
   s.max_dvdv = t.dvdv > s.max_dvdv ? t.dvdv : s.max_dvdv;
   s.sum_dvdvrr += t.dvdvrr;
@@ -76,7 +79,7 @@ inline void add(CheckSums& s, const CheckTerms& t) {
   s.sum_dvor += t.dvor;
   s.sum_wrr += t.wrr;
   s.sum_wrwr += t.wrwr;
-  ++s.active;
+  s.active += t.counted ? 1u : 0u;
 }
 
 // Sums b into a (sums add, maxima take the larger: order-independent up to the sums' rounding).
