@@ -111,7 +111,7 @@ Command add_bench_command(CLI::App& app) {
     }
     if (args->skin_max > 0.0) {
       if (!(args->skin_max >= w.skin && args->skin_max < 1.0 && args->rebuild_steps >= 1 &&
-            w.domain.lx > 2.0 * neighbor_cutoff(w.particles, args->skin_max)))
+            period_clears_reach(w.particles, w.domain.lx, args->skin_max)))
         throw InputError("bench --skin-max",
                          fmt::format("must be in [the skin ({}), 1), with --rebuild-steps >= 1 and the period ({}) "
                                      "above twice the neighbour reach at skin_max",

@@ -21,6 +21,11 @@ namespace granflow {
 // Reach of the neighbour search, 2 r_max + skin over the real grains: the list's cell
 // edge and the depth of the ghost layer. Ghosts copy real radii, so they change nothing.
 double neighbor_cutoff(const Particles& p, double skin);
+// Whether a period lx keeps every grain's periodic images beyond its neighbour reach at
+// `skin` on both sides (lx > 2 neighbor_cutoff), so that no grain meets its own image.
+inline bool period_clears_reach(const Particles& p, double lx, double skin) {
+  return lx > 2.0 * neighbor_cutoff(p, skin);
+}
 
 struct VerletList {
   std::vector<std::uint32_t> row_start;  // size n_real + 1

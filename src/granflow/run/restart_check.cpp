@@ -81,7 +81,7 @@ void check_restart_matches(const SimulationSpec& spec, const World& w, const std
   }
   if (spec.neighbor.skin_max > spec.neighbor.skin) {
     // a LAMMPS-data world's period was checked against the skins of the config it started with
-    if (!(w.domain.lx > 2.0 * neighbor_cutoff(w.particles, spec.neighbor.skin_max)))
+    if (!period_clears_reach(w.particles, w.domain.lx, spec.neighbor.skin_max))
       throw InputError("neighbor.skin_max", fmt::format("{} is too large for the checkpoint's period {}: a grain would "
                                                         "see its own periodic image",
                                                         spec.neighbor.skin_max, w.domain.lx));
