@@ -111,21 +111,27 @@ INSTANTIATE_TEST_SUITE_P(EqualAndUnequalSizes, HeadOnCollision,
                                            Case{1.0, 0.5, 0.5}, Case{0.3, 0.4, 0.6}, Case{0.5, 0.4, 0.6},
                                            Case{0.88, 0.4, 0.6}, Case{1.0, 0.4, 0.6}));
 
-// The run's own time steps: dt = t_c / 50 (run.dt_divisor's default) and t_c / 25 (the
-// quick reproduce runs, examples/paper/quick_*.toml). The first-order error in dt / t_c of
-// the comment above shifts e_n by (measured, equal grains) at 50 and 25 steps per contact:
-//   e_n = 0.88: -5.6e-4 and -9.2e-4;   e_n = 0.1: -4.2e-3 and -2.6e-2 (e = 0.074).
-// So the quick runs' chute keeps e_n = 0.88 to 0.1 %, and the shear cell's "small" e_n = 0.1
-// becomes 0.074. The bounds hold those numbers with a margin of about 1.5, so a change of
-// the integrator that makes coarse steps worse fails here.
+// The run's own time steps: dt = t_c / 50 (run.dt_divisor's default), t_c / 25 (the quick
+// reproduce chutes, examples/paper/quick_chute.toml) and t_c / 20 (the quick shear cells,
+// quick_shear_cell.toml). The first-order error in dt / t_c of the comment above shifts e_n
+// by (measured, equal grains) at 50, 25 and 20 steps per contact:
+//   e_n = 0.88: -5.6e-4, -9.2e-4 and -1.4e-3;   e_n = 0.1: -4.2e-3, -2.6e-2 and -3.2e-2.
+// So the quick chutes keep e_n = 0.88 to 0.1 %, and the shear cell's "small" e_n = 0.1
+// becomes 0.074 at t_c / 25 and 0.068 at t_c / 20 (all stand in for the paper's e = 0).
+// The bounds hold those numbers with a margin of about 1.5, so a change of the integrator
+// that makes coarse steps worse fails here.
 TEST(HeadOnCollision, CoarseRunTimeStepsKeepTheRestitutionNearItsValue) {
-  for (const double en : {0.88, 0.1}) {
-    for (const int steps : {50, 25}) {
-      const HeadOn h = head_on(en, 0.5, 0.5, steps);
-      std::cout << std::setprecision(6) << "e_n " << en << " at t_c/" << steps << ": e measured " << h.restitution
+  struct Bound {
+    int steps;
+    double elastic;  // bound on |e - e_n| at e_n = 0.88
+    double damped;   // the same at e_n = 0.1
+  };
+  for (const Bound b : {Bound{50, 1.5e-3, 6.5e-3}, Bound{25, 1.5e-3, 4.0e-2}, Bound{20, 2.1e-3, 4.8e-2}}) {
+    for (const double en : {0.88, 0.1}) {
+      const HeadOn h = head_on(en, 0.5, 0.5, b.steps);
+      std::cout << std::setprecision(6) << "e_n " << en << " at t_c/" << b.steps << ": e measured " << h.restitution
                 << " (" << h.restitution - en << ")\n";
-      const double bound = en > 0.5 ? 1.5e-3 : (steps == 50 ? 6.5e-3 : 4.0e-2);
-      EXPECT_NEAR(h.restitution, en, bound) << "t_c/" << steps;
+      EXPECT_NEAR(h.restitution, en, en > 0.5 ? b.elastic : b.damped) << "t_c/" << b.steps;
       EXPECT_LT(h.restitution, en) << "the discrete dashpot dissipates more than the continuous one";
     }
   }
