@@ -118,7 +118,7 @@ INSTANTIATE_TEST_SUITE_P(EqualAndUnequalSizes, HeadOnCollision,
 //   e_n = 0.88: -5.6e-4, -9.2e-4 and -1.4e-3;   e_n = 0.1: -4.2e-3, -2.6e-2 and -3.2e-2.
 // So the quick chutes keep e_n = 0.88 to 0.1 %, and the shear cell's "small" e_n = 0.1
 // becomes 0.074 at t_c / 25 and 0.068 at t_c / 20 (all stand in for the paper's e = 0).
-// The bounds hold those numbers with a margin of about 1.5, so a change of the integrator
+// The bounds hold those numbers with a margin of 1.5 or more, so a change of the integrator
 // that makes coarse steps worse fails here.
 TEST(HeadOnCollision, CoarseRunTimeStepsKeepTheRestitutionNearItsValue) {
   struct Bound {
