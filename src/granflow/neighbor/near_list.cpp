@@ -20,6 +20,7 @@ bool near_outdated(const NearList& near, const VerletList& list, double near_ski
 // out. The same near list on any number of threads.
 void choose_near(NearList& near, VerletList& list, const Particles& p, const std::vector<Vec3>& list_ref,
                  double near_skin, double list_skin, double requested, int threads) {
+  store_springs(near, list);
   const bool all = near_keeps_all(near_skin, list_skin);
   const std::size_t rows = list.num_rows();
   const auto n_rows = static_cast<std::ptrdiff_t>(rows);
@@ -51,6 +52,10 @@ void choose_near(NearList& near, VerletList& list, const Particles& p, const std
   }
   near.touched.reserve(list.num_entries());
   near.touched.resize(total);
+  near.shear.reserve(list.num_entries());
+  near.shear.resize(total);
+  near.slot.reserve(list.num_entries());
+  near.slot.resize(total);
 #pragma omp parallel for schedule(static) num_threads(team)
   for (std::ptrdiff_t r = 0; r < n_rows; ++r) {
     const auto i = static_cast<std::uint32_t>(r);
@@ -62,6 +67,8 @@ void choose_near(NearList& near, VerletList& list, const Particles& p, const std
       near.entry[q] = k;
       // by the bits: a spring of -0 components is flagged too, so it is zeroed as before
       near.touched[q] = std::memcmp(&list.shear[k], &kZero, sizeof(Vec3)) == 0 ? 0 : 1;
+      near.shear[q] = list.shear[k];
+      near.slot[q] = q;
       ++q;
     }
   }
@@ -73,6 +80,19 @@ void choose_near(NearList& near, VerletList& list, const Particles& p, const std
   near.skin = near_skin;
   near.requested = requested;
   ++near.choices;
+}
+
+void store_springs(NearList& near, VerletList& list) {
+  if (!near.springs_ahead) return;
+  for (std::size_t q = 0; q < near.num_entries(); ++q) list.shear[near.entry[q]] = near.shear[q];
+  near.springs_ahead = false;
+}
+
+void gather_damping(NearList& near, const std::vector<double>& gamma_n) {
+  near.gamma_n.reserve(near.entry.capacity());
+  near.gamma_n.resize(near.num_entries());
+  for (std::size_t q = 0; q < near.num_entries(); ++q) near.gamma_n[q] = gamma_n[near.entry[q]];
+  near.gamma_choice = near.choices;
 }
 
 }  // namespace granflow

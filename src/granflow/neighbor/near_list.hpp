@@ -13,8 +13,17 @@
 // eight at a time across rows (one row holds ~2.5 near entries, so a chunk per row would
 // leave most of its lanes empty). It finds the same contacts in the same order as over the
 // whole list, so every force, sum and spring is the same bit for bit. A pair left out is
-// apart when chosen; its spring is zeroed then, as the check would have zeroed it. The
-// springs stay in the Verlet list (VerletList::shear), reached through `entry`.
+// apart when chosen; its spring is zeroed then, as the check would have zeroed it.
+//
+// The near entries' springs and dashpot coefficients are copied beside them at the choice,
+// and the pair loop reads and writes these copies: the Verlet list holds 1.7 entries for
+// each near one, so its arrays, read through `entry`, brought ~1.7 times the bytes per
+// grain into cache, and beyond the last-level cache they come from memory every step
+// (docs/performance.md, "The springs beside the near list"). While the loop runs the
+// copies are ahead of VerletList::shear; store_springs writes them back, which the step
+// loop does before a list build or a new choice and at the end of each run of steps, so
+// whatever reads VerletList::shear outside the loop (checkpoints, the history of a
+// rebuild) finds it current.
 //
 // `touched` flags each near entry whose spring may be nonzero: it was in contact at the
 // last check (or had a spring when chosen). The check zeroes a spring only when a flagged
@@ -36,6 +45,12 @@ struct NearList {
   std::vector<std::uint32_t> neighbor;   // grain j of each near entry (list.neighbor[entry])
   std::vector<std::uint32_t> entry;      // its index in the Verlet list, where its spring is
   std::vector<std::uint8_t> touched;     // 1: its spring may be nonzero (see above)
+  std::vector<Vec3> shear;               // its spring (a copy of VerletList::shear[entry], see above)
+  std::vector<double> gamma_n;           // its pair's dashpot coefficient (PairDamping::gamma_n[entry])
+  std::vector<std::uint32_t> slot;       // 0, 1, 2, …: the pair loop's entry column, so that it
+                                         // reaches shear and gamma_n here by near index
+  bool springs_ahead = false;            // shear holds newer springs than VerletList::shear
+  std::uint64_t gamma_choice = ~std::uint64_t{0};  // `choices` when gamma_n was gathered
   std::vector<std::uint8_t> keep;        // scratch of the choice, per Verlet-list entry: 1 if kept
   std::vector<Vec3> ref_pos;             // real grains' positions when it was chosen
   // largest distance of a grain's ref_pos from its position at the list's build, <d>: while
@@ -64,5 +79,11 @@ bool near_outdated(const NearList& near, const VerletList& list, double near_ski
 // solver/soft_sphere/neighbor_update.cpp).
 void choose_near(NearList& near, VerletList& list, const Particles& p, const std::vector<Vec3>& list_ref,
                  double near_skin, double list_skin, double requested, int threads = 1);
+
+// Writes the near entries' springs back into list.shear if they are ahead of it.
+void store_springs(NearList& near, VerletList& list);
+
+// Copies the near entries' dashpot coefficients from the Verlet list's (PairDamping::gamma_n).
+void gather_damping(NearList& near, const std::vector<double>& gamma_n);
 
 }  // namespace granflow

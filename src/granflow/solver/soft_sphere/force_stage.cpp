@@ -95,8 +95,8 @@ void pair_rows(World& w, const RowRange& r, ThreadSpill& spill, ContactStats& st
   const bool small = 3 * p.size() < (std::size_t{1} << 31);
   const SimdLevel simd = small ? w.simd : SimdLevel::scalar;
   NearList& near = w.near;
-  const ListColumns list{near.first.data(), near.neighbor.data(), near.entry.data(), near.touched.data(),
-                         w.list.shear.data(), w.pair_damping.gamma_n.data()};
+  const ListColumns list{near.first.data(), near.neighbor.data(), near.slot.data(), near.touched.data(),
+                         near.shear.data(), near.gamma_n.data()};
   const ReactionSink sink{w.particles.force.data(), w.particles.torque.data(), spill.force.data(),
                           spill.torque.data(), r, static_cast<std::uint32_t>(p.n_real)};
   const std::uint32_t end = near.row_start[r.end];
@@ -328,9 +328,10 @@ void forces_parallel(World& w, int threads) {
 
 }  // namespace
 
-void compute_forces(World& w) {
+void step_forces(World& w) {
   if (near_outdated(w.near, w.list, w.near_skin)) choose_near(w);
-  refresh_pair_damping(w);
+  if (refresh_pair_damping(w) || w.near.gamma_choice != w.near.choices) gather_damping(w.near, w.pair_damping.gamma_n);
+  w.near.springs_ahead = true;
   const int threads = stage_threads(w.particles.n_real);
   forces_parallel(w, threads);
   const ThreadScratch& s = w.scratch;
@@ -342,6 +343,11 @@ void compute_forces(World& w) {
     for (std::size_t q = 0; q < nw; ++q) w.wall_force[q] += s.wall_partial[t * wall_stride(nw) + q];
     merge(w.stats, s.wall_stats[t]);
   }
+}
+
+void compute_forces(World& w) {
+  step_forces(w);
+  store_springs(w.near, w.list);
 }
 
 }  // namespace granflow

@@ -5,6 +5,9 @@
 
 namespace granflow {
 
+// The forces of the current state. step_forces, the step loop's, leaves the near entries'
+// springs ahead of the Verlet list's (neighbor/near_list.hpp); compute_forces writes them back.
 void compute_forces(World& w);
+void step_forces(World& w);
 
 }  // namespace granflow

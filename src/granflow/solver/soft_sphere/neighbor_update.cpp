@@ -132,6 +132,7 @@ void choose_near(World& w) {
 
 void rebuild_neighbors(World& w) {
   Particles& p = w.particles;
+  store_springs(w.near, w.list);
   const std::vector<HistoryRecord> history = collect_history(w.list, p, HistoryOrder::list, stage_threads(p.n_real));
   w.skin = next_skin(w);
   p.clear_ghosts();

@@ -4,13 +4,13 @@
 
 namespace granflow {
 
-void refresh_pair_damping(World& w) {
+bool refresh_pair_damping(World& w) {
   PairDamping& d = w.pair_damping;
   const VerletList& list = w.list;
   const SpringDashpot& law = w.contact.normal;
   if (d.list_build == list.builds && d.gamma_n.size() == list.num_entries() && d.kn == law.kn &&
       d.damping_factor == law.damping_factor)
-    return;
+    return false;
   const Particles& p = w.particles;
   d.gamma_n.resize(list.num_entries());
   const auto rows = static_cast<std::ptrdiff_t>(list.num_rows());
@@ -22,6 +22,7 @@ void refresh_pair_damping(World& w) {
   d.list_build = list.builds;
   d.kn = law.kn;
   d.damping_factor = law.damping_factor;
+  return true;
 }
 
 }  // namespace granflow

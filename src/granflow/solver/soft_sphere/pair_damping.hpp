@@ -14,7 +14,7 @@
 namespace granflow {
 
 // Brings w.pair_damping up to date with w.list and w.contact.normal (threads as the
-// force stage).
-void refresh_pair_damping(World& w);
+// force stage); true when it computed them again.
+bool refresh_pair_damping(World& w);
 
 }  // namespace granflow

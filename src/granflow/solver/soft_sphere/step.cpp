@@ -29,7 +29,7 @@ namespace {
 // first half-kick and drift as well.
 void finish_step(World& w, const SafetyLimits& limits, bool fuse) {
   update_neighbors(w);
-  compute_forces(w);
+  step_forces(w);
   sum_body_forces(w);
   const KinematicsCheck kin = fuse ? half_kick_and_next_drift(w) : half_kick(w);
   w.max_speed = std::sqrt(kin.max_speed2);
@@ -40,20 +40,35 @@ void finish_step(World& w, const SafetyLimits& limits, bool fuse) {
 
 }  // namespace
 
+// The step loop keeps the near entries' springs beside the near list; whatever reads the
+// Verlet list's after a run of steps finds them written back (neighbor/near_list.hpp).
+// On a blow-up too: the checkpoint of the guard reads them.
 void step(World& w, const SafetyLimits& limits) {
   half_kick_and_drift(w);
-  finish_step(w, limits, false);
+  try {
+    finish_step(w, limits, false);
+  } catch (...) {
+    store_springs(w.near, w.list);
+    throw;
+  }
+  store_springs(w.near, w.list);
 }
 
 void steps(World& w, std::uint64_t n, const SafetyLimits& limits) {
   if (n == 0) return;
   const bool fuse = w.bodies.empty();
   half_kick_and_drift(w);
-  for (std::uint64_t k = 1; k < n; ++k) {
-    finish_step(w, limits, fuse);
-    if (!fuse) half_kick_and_drift(w);
+  try {
+    for (std::uint64_t k = 1; k < n; ++k) {
+      finish_step(w, limits, fuse);
+      if (!fuse) half_kick_and_drift(w);
+    }
+    finish_step(w, limits, false);
+  } catch (...) {
+    store_springs(w.near, w.list);
+    throw;
   }
-  finish_step(w, limits, false);
+  store_springs(w.near, w.list);
 }
 
 }  // namespace granflow
