@@ -40,10 +40,6 @@ void check_scalar(PairBatch& b, const Particles& p, ListColumns list, std::uint3
   _mm512_storeu_pd(slots, _mm512_maskz_compress_pd(touch, v));
 }
 
-[[gnu::target("avx512f,avx512vl")]] inline __m512d gather(__mmask8 valid, __m256i index, const double* base) {
-  return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), valid, index, base, 8);
-}
-
 // The flags of entries [k, k + n) as bits 0..n-1, then `touch` written in their place, one
 // byte at a time.
 unsigned swap_flags_bytewise(std::uint8_t* flags, std::uint32_t n, unsigned touch) {
@@ -71,46 +67,6 @@ unsigned swap_flags_bytewise(std::uint8_t* flags, std::uint32_t n, unsigned touc
 void zero_broken(ListColumns list, std::uint32_t k, unsigned was, unsigned touch, unsigned valid) {
   for (unsigned broke = was & ~touch & valid; broke != 0; broke &= broke - 1)
     list.shear[list.entry[k + static_cast<unsigned>(__builtin_ctz(broke))]] = {};
-}
-
-// The same for the chunk's 8 entries at once. Lane l is near entry k + l; the positions are
-// gathered as doubles 3 i, 3 i + 1, 3 i + 2 (and the same for j) of the Vec3 array. The
-// touching lanes go to slots [count, count + 8) by a register compress and a plain store
-// (the memory form of compress is slow on some CPUs); only the first popcount(touch) of
-// them are kept.
-[[gnu::target("avx512f,avx512vl,bmi2,popcnt")]] void check_avx512(PairBatch& b, const Particles& p, ListColumns list,
-                                                                   std::uint32_t k, std::uint32_t n) {
-  const auto valid = static_cast<__mmask8>((1u << n) - 1u);
-  const __m256i i = _mm256_maskz_loadu_epi32(valid, list.first + k);
-  const __m256i j = _mm256_maskz_loadu_epi32(valid, list.neighbor + k);
-  const __m256i i3 = _mm256_add_epi32(i, _mm256_add_epi32(i, i));
-  const __m256i j3 = _mm256_add_epi32(j, _mm256_add_epi32(j, j));
-  const auto* xyz = reinterpret_cast<const double*>(p.pos.data());
-  const __m512d dx = _mm512_sub_pd(gather(valid, i3, xyz), gather(valid, j3, xyz));
-  const __m512d dy = _mm512_sub_pd(gather(valid, i3, xyz + 1), gather(valid, j3, xyz + 1));
-  const __m512d dz = _mm512_sub_pd(gather(valid, i3, xyz + 2), gather(valid, j3, xyz + 2));
-  const __m512d r_i = gather(valid, i, p.radius.data());
-  const __m512d r_j = gather(valid, j, p.radius.data());
-  const __m512d rsum = _mm512_add_pd(r_i, r_j);
-  const __m512d dist2 =
-      _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
-  // Not (|d|² >= rsum²), unordered true: the scalar test's complement, NaN included.
-  const __mmask8 touch = _mm512_mask_cmp_pd_mask(valid, dist2, _mm512_mul_pd(rsum, rsum), _CMP_NGE_UQ);
-
-  const std::size_t m = b.count;
-  put(b.dx + m, touch, dx);
-  put(b.dy + m, touch, dy);
-  put(b.dz + m, touch, dz);
-  put(b.dist2 + m, touch, dist2);
-  put(b.ri + m, touch, r_i);
-  put(b.rj + m, touch, r_j);
-  const __m256i entry = _mm256_maskz_loadu_epi32(valid, list.entry + k);
-  _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.i + m), _mm256_maskz_compress_epi32(touch, i));
-  _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.j + m), _mm256_maskz_compress_epi32(touch, j));
-  _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.entry + m), _mm256_maskz_compress_epi32(touch, entry));
-  b.count = m + static_cast<std::size_t>(_mm_popcnt_u32(touch));
-
-  zero_broken(list, k, swap_flags(list.touched + k, n, touch), touch, valid);
 }
 
 // ---- AVX2: the chunk as two halves of four entries -------------------------------------
@@ -258,6 +214,61 @@ constexpr FlagBytes kFlagBytes = make_flag_bytes();
   const auto was = static_cast<unsigned>(_mm_movemask_epi8(_mm_cmpgt_epi8(bytes, _mm_setzero_si128()))) & 0xFFu;
   std::memcpy(flags, &kFlagBytes.of[touch], sizeof(std::uint64_t));
   return was;
+}
+
+// The same for the chunk's 8 entries at once. Lane l is near entry k + l. The positions
+// and radii are loaded as the AVX2 level loads them, four grains at a time (load_grains4),
+// and joined into 8-lane vectors: on Zen 5 that check ran 4-7 % faster a step than one
+// with eight gathers (vgatherdpd) of x, y, z and r for i and for j (docs/performance.md,
+// "The check without gathers on Zen 5"). Lanes past n repeat entry k (in bounds) and are
+// masked. The touching lanes go to slots [count, count + 8) by a register compress and a
+// plain store (the memory form of compress is slow on some CPUs); only the first
+// popcount(touch) of them are kept.
+[[gnu::target("avx512f,avx512vl,avx2,bmi2,popcnt")]] inline __m512d join(__m256d lo, __m256d hi) {
+  // the masked form: the plain one's undefined source trips g++ 12's -Wuninitialized
+  const __m512d wide = _mm512_castpd256_pd512(lo);
+  return _mm512_mask_insertf64x4(wide, 0xFF, wide, hi, 1);
+}
+
+[[gnu::target("avx512f,avx512vl,avx2,bmi2,popcnt")]] void check_avx512(PairBatch& b, const Particles& p, ListColumns list,
+                                                                        std::uint32_t k, std::uint32_t n) {
+  const auto valid = static_cast<__mmask8>((1u << n) - 1u);
+  const __m256i i = _mm256_maskz_loadu_epi32(valid, list.first + k);
+  const __m256i j = _mm256_maskz_loadu_epi32(valid, list.neighbor + k);
+  // The indices again as scalars for the loads (as check_half_avx2 reads them).
+  std::uint32_t gi[2][4], gj[2][4];
+  for (std::uint32_t l = 0; l < 8; ++l) {
+    const std::uint32_t q = k + (l < n ? l : 0);
+    gi[l / 4][l % 4] = list.first[q];
+    gj[l / 4][l % 4] = list.neighbor[q];
+  }
+  const Grains4 a0 = load_grains4(p, gi[0]), a1 = load_grains4(p, gi[1]);
+  const Grains4 c0 = load_grains4(p, gj[0]), c1 = load_grains4(p, gj[1]);
+  const __m512d dx = _mm512_sub_pd(join(a0.x, a1.x), join(c0.x, c1.x));
+  const __m512d dy = _mm512_sub_pd(join(a0.y, a1.y), join(c0.y, c1.y));
+  const __m512d dz = _mm512_sub_pd(join(a0.z, a1.z), join(c0.z, c1.z));
+  const __m512d r_i = join(a0.r, a1.r);
+  const __m512d r_j = join(c0.r, c1.r);
+  const __m512d rsum = _mm512_add_pd(r_i, r_j);
+  const __m512d dist2 =
+      _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
+  // Not (|d|² >= rsum²), unordered true: the scalar test's complement, NaN included.
+  const __mmask8 touch = _mm512_mask_cmp_pd_mask(valid, dist2, _mm512_mul_pd(rsum, rsum), _CMP_NGE_UQ);
+
+  const std::size_t m = b.count;
+  put(b.dx + m, touch, dx);
+  put(b.dy + m, touch, dy);
+  put(b.dz + m, touch, dz);
+  put(b.dist2 + m, touch, dist2);
+  put(b.ri + m, touch, r_i);
+  put(b.rj + m, touch, r_j);
+  const __m256i entry = _mm256_maskz_loadu_epi32(valid, list.entry + k);
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.i + m), _mm256_maskz_compress_epi32(touch, i));
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.j + m), _mm256_maskz_compress_epi32(touch, j));
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.entry + m), _mm256_maskz_compress_epi32(touch, entry));
+  b.count = m + static_cast<std::size_t>(_mm_popcnt_u32(touch));
+
+  zero_broken(list, k, swap_flags(list.touched + k, n, touch), touch, valid);
 }
 
 void check_avx2(PairBatch& b, const Particles& p, ListColumns list, std::uint32_t k, std::uint32_t n) {
