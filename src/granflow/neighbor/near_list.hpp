@@ -19,7 +19,7 @@
 // and the pair loop reads and writes these copies: the Verlet list holds 1.7 entries for
 // each near one, so its arrays, read through `entry`, brought ~1.7 times the bytes per
 // grain into cache, and beyond the last-level cache they come from memory every step
-// (docs/performance.md, "The springs beside the near list"). While the loop runs the
+// (docs/performance.md, "On Zen 5, twelfth session"). While the loop runs the
 // copies are ahead of VerletList::shear; store_springs writes them back, which the step
 // loop does before a list build or a new choice and at the end of each run of steps, so
 // whatever reads VerletList::shear outside the loop (checkpoints, the history of a

@@ -14,8 +14,9 @@
 // operations (the same subtractions, |d|² = (dx dx + dy dy) + dz dz, no FMA, a NaN
 // distance counted as touching), so the batch, hence every force, is bit-identical:
 // - scalar: entry by entry, a branch per entry;
-// - avx512: the chunk's 8 entries at once: masked gathers of x_i, x_j, r_i and r_j, one
-//   compare into a lane mask, the touching lanes' d, |d|², radii, i, j and e compressed
+// - avx512: the chunk's 8 entries at once: x_i, x_j, r_i and r_j loaded as the avx2
+//   level loads them, four grains at a time, and joined into 8 lanes (faster than gathers
+//   on Zen 5), one compare into a lane mask, the touching lanes' d, |d|², radii, i, j and e compressed
 //   into the batch, the flags read and written as 8 bytes, and the springs of the lanes
 //   that broke since the last check zeroed one by one (few lanes break in a step).
 // - avx2: the same in two halves of four lanes, with the positions and radii loaded
