@@ -91,9 +91,6 @@ void pair_rows(World& w, const RowRange& r, ThreadSpill& spill, ContactStats& st
   ContactStats stats;  // on the stack: adjacent per-thread slots would share a cache line
   PairBatch batch;     // on the stack, ~16.6 KB: nothing allocated per step
   const Particles& p = w.particles;
-  // The AVX-512 check gathers with 32-bit indices 3 j: beyond that (~700 M grains) the check is scalar.
-  const bool small = 3 * p.size() < (std::size_t{1} << 31);
-  const SimdLevel simd = small ? w.simd : SimdLevel::scalar;
   NearList& near = w.near;
   const ListColumns list{near.first.data(), near.neighbor.data(), near.slot.data(), near.touched.data(),
                          near.shear.data(), near.gamma_n.data()};
@@ -102,7 +99,7 @@ void pair_rows(World& w, const RowRange& r, ThreadSpill& spill, ContactStats& st
   const std::uint32_t end = near.row_start[r.end];
   for (std::uint32_t k = near.row_start[r.begin]; k < end; k += kCheckChunk) {
     if (batch.count > PairBatch::kSlots - kCheckChunk) flush(batch, w, sink, list.shear, stats);
-    check_chunk(simd, batch, p, list, k, std::min(kCheckChunk, end - k));
+    check_chunk(w.simd, batch, p, list, k, std::min(kCheckChunk, end - k));
   }
   flush(batch, w, sink, list.shear, stats);
   merge(stats_out, stats);

@@ -146,6 +146,8 @@ void rebuild_neighbors(World& w) {
 
 void rebuild_from_reference(World& w, const std::vector<HistoryRecord>& history) {
   Particles& p = w.particles;
+  // `history` is the springs' truth: copies the near list may hold are of another list.
+  w.near.springs_ahead = false;
   // The fastest grain's speed, as the last step's check found it (it sizes the next skin).
   // At step 0 no step has checked yet, and a fresh run starts from 0.
   double v2 = 0.0;

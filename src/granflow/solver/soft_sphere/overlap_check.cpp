@@ -220,7 +220,7 @@ constexpr FlagBytes kFlagBytes = make_flag_bytes();
 // and radii are loaded as the AVX2 level loads them, four grains at a time (load_grains4),
 // and joined into 8-lane vectors: on Zen 5 that check ran 4-7 % faster a step than one
 // with eight gathers (vgatherdpd) of x, y, z and r for i and for j (docs/performance.md,
-// "The check without gathers on Zen 5"). Lanes past n repeat entry k (in bounds) and are
+// "On Zen 5, twelfth session"). Lanes past n repeat entry k (in bounds) and are
 // masked. The touching lanes go to slots [count, count + 8) by a register compress and a
 // plain store (the memory form of compress is slow on some CPUs); only the first
 // popcount(touch) of them are kept.

@@ -51,8 +51,6 @@ struct ListColumns {
 };
 
 // Checks near entries [k, k + n) (1 <= n <= kCheckChunk) and gathers the touching ones.
-// The avx512 level needs 3 × p.size() < 2³¹ (its gathers use 32-bit indices); pair_rows
-// uses the scalar level beyond.
 void check_chunk(SimdLevel level, PairBatch& b, const Particles& p, ListColumns list, std::uint32_t k,
                  std::uint32_t n);
 
