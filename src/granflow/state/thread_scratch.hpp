@@ -14,6 +14,7 @@
 
 #include "granflow/core/vec3.hpp"
 #include "granflow/neighbor/wall_candidates.hpp"
+#include "granflow/state/kinematics_check.hpp"
 
 namespace granflow {
 
@@ -39,6 +40,7 @@ struct ThreadScratch {
   std::vector<Vec3> wall_partial;                   // [thread][wall] force of the grains on the walls
   std::vector<ContactStats> pair_stats;             // [thread range]
   std::vector<ContactStats> wall_stats;             // [thread]
+  std::vector<KinematicsCheck> kick_checks;         // [thread] what its share of a kick saw
 };
 
 }  // namespace granflow

@@ -52,17 +52,20 @@ void merge(KinematicsCheck& into, const KinematicsCheck& c) {
     into.fastest_grain = c.fastest_grain;
   }
 }
-// Called by every thread of a parallel region with its check: merged in thread order
-// (iteration t is thread t's, run in order), deterministic, and no per-step buffer of the
-// threads' checks. The shares are contiguous and in order, so the merge names the grain a
-// single pass would (the first of the fastest).
-void merge_in_thread_order(KinematicsCheck& all, const KinematicsCheck& c) {
-  const int team = omp_get_num_threads();
-#pragma omp for ordered schedule(static, 1)
-  for (int t = 0; t < team; ++t) {
-#pragma omp ordered
-    merge(all, c);
-  }
+// The threads' checks of a kick, merged in thread order after its region: deterministic,
+// and the shares are contiguous and in order, so the merge names the grain a single pass
+// would (the first of the fastest). A slot per thread in the scratch instead of an ordered
+// merge inside the region: on Zen 5 that merge and its barrier made the kick pass on two
+// threads of 15 194 grains 1.2x faster than on one, not 2x (docs/performance.md).
+std::vector<KinematicsCheck>& kick_slots(World& w, int threads) {
+  w.scratch.kick_checks.assign(static_cast<std::size_t>(threads), KinematicsCheck{});
+  return w.scratch.kick_checks;
+}
+
+KinematicsCheck merged(const std::vector<KinematicsCheck>& slots) {
+  KinematicsCheck all;
+  for (const KinematicsCheck& c : slots) merge(all, c);
+  return all;
 }
 }  // namespace
 
@@ -86,8 +89,9 @@ KinematicsCheck half_kick(World& w) {
   Particles& p = w.particles;
   const double h = 0.5 * w.dt;
   kick_bodies(w, h);
-  KinematicsCheck all;
-#pragma omp parallel num_threads(stage_threads(p.n_real))
+  const int threads = stage_threads(p.n_real);
+  std::vector<KinematicsCheck>& slots = kick_slots(w, threads);
+#pragma omp parallel num_threads(threads)
   {
     KinematicsCheck c;  // thread-local: adjacent slots would share a cache line
     const GrainRange g = grain_share(w.scratch, p.n_real, omp_get_thread_num(), omp_get_num_threads());
@@ -96,9 +100,9 @@ KinematicsCheck half_kick(World& w) {
       p.omega[i] += (h * p.inv_inertia[i]) * p.torque[i];
       inspect(c, p, i);
     }
-    merge_in_thread_order(all, c);
+    slots[static_cast<std::size_t>(omp_get_thread_num())] = c;
   }
-  return all;
+  return merged(slots);
 }
 
 KinematicsCheck half_kick_and_next_drift(World& w) {
@@ -106,8 +110,9 @@ KinematicsCheck half_kick_and_next_drift(World& w) {
   Particles& p = w.particles;
   const double h = 0.5 * w.dt;
   const double dt = w.dt;
-  KinematicsCheck all;
-#pragma omp parallel num_threads(stage_threads(p.n_real))
+  const int threads = stage_threads(p.n_real);
+  std::vector<KinematicsCheck>& slots = kick_slots(w, threads);
+#pragma omp parallel num_threads(threads)
   {
     KinematicsCheck c;
     const GrainRange g = grain_share(w.scratch, p.n_real, omp_get_thread_num(), omp_get_num_threads());
@@ -127,9 +132,9 @@ KinematicsCheck half_kick_and_next_drift(World& w) {
       p.omega[i] = w_i;
       p.pos[i] = x;
     }
-    merge_in_thread_order(all, c);
+    slots[static_cast<std::size_t>(omp_get_thread_num())] = c;
   }
-  return all;
+  return merged(slots);
 }
 
 }  // namespace granflow

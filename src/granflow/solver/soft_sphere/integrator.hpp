@@ -15,17 +15,10 @@
 // their force F(t+dt) must be summed (sum_body_forces) before the second half-kick.
 #include <cstdint>
 
+#include "granflow/state/kinematics_check.hpp"
 #include "granflow/state/world.hpp"
 
 namespace granflow {
-
-// What the second half-kick saw: the fastest grain, for the blow-up guard.
-struct KinematicsCheck {
-  double max_speed2 = 0;     // (sqrt(g<d>))^2
-  std::uint32_t fastest_grain = 0;  // id
-  double min_radius = 1e300;  // smallest real grain (the overlap limit is a fraction of it)
-  bool finite = true;        // false when a velocity or position is NaN/inf
-};
 
 void half_kick_and_drift(World& w);
 KinematicsCheck half_kick(World& w);
