@@ -79,6 +79,7 @@ void choose_near(NearList& near, VerletList& list, const Particles& p, const std
   near.list_build = list.builds;
   near.skin = near_skin;
   near.requested = requested;
+  near.moved = -1;
   ++near.choices;
 }
 

@@ -61,9 +61,18 @@ struct NearList {
   double skin = 0;                       // the near skin it was chosen with
   double requested = 0;                  // the configured near skin at the choice (World::near_skin)
   std::uint64_t choices = 0;             // times chosen (a performance counter, not state)
+  // Whether some real grain is farther than near_moved_limit2 from ref_pos, as the fused
+  // kick and drift found for the positions it wrote (solver/soft_sphere/integrator.cpp):
+  // 1 or 0, -1 unknown. The next displacement test reads it instead of a pass over the
+  // positions of its own, and forgets it; a choice or any other motion leaves it -1.
+  int moved = -1;
 
   std::size_t num_entries() const { return neighbor.size(); }
 };
+
+// The squared distance from ref_pos beyond which a grain has outdated a near list of skin
+// near_skin: (near_skin/2)², less a relative margin of 1e-12 for the rounding of distances.
+inline double near_moved_limit2(double near_skin) { return 0.25 * near_skin * near_skin * (1.0 - 1e-12); }
 
 // True when `near_skin` keeps every entry of a list of skin `list_skin`.
 inline bool near_keeps_all(double near_skin, double list_skin) { return near_skin <= 0.0 || near_skin >= list_skin; }

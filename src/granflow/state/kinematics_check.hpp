@@ -10,6 +10,7 @@ struct KinematicsCheck {
   std::uint32_t fastest_grain = 0;  // id
   double min_radius = 1e300;  // smallest real grain (the overlap limit is a fraction of it)
   bool finite = true;        // false when a velocity or position is NaN/inf
+  bool moved_near = false;   // some grain beyond the near list's displacement limit (when tested)
 };
 
 }  // namespace granflow

@@ -64,7 +64,12 @@ std::vector<KinematicsCheck>& kick_slots(World& w, int threads) {
 
 KinematicsCheck merged(const std::vector<KinematicsCheck>& slots) {
   KinematicsCheck all;
-  for (const KinematicsCheck& c : slots) merge(all, c);
+  bool moved = false;
+  for (const KinematicsCheck& c : slots) {
+    merge(all, c);
+    moved = moved || c.moved_near;
+  }
+  all.moved_near = moved;
   return all;
 }
 }  // namespace
@@ -82,6 +87,7 @@ void half_kick_and_drift(World& w) {
       p.pos[i] += w.dt * p.vel[i];
     }
   }
+  w.near.moved = -1;  // moved without the near list's test
   drift_bodies(w);
 }
 
@@ -110,11 +116,19 @@ KinematicsCheck half_kick_and_next_drift(World& w) {
   Particles& p = w.particles;
   const double h = 0.5 * w.dt;
   const double dt = w.dt;
+  // The next step's near-list displacement test (neighbor_update.cpp), done here on the
+  // positions as they are written: it spares that step a pass over the positions and a
+  // parallel region. Only when that test would run: a near list narrower than the list.
+  NearList& near = w.near;
+  const bool test = near.ref_pos.size() == p.n_real && !near_keeps_all(near.skin, w.skin);
+  const Vec3* ref = near.ref_pos.data();
+  const double limit2 = near_moved_limit2(near.skin);
   const int threads = stage_threads(p.n_real);
   std::vector<KinematicsCheck>& slots = kick_slots(w, threads);
 #pragma omp parallel num_threads(threads)
   {
     KinematicsCheck c;
+    bool moved = false;
     const GrainRange g = grain_share(w.scratch, p.n_real, omp_get_thread_num(), omp_get_num_threads());
     for (std::size_t i = g.begin; i < g.end; ++i) {
       const Vec3 dv = (h * p.inv_mass[i]) * p.force[i];       // (dt/2) F(t)/m
@@ -131,10 +145,14 @@ KinematicsCheck half_kick_and_next_drift(World& w) {
       p.vel[i] = v;
       p.omega[i] = w_i;
       p.pos[i] = x;
+      if (test) moved |= norm2(x - ref[i]) > limit2;
     }
+    c.moved_near = moved;
     slots[static_cast<std::size_t>(omp_get_thread_num())] = c;
   }
-  return merged(slots);
+  const KinematicsCheck all = merged(slots);
+  near.moved = test ? static_cast<int>(all.moved_near) : -1;
+  return all;
 }
 
 }  // namespace granflow

@@ -66,10 +66,11 @@ struct Staleness {
   bool near = false;  // some grain moved more than near_skin/2 since the near list's choice
 };
 
-// True when some grain moved more than near_skin/2 since the near list's choice.
+// True when some grain moved more than near_skin/2 since the near list's choice: what the
+// last kick found, when it tested (NearList::moved), else a pass over the positions.
 bool near_moved(const World& w) {
-  // a relative margin of 1e-12 covers the rounding of the distances
-  return moved_beyond(w, w.near.ref_pos, 0.25 * w.near.skin * w.near.skin * (1.0 - 1e-12));
+  if (w.near.moved >= 0) return w.near.moved == 1;
+  return moved_beyond(w, w.near.ref_pos, near_moved_limit2(w.near.skin));
 }
 
 // One pass over the positions on most steps: while the near list holds, a grain has moved
@@ -163,6 +164,7 @@ void rebuild_from_reference(World& w, const std::vector<HistoryRecord>& history)
 
 void update_neighbors(World& w) {
   const Staleness stale = staleness(w);
+  w.near.moved = -1;
   if (stale.list) {
     rebuild_neighbors(w);
     return;
