@@ -40,20 +40,11 @@ void finish_step(World& w, const SafetyLimits& limits, bool fuse) {
 
 }  // namespace
 
+void step(World& w, const SafetyLimits& limits) { steps(w, 1, limits); }
+
 // The step loop keeps the near entries' springs beside the near list; whatever reads the
 // Verlet list's after a run of steps finds them written back (neighbor/near_list.hpp).
 // On a blow-up too: the checkpoint of the guard reads them.
-void step(World& w, const SafetyLimits& limits) {
-  half_kick_and_drift(w);
-  try {
-    finish_step(w, limits, false);
-  } catch (...) {
-    store_springs(w.near, w.list);
-    throw;
-  }
-  store_springs(w.near, w.list);
-}
-
 void steps(World& w, std::uint64_t n, const SafetyLimits& limits) {
   if (n == 0) return;
   const bool fuse = w.bodies.empty();
