@@ -44,6 +44,33 @@ TEST(Steps, FusedStepsAreStepByStepBitForBit) {
   omp_set_num_threads(1);
 }
 
+// The fused kick refreshes the ghosts itself and the next step's neighbour update skips its
+// own refresh: grains in contact across the period must see their images where they are.
+// The dense world squeezed along x (spacing 0.95, below most diameters) so that rows of
+// grains touch across x = 0.
+TEST(Steps, ContactsAcrossThePeriodSeeFreshGhosts) {
+  for (const int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    World a = test::dense_world();
+    a.domain.lx *= 0.95;
+    for (std::size_t i = 0; i < a.particles.n_real; ++i) a.particles.pos[i].x *= 0.95;
+    prepare(a);
+    std::size_t seam = 0;  // near entries in contact with a ghost
+    const Particles& p = a.particles;
+    for (std::size_t q = 0; q < a.near.num_entries(); ++q) {
+      const std::uint32_t i = a.near.first[q], j = a.near.neighbor[q];
+      const double reach = p.radius[i] + p.radius[j];
+      if (j >= p.n_real && norm2(p.pos[i] - p.pos[j]) < reach * reach) ++seam;
+    }
+    ASSERT_GT(seam, 20u);
+    World b = a;
+    for (int s = 0; s < 60; ++s) step(a, SafetyLimits{});
+    steps(b, 60, SafetyLimits{});
+    expect_same_world(a, b);
+  }
+  omp_set_num_threads(1);
+}
+
 TEST(Steps, ALoadedBodyTakesTheStepsOneByOne) {
   World a = build_shear_cell(test::small_shear_cell());
   ASSERT_EQ(a.bodies.size(), 1u);

@@ -33,4 +33,15 @@ void refresh_ghosts(Particles& p, const Domain& domain, std::size_t begin, std::
   }
 }
 
+void refresh_listed_ghosts(Particles& p, const Domain& domain, const std::uint32_t* ghosts, std::size_t count) {
+  const Vec3 shift{domain.lx, 0.0, 0.0};
+  for (std::size_t q = 0; q < count; ++q) {
+    const std::size_t g = p.n_real + ghosts[q];
+    const std::uint32_t o = p.ghost_owner[ghosts[q]];
+    p.pos[g] = p.pos[o] - shift;
+    p.vel[g] = p.vel[o];
+    p.omega[g] = p.omega[o];
+  }
+}
+
 }  // namespace granflow

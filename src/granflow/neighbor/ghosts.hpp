@@ -7,6 +7,7 @@
 // near x = lx), which is what a half neighbour list needs. Forces on a ghost go to its
 // owner. The same ghost layer is what an MPI decomposition along x exchanges with its
 // neighbour rank, so the force loop will not change when domains are split.
+#include <cstdint>
 #include <vector>
 
 #include "granflow/core/vec3.hpp"
@@ -23,5 +24,7 @@ void create_ghosts(Particles& p, const std::vector<Vec3>& ref, const Domain& dom
 void refresh_ghosts(Particles& p, const Domain& domain);
 // The same for the ghosts whose owner is in [begin, end) (a thread's share of the grains).
 void refresh_ghosts(Particles& p, const Domain& domain, std::size_t begin, std::size_t end);
+// The same for the `count` ghosts listed in `ghosts` (indices past n_real: 0 is the first ghost).
+void refresh_listed_ghosts(Particles& p, const Domain& domain, const std::uint32_t* ghosts, std::size_t count);
 
 }  // namespace granflow

@@ -41,6 +41,9 @@ struct ThreadScratch {
   std::vector<ContactStats> pair_stats;             // [thread range]
   std::vector<ContactStats> wall_stats;             // [thread]
   std::vector<KinematicsCheck> kick_checks;         // [thread] what its share of a kick saw
+  // The fused kick refreshed the ghosts from the positions it wrote: the next neighbour
+  // update reads this instead of a pass of its own, and clears it (so does any other kick).
+  bool ghosts_refreshed = false;
 };
 
 }  // namespace granflow

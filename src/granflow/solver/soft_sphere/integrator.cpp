@@ -7,6 +7,7 @@
 #include <omp.h>
 
 #include "granflow/solver/soft_sphere/loaded_body_motion.hpp"
+#include "granflow/solver/soft_sphere/neighbor_update.hpp"
 #include "granflow/solver/soft_sphere/threading.hpp"
 
 namespace granflow {
@@ -88,6 +89,7 @@ void half_kick_and_drift(World& w) {
     }
   }
   w.near.moved = -1;  // moved without the near list's test
+  w.scratch.ghosts_refreshed = false;
   drift_bodies(w);
 }
 
@@ -95,6 +97,7 @@ KinematicsCheck half_kick(World& w) {
   Particles& p = w.particles;
   const double h = 0.5 * w.dt;
   kick_bodies(w, h);
+  w.scratch.ghosts_refreshed = false;
   const int threads = stage_threads(p.n_real);
   std::vector<KinematicsCheck>& slots = kick_slots(w, threads);
 #pragma omp parallel num_threads(threads)
@@ -147,11 +150,15 @@ KinematicsCheck half_kick_and_next_drift(World& w) {
       p.pos[i] = x;
       if (test) moved |= norm2(x - ref[i]) > limit2;
     }
+    // the ghosts of the grains just moved, while their lines are this core's: spares the
+    // next step's neighbour update a pass and a parallel region
+    refresh_share_ghosts(w, omp_get_thread_num(), omp_get_num_threads());
     c.moved_near = moved;
     slots[static_cast<std::size_t>(omp_get_thread_num())] = c;
   }
   const KinematicsCheck all = merged(slots);
   near.moved = test ? static_cast<int>(all.moved_near) : -1;
+  w.scratch.ghosts_refreshed = true;
   return all;
 }
 

@@ -54,10 +54,7 @@ void refresh_ghosts_threaded(World& w) {
   Particles& p = w.particles;
   if (p.size() == p.n_real) return;
 #pragma omp parallel num_threads(stage_threads(p.n_real))
-  {
-    const GrainRange g = grain_share(w.scratch, p.n_real, omp_get_thread_num(), omp_get_num_threads());
-    refresh_ghosts(p, w.domain, g.begin, g.end);
-  }
+  refresh_share_ghosts(w, omp_get_thread_num(), omp_get_num_threads());
 }
 
 // Which of the two lists the motion since they were made has outdated.
@@ -88,6 +85,24 @@ Staleness staleness(const World& w) {
   return {!bounded && needs_rebuild(w), false};
 }
 }  // namespace
+
+void refresh_share_ghosts(World& w, int me, int team) {
+  Particles& p = w.particles;
+  const ThreadScratch& s = w.scratch;
+  const std::size_t ghosts = p.size() - p.n_real;
+  if (ghosts == 0) return;
+  const auto t = static_cast<std::size_t>(me);
+  const auto ranges = static_cast<std::size_t>(team);
+  // split_rows made the lists with the split, for this list's ghosts (force_stage.cpp)
+  const bool listed = s.row_split.size() == ranges + 1 && s.row_split.back() == p.n_real &&
+                      s.split_rebuild == w.rebuilds && s.split_ghosts == ghosts && s.ghost_start.size() == ranges + 1;
+  if (listed) {
+    refresh_listed_ghosts(p, w.domain, s.range_ghosts.data() + s.ghost_start[t], s.ghost_start[t + 1] - s.ghost_start[t]);
+    return;
+  }
+  const GrainRange g = grain_share(s, p.n_real, me, team);
+  refresh_ghosts(p, w.domain, g.begin, g.end);
+}
 
 bool needs_rebuild(const World& w) {
   const Particles& p = w.particles;
@@ -165,11 +180,13 @@ void rebuild_from_reference(World& w, const std::vector<HistoryRecord>& history)
 void update_neighbors(World& w) {
   const Staleness stale = staleness(w);
   w.near.moved = -1;
+  const bool ghosts_done = w.scratch.ghosts_refreshed;
+  w.scratch.ghosts_refreshed = false;
   if (stale.list) {
     rebuild_neighbors(w);
     return;
   }
-  refresh_ghosts_threaded(w);
+  if (!ghosts_done) refresh_ghosts_threaded(w);
   if (stale.near) choose_near(w);
 }
 

@@ -21,6 +21,10 @@ void rebuild_neighbors(World& w);
 // reordering any grain: the list of the last build again (used after a restart). Also
 // sets World::max_speed from the velocities, as the last step's check had it.
 void rebuild_from_reference(World& w, const std::vector<HistoryRecord>& history);
+// Refreshes the ghosts of the grains of thread `me`'s share (threading.hpp, grain_share)
+// in a parallel region of `team` threads: the force stage's list of them when its split is
+// for this team and these ghosts, else every ghost's owner tested against the share.
+void refresh_share_ghosts(World& w, int me, int team);
 // The detect stage of one step: rebuild if needed, else refresh the ghosts and, if needed,
 // re-choose the near list.
 void update_neighbors(World& w);
