@@ -10,6 +10,7 @@
 #include "commands.hpp"
 #include "granflow/io/checkpoint.hpp"
 #include "granflow/run/dense_chute_state.hpp"
+#include "granflow/run/core_round_trip.hpp"
 #include "granflow/run/run_record.hpp"
 #include "granflow/core/error.hpp"
 #include "granflow/core/simd_level.hpp"
@@ -136,6 +137,11 @@ Command add_bench_command(CLI::App& app) {
         n, omp_get_max_threads(), simd_name(simd), args->steps, w.stats.contacts, skin,
         static_cast<double>(w.list.num_entries()) / static_cast<double>(n), w.rebuilds - rebuilds0, w.near_skin,
         static_cast<double>(w.near.num_entries()) / static_cast<double>(n), w.near.choices - choices0, secs, rate);
+    if (omp_get_max_threads() >= 2)
+      std::cout << fmt::format(
+          "threads: core-to-core round trip {:.0f} ns (one cache line between two threads, after the timed steps; "
+          "docs/performance.md: ~95 ns when the two cores share an L3 on the Zen 5 of 2026-12-23, ~300 ns when not)\n",
+          core_round_trip_ns());
     const MemoryFootprint m = memory_footprint(w);
     const auto per_grain = [n](std::size_t b) { return static_cast<double>(b) / static_cast<double>(n); };
     std::cout << fmt::format(
