@@ -41,7 +41,7 @@ for round in $(seq 1 "${REPEAT:-1}"); do
   echo "LAMMPS $(lmp -h | sed -n 's/^Large-scale.*Simulator - //p' | head -1), 1 core: $l1 grain-steps/s (loop $loop s)"
   echo "granflow 1 thread:  $g1 grain-steps/s"
   python3 -c "print(f'ratio granflow / LAMMPS on 1 core: {$g1 / $l1:.2f}')"
-  echo "granflow 2 threads: $g2 grain-steps/s ($(sed -n 's/^threads: \(core-to-core round trip [0-9]* ns\).*/\1/p' "$work/granflow_2.log"))"
+  echo "granflow 2 threads: $g2 grain-steps/s ($(sed -n 's/^threads: \(core-to-core round trip [0-9a-z]* ns\).*/\1/p' "$work/granflow_2.log"))"
   python3 -c "print(f'speed-up 1 -> 2 threads: {$g2 / $g1:.2f}')"
   ratios+=("$(python3 -c "print($g1 / $l1)")")
 done

@@ -6,12 +6,19 @@
 #include <chrono>
 #include <cmath>
 
+#include <omp.h>
+
 #include "granflow/run/core_round_trip.hpp"
 
 namespace granflow {
 namespace {
 
 TEST(CoreRoundTrip, TwoThreadsPassTheLineInAFiniteTime) {
+  int team = 1;
+#pragma omp parallel num_threads(2)
+#pragma omp single
+  team = omp_get_num_threads();
+  if (team < 2) GTEST_SKIP() << "OpenMP grants one thread here (OMP_THREAD_LIMIT, OMP_DYNAMIC)";
   const auto t0 = std::chrono::steady_clock::now();
   const double ns = core_round_trip_ns(0.01);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -65,7 +65,9 @@ TEST(Steps, ContactsAcrossThePeriodSeeFreshGhosts) {
     ASSERT_GT(seam, 20u);
     World b = a;
     for (int s = 0; s < 60; ++s) step(a, SafetyLimits{});
+    const std::uint64_t rebuilds = b.rebuilds;
     steps(b, 60, SafetyLimits{});
+    EXPECT_LT(b.rebuilds - rebuilds, 30u);  // most steps take the path without a rebuild
     expect_same_world(a, b);
   }
   omp_set_num_threads(1);

@@ -7,7 +7,7 @@
 // cache (a round trip of ~95 ns on the Zen 5 EPYC of 2026-12-23) and sometimes do not
 // (~300 ns), and the host moves them within minutes. The step's two threads exchange the
 // grains at the border of their stretches every step, so the two-thread speed-up moves
-// with it: 1.80× against 1.57–1.66× at 15 194 grains (docs/performance.md, "Two threads:
+// with it: 1.80–1.81× against 1.57–1.66× at 15 194 grains (docs/performance.md, "Two threads:
 // whether the two cores share a cache decides"). `granflow bench` prints it beside its
 // figures so that each can be read in its state.
 namespace granflow {

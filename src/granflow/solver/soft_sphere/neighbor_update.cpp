@@ -148,6 +148,7 @@ void choose_near(World& w) {
 
 void rebuild_neighbors(World& w) {
   Particles& p = w.particles;
+  w.scratch.ghosts_refreshed = false;  // the ghosts are made again
   store_springs(w.near, w.list);
   const std::vector<HistoryRecord> history = collect_history(w.list, p, HistoryOrder::list, stage_threads(p.n_real));
   w.skin = next_skin(w);
@@ -164,6 +165,7 @@ void rebuild_from_reference(World& w, const std::vector<HistoryRecord>& history)
   Particles& p = w.particles;
   // `history` is the springs' truth: copies the near list may hold are of another list.
   w.near.springs_ahead = false;
+  w.scratch.ghosts_refreshed = false;
   // The fastest grain's speed, as the last step's check found it (it sizes the next skin).
   // At step 0 no step has checked yet, and a fresh run starts from 0.
   double v2 = 0.0;

@@ -57,6 +57,7 @@ void steps(World& w, std::uint64_t n, const SafetyLimits& limits) {
     finish_step(w, limits, false);
   } catch (...) {
     store_springs(w.near, w.list);
+    w.scratch.ghosts_refreshed = false;  // whatever comes next moves grains without the kick
     throw;
   }
   store_springs(w.near, w.list);
