@@ -2,9 +2,11 @@
 // a hand-made row of near entries, for both levels: exactly the entries with
 // |d|² < (r_i + r_j)² get slots, in list order, each with the values written out here independently (d, |d|²,
 // radii, v_i - v_j, ω_i, ω_j, the entry's dashpot coefficient, spring, indices); the springs of the others,
-// and only those, are zeroed. Near entry q is Verlet-list entry 2q + 1 (near_list.hpp): the
-// slot's entry and the springs read and zeroed must be those, not q's. Boundary cases decide alike: a pair at exactly r_i + r_j is
-// out of contact, a NaN position counts as touching (the blow-up guard then names it).
+// and only those, are zeroed. Springs and coefficients are the near list's copies, indexed by
+// near entry, and the chunk starts past entry 0: a slot's entry, and the spring it reads or
+// zeroes, must be the absolute near entry, not the lane. Boundary cases decide alike: a pair
+// at exactly r_i + r_j is out of contact, a NaN position counts as touching (the blow-up
+// guard then names it).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -27,10 +29,9 @@ struct Row {
   std::uint32_t centre;    // the row's grain index (not 0, so a stored 0 shows)
   std::vector<std::uint32_t> first;     // grain i of each near entry: the centre's
   std::vector<std::uint32_t> neighbor;  // kBefore other near entries, then the chunk's n
-  std::vector<std::uint32_t> entry;     // near entry q's Verlet-list entry: 2q + 1
-  std::vector<Vec3> shear;              // the Verlet list's springs
+  std::vector<Vec3> shear;              // near entry q's spring: (1 + q, 2, 3)
   std::vector<std::uint8_t> touched;    // every entry flagged: all springs nonzero
-  std::vector<double> damping;          // Verlet-list entry e's dashpot coefficient: 10 + e
+  std::vector<double> damping;          // near entry q's dashpot coefficient: 10 + q
 };
 
 // Neighbours g = 1..n at x by g mod 4 from the centre (radius 0.5, at the origin):
@@ -51,12 +52,11 @@ Row make_row(std::uint32_t n, bool with_nan) {
   if (with_nan) r.w.particles.pos[0].y = std::numeric_limits<double>::quiet_NaN();
   for (std::uint32_t e = 0; e < kBefore; ++e) r.neighbor.push_back(0);
   for (std::uint32_t e = 0; e < n; ++e) r.neighbor.push_back(n - e - 1);
-  for (std::uint32_t q = 0; q < kBefore + n + 2; ++q) r.entry.push_back(2 * q + 1);
   r.first.assign(kBefore + n + 2, r.centre);
   r.touched.assign(kBefore + n + 2, 1);
-  for (std::uint32_t e = 0; e < 2 * (kBefore + n + 2) + 1; ++e) {
-    r.shear.push_back({1.0 + e, 2.0, 3.0});
-    r.damping.push_back(10.0 + e);
+  for (std::uint32_t q = 0; q < kBefore + n + 2; ++q) {
+    r.shear.push_back({1.0 + q, 2.0, 3.0});
+    r.damping.push_back(10.0 + q);
   }
   return r;
 }
@@ -89,17 +89,15 @@ void check_level(SimdLevel level, std::uint32_t n, bool with_nan, std::size_t ta
   const Particles& p = r.w.particles;
   PairBatch b;
   b.count = taken;  // slots of earlier rows are kept
-  check_chunk(level, b, p, ListColumns{r.first.data(), r.neighbor.data(), r.entry.data(), r.touched.data(), r.shear.data(),
-                                    r.damping.data()},
+  check_chunk(level, b, p, ListColumns{r.first.data(), r.neighbor.data(), r.touched.data(), r.shear.data(), r.damping.data()},
               kBefore, n);
   ASSERT_EQ(b.count, taken + x.size()) << "n = " << n;
   for (std::size_t s = 0; s < x.size(); ++s) {
     const std::size_t m = taken + s;
     const std::uint32_t q = x[s];
-    const std::uint32_t e = r.entry[q];
     const std::uint32_t j = r.neighbor[q];
     SCOPED_TRACE(testing::Message() << "n = " << n << ", slot " << m << ", grain " << j);
-    EXPECT_EQ(b.entry[m], e);
+    EXPECT_EQ(b.entry[m], q);
     EXPECT_EQ(b.j[m], j);
     EXPECT_EQ(b.i[m], r.centre);
     EXPECT_EQ(b.ri[m], 0.5);
@@ -118,17 +116,17 @@ void check_level(SimdLevel level, std::uint32_t n, bool with_nan, std::size_t ta
     EXPECT_EQ(b.wjx[m], p.omega[j].x);
     EXPECT_EQ(b.wjy[m], p.omega[j].y);
     EXPECT_EQ(b.wjz[m], p.omega[j].z);
-    EXPECT_EQ(b.gamma_n[m], 10.0 + e);
-    EXPECT_EQ(b.xix[m], springs_before[e].x);
-    EXPECT_EQ(b.xiy[m], springs_before[e].y);
-    EXPECT_EQ(b.xiz[m], springs_before[e].z);
+    EXPECT_EQ(b.gamma_n[m], 10.0 + q);
+    EXPECT_EQ(b.xix[m], springs_before[q].x);
+    EXPECT_EQ(b.xiy[m], springs_before[q].y);
+    EXPECT_EQ(b.xiz[m], springs_before[q].z);
   }
-  for (std::uint32_t e = 0; e < r.shear.size(); ++e) {
+  for (std::uint32_t q = 0; q < r.shear.size(); ++q) {
     bool in_contact = false;
-    for (std::uint32_t t : x) in_contact = in_contact || r.entry[t] == e;
-    const bool in_chunk = e % 2 == 1 && e / 2 >= kBefore && e / 2 < kBefore + n;
-    if (!in_chunk || in_contact) EXPECT_EQ(r.shear[e], springs_before[e]) << "entry " << e << ", n = " << n;
-    else EXPECT_EQ(r.shear[e], Vec3{}) << "entry " << e << ", n = " << n;
+    for (std::uint32_t t : x) in_contact = in_contact || t == q;
+    const bool in_chunk = q >= kBefore && q < kBefore + n;
+    if (!in_chunk || in_contact) EXPECT_EQ(r.shear[q], springs_before[q]) << "near entry " << q << ", n = " << n;
+    else EXPECT_EQ(r.shear[q], Vec3{}) << "near entry " << q << ", n = " << n;
   }
   // each chunk entry's flag says whether it touches; the others keep theirs
   for (std::uint32_t q = 0; q < r.touched.size(); ++q) {
@@ -180,33 +178,32 @@ void check_two_rows(SimdLevel level) {
   const std::uint32_t b = test::add_grain(w, 0.5, {5.0, 0.0, 0.0});
   std::vector<std::uint32_t> first{a, a, b, b};
   std::vector<std::uint32_t> neighbor{a1, a2, b1, b2};
-  std::vector<std::uint32_t> entry{10, 11, 12, 13};
   std::vector<std::uint8_t> touched{1, 1, 0, 0};
-  std::vector<Vec3> shear(14, Vec3{0.5, 0.25, 0.125});
-  std::vector<double> damping(14);
+  std::vector<Vec3> shear(4, Vec3{0.5, 0.25, 0.125});
+  std::vector<double> damping(4);
   for (std::size_t e = 0; e < damping.size(); ++e) damping[e] = 0.5 + static_cast<double>(e);
   PairBatch batch;
   check_chunk(level, batch, w.particles,
-              ListColumns{first.data(), neighbor.data(), entry.data(), touched.data(), shear.data(), damping.data()},
+              ListColumns{first.data(), neighbor.data(), touched.data(), shear.data(), damping.data()},
               0, 4);
   ASSERT_EQ(batch.count, 2u);
   EXPECT_EQ(batch.i[0], a);
   EXPECT_EQ(batch.j[0], a1);
-  EXPECT_EQ(batch.entry[0], 10u);
+  EXPECT_EQ(batch.entry[0], 0u);
   EXPECT_EQ(batch.dx[0], -0.9);
   EXPECT_EQ(batch.dvx[0], -1.0);
   EXPECT_EQ(batch.i[1], b);
   EXPECT_EQ(batch.j[1], b1);
-  EXPECT_EQ(batch.entry[1], 12u);
-  EXPECT_EQ(batch.gamma_n[0], 10.5);
-  EXPECT_EQ(batch.gamma_n[1], 12.5);
+  EXPECT_EQ(batch.entry[1], 2u);
+  EXPECT_EQ(batch.gamma_n[0], 0.5);
+  EXPECT_EQ(batch.gamma_n[1], 2.5);
   EXPECT_EQ(batch.dz[1], -0.8);
   EXPECT_EQ(batch.dist2[1], 0.8 * 0.8);
   EXPECT_EQ(batch.dvz[1], 2.0);
-  EXPECT_EQ(shear[11], Vec3{}) << "A's broken contact forgets its spring";
-  EXPECT_EQ(shear[13], (Vec3{0.5, 0.25, 0.125})) << "an unflagged entry is not written";
-  EXPECT_EQ(shear[10], (Vec3{0.5, 0.25, 0.125}));
-  EXPECT_EQ(shear[12], (Vec3{0.5, 0.25, 0.125}));
+  EXPECT_EQ(shear[1], Vec3{}) << "A's broken contact forgets its spring";
+  EXPECT_EQ(shear[3], (Vec3{0.5, 0.25, 0.125})) << "an unflagged entry is not written";
+  EXPECT_EQ(shear[0], (Vec3{0.5, 0.25, 0.125}));
+  EXPECT_EQ(shear[2], (Vec3{0.5, 0.25, 0.125}));
   EXPECT_EQ(touched, (std::vector<std::uint8_t>{1, 0, 1, 0}));
 }
 

@@ -54,8 +54,6 @@ void choose_near(NearList& near, VerletList& list, const Particles& p, const std
   near.touched.resize(total);
   near.shear.reserve(list.num_entries());
   near.shear.resize(total);
-  near.slot.reserve(list.num_entries());
-  near.slot.resize(total);
 #pragma omp parallel for schedule(static) num_threads(team)
   for (std::ptrdiff_t r = 0; r < n_rows; ++r) {
     const auto i = static_cast<std::uint32_t>(r);
@@ -68,7 +66,6 @@ void choose_near(NearList& near, VerletList& list, const Particles& p, const std
       // by the bits: a spring of -0 components is flagged too, so it is zeroed as before
       near.touched[q] = std::memcmp(&list.shear[k], &kZero, sizeof(Vec3)) == 0 ? 0 : 1;
       near.shear[q] = list.shear[k];
-      near.slot[q] = q;
       ++q;
     }
   }

@@ -47,8 +47,6 @@ struct NearList {
   std::vector<std::uint8_t> touched;     // 1: its spring may be nonzero (see above)
   std::vector<Vec3> shear;               // its spring (a copy of VerletList::shear[entry], see above)
   std::vector<double> gamma_n;           // its pair's dashpot coefficient (PairDamping::gamma_n[entry])
-  std::vector<std::uint32_t> slot;       // 0, 1, 2, …: the pair loop's entry column, so that it
-                                         // reaches shear and gamma_n here by near index
   bool springs_ahead = false;            // shear holds newer springs than VerletList::shear
   std::uint64_t gamma_choice = ~std::uint64_t{0};  // `choices` when gamma_n was gathered
   std::vector<std::uint8_t> keep;        // scratch of the choice, per Verlet-list entry: 1 if kept

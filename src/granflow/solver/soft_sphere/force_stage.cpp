@@ -92,8 +92,8 @@ void pair_rows(World& w, const RowRange& r, ThreadSpill& spill, ContactStats& st
   PairBatch batch;     // on the stack, ~16.6 KB: nothing allocated per step
   const Particles& p = w.particles;
   NearList& near = w.near;
-  const ListColumns list{near.first.data(), near.neighbor.data(), near.slot.data(), near.touched.data(),
-                         near.shear.data(), near.gamma_n.data()};
+  const ListColumns list{near.first.data(), near.neighbor.data(), near.touched.data(), near.shear.data(),
+                         near.gamma_n.data()};
   const ReactionSink sink{w.particles.force.data(), w.particles.torque.data(), spill.force.data(),
                           spill.torque.data(), r, static_cast<std::uint32_t>(p.n_real)};
   const std::uint32_t end = near.row_start[r.end];

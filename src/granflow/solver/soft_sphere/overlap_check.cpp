@@ -16,14 +16,13 @@ void check_scalar(PairBatch& b, const Particles& p, ListColumns list, std::uint3
   for (std::uint32_t q = k; q < k + n; ++q) {
     const std::uint32_t i = list.first[q];
     const std::uint32_t j = list.neighbor[q];
-    const std::uint32_t e = list.entry[q];
     const Vec3 d = p.pos[i] - p.pos[j];
     const double r_i = p.radius[i];
     const double r_j = p.radius[j];
     const double rsum = r_i + r_j;
     const double dist2 = norm2(d);
     if (dist2 >= rsum * rsum) {
-      if (list.touched[q] != 0) list.shear[e] = {};
+      if (list.touched[q] != 0) list.shear[q] = {};
       list.touched[q] = 0;
       continue;
     }
@@ -32,7 +31,7 @@ void check_scalar(PairBatch& b, const Particles& p, ListColumns list, std::uint3
     b.dx[m] = d.x; b.dy[m] = d.y; b.dz[m] = d.z;
     b.dist2[m] = dist2;
     b.ri[m] = r_i; b.rj[m] = r_j;
-    b.i[m] = i; b.j[m] = j; b.entry[m] = e;
+    b.i[m] = i; b.j[m] = j; b.entry[m] = q;
   }
 }
 
@@ -66,7 +65,7 @@ unsigned swap_flags_bytewise(std::uint8_t* flags, std::uint32_t n, unsigned touc
 // Zeroes the springs of the lanes that were flagged and no longer touch (few in a step).
 void zero_broken(ListColumns list, std::uint32_t k, unsigned was, unsigned touch, unsigned valid) {
   for (unsigned broke = was & ~touch & valid; broke != 0; broke &= broke - 1)
-    list.shear[list.entry[k + static_cast<unsigned>(__builtin_ctz(broke))]] = {};
+    list.shear[k + static_cast<unsigned>(__builtin_ctz(broke))] = {};
 }
 
 // ---- AVX2: the chunk as two halves of four entries -------------------------------------
@@ -187,7 +186,7 @@ struct Grains4 {
   put4(b.rj + m, touch, r_j);
   put4(b.i + m, touch, i);
   put4(b.j + m, touch, j);
-  put4(b.entry + m, touch, load_indices(list.entry + k, n, valid32));
+  put4(b.entry + m, touch, _mm_add_epi32(_mm_set1_epi32(static_cast<int>(k)), lane));
   b.count = m + static_cast<std::size_t>(_mm_popcnt_u32(touch));
   return touch;
 }
@@ -262,7 +261,7 @@ constexpr FlagBytes kFlagBytes = make_flag_bytes();
   put(b.dist2 + m, touch, dist2);
   put(b.ri + m, touch, r_i);
   put(b.rj + m, touch, r_j);
-  const __m256i entry = _mm256_maskz_loadu_epi32(valid, list.entry + k);
+  const __m256i entry = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(k)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.i + m), _mm256_maskz_compress_epi32(touch, i));
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.j + m), _mm256_maskz_compress_epi32(touch, j));
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.entry + m), _mm256_maskz_compress_epi32(touch, entry));

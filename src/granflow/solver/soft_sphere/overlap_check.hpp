@@ -4,8 +4,8 @@
 // Near entry q (neighbor/near_list.hpp), the pair (i, j), touches when |d|² < (r_i + r_j)²,
 // d = x_i - x_j. Each touching entry gets the next slot of the batch (pair_batch.hpp), in
 // list order, with everything the contact law reads: d, |d|², the radii, v_i - v_j, ω_i,
-// ω_j, the pair's dashpot coefficient gamma_n (pair_damping.hpp), its spring, and i, j, e
-// (e the Verlet-list entry, where the spring is). An entry out of contact has its spring
+// ω_j, the pair's dashpot coefficient gamma_n (pair_damping.hpp), its spring, and i, j, q
+// (where the spring goes back). An entry out of contact has its spring
 // zeroed (a broken contact forgets its history): the entries flagged `touched` are zeroed,
 // the others are zero already. Each entry's flag is then set to whether it touches.
 //
@@ -16,7 +16,7 @@
 // - scalar: entry by entry, a branch per entry;
 // - avx512: the chunk's 8 entries at once: x_i, x_j, r_i and r_j loaded as the avx2
 //   level loads them, four grains at a time, and joined into 8 lanes (faster than gathers
-//   on Zen 5), one compare into a lane mask, the touching lanes' d, |d|², radii, i, j and e compressed
+//   on Zen 5), one compare into a lane mask, the touching lanes' d, |d|², radii, i, j and q compressed
 //   into the batch, the flags read and written as 8 bytes, and the springs of the lanes
 //   that broke since the last check zeroed one by one (few lanes break in a step).
 // - avx2: the same in two halves of four lanes, with the positions and radii loaded
@@ -38,16 +38,15 @@ namespace granflow {
 
 inline constexpr std::uint32_t kCheckChunk = 8;
 
-// The list columns the check reads and writes: the near list's (neighbor/near_list.hpp)
-// pairs, entries and flags, and the Verlet list's springs and pairs' dashpot coefficients
-// (pair_damping.hpp), indexed by entry.
+// The near list's columns the check reads and writes (neighbor/near_list.hpp), all indexed
+// by near entry: its pairs and flags, and the copies of its springs and of its pairs'
+// dashpot coefficients (pair_damping.hpp) kept beside them.
 struct ListColumns {
   const std::uint32_t* first;     // grain i of each near entry
   const std::uint32_t* neighbor;  // grain j of each near entry
-  const std::uint32_t* entry;     // its Verlet-list entry
   std::uint8_t* touched;          // 1: its spring may be nonzero
-  Vec3* shear;                    // the Verlet list's springs
-  const double* damping;          // gamma_n of each Verlet-list entry's pair
+  Vec3* shear;                    // its spring
+  const double* damping;          // its pair's gamma_n
 };
 
 // Checks near entries [k, k + n) (1 <= n <= kCheckChunk) and gathers the touching ones.
