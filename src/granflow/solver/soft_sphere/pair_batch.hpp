@@ -2,7 +2,7 @@
 // A batch of grain–grain contacts, gathered structure-of-arrays so that the contact law
 // runs on several contacts at once (SIMD lanes: 2 doubles with SSE2, 4 with AVX2, 8 with AVX-512).
 //
-// The pair loop (force_stage.cpp) walks the Verlet list; each entry in contact copies what
+// The pair loop (force_stage.cpp) walks the near list; each entry in contact copies what
 // the law needs into the next slot of the batch. When the batch is full, `apply_contact_law` applies
 // the law to every slot, then the loop adds the forces to the grains in the order the
 // contacts were found. Each lane does the same operations in the same order as one contact
@@ -49,7 +49,7 @@ struct PairBatch {
   double inv_dist[kSlots];                       // 1/|d|
   double fn[kSlots];                             // signed normal force
 
-  // Where each slot came from.
+  // Where each slot came from: its grains and its near entry (where its spring goes back).
   std::uint32_t i[kSlots], j[kSlots], entry[kSlots];
 
   bool full() const { return count == kSlots; }
