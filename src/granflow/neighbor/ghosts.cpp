@@ -20,28 +20,29 @@ void create_ghosts(Particles& p, const std::vector<Vec3>& ref, const Domain& dom
   refresh_ghosts(p, domain);
 }
 
+namespace {
+// Ghost g (an index past n_real) takes its owner's kinematics, shifted by one period.
+void copy_from_owner(Particles& p, std::size_t g, const Vec3& shift) {
+  const std::uint32_t o = p.ghost_owner[g - p.n_real];
+  p.pos[g] = p.pos[o] - shift;
+  p.vel[g] = p.vel[o];
+  p.omega[g] = p.omega[o];
+}
+}  // namespace
+
 void refresh_ghosts(Particles& p, const Domain& domain) { refresh_ghosts(p, domain, 0, p.n_real); }
 
 void refresh_ghosts(Particles& p, const Domain& domain, std::size_t begin, std::size_t end) {
   const Vec3 shift{domain.lx, 0.0, 0.0};
   for (std::size_t g = p.n_real; g < p.size(); ++g) {
     const std::uint32_t o = p.ghost_owner[g - p.n_real];
-    if (o < begin || o >= end) continue;
-    p.pos[g] = p.pos[o] - shift;
-    p.vel[g] = p.vel[o];
-    p.omega[g] = p.omega[o];
+    if (o >= begin && o < end) copy_from_owner(p, g, shift);
   }
 }
 
 void refresh_listed_ghosts(Particles& p, const Domain& domain, const std::uint32_t* ghosts, std::size_t count) {
   const Vec3 shift{domain.lx, 0.0, 0.0};
-  for (std::size_t q = 0; q < count; ++q) {
-    const std::size_t g = p.n_real + ghosts[q];
-    const std::uint32_t o = p.ghost_owner[ghosts[q]];
-    p.pos[g] = p.pos[o] - shift;
-    p.vel[g] = p.vel[o];
-    p.omega[g] = p.omega[o];
-  }
+  for (std::size_t q = 0; q < count; ++q) copy_from_owner(p, p.n_real + ghosts[q], shift);
 }
 
 }  // namespace granflow

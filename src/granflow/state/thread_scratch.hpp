@@ -44,6 +44,12 @@ struct ThreadScratch {
   // The fused kick refreshed the ghosts from the positions it wrote: the next neighbour
   // update reads this instead of a pass of its own, and clears it (so does any other kick).
   bool ghosts_refreshed = false;
+
+  // Whether the split (row_split, spill_end, ghost_start, range_ghosts) was made for this
+  // build of the list, this many ranges and this many ghosts.
+  bool split_for(std::uint64_t rebuilds, std::size_t ranges, std::size_t ghosts) const {
+    return split_rebuild == rebuilds && row_split.size() == ranges + 1 && split_ghosts == ghosts;
+  }
 };
 
 }  // namespace granflow

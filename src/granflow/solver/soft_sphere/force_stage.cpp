@@ -144,8 +144,7 @@ void group_ghosts_by_range(World& w) {
 void split_rows(World& w, std::size_t ranges) {
   ThreadScratch& s = w.scratch;
   const Particles& p = w.particles;
-  if (s.split_rebuild == w.rebuilds && s.row_split.size() == ranges + 1 && s.split_ghosts == p.size() - p.n_real)
-    return;
+  if (s.split_for(w.rebuilds, ranges, p.size() - p.n_real)) return;
   const VerletList& list = w.list;
   const Vec3 period{w.domain.lx, 0.0, 0.0};
   const auto ref_of = [&](std::uint32_t j) {

@@ -94,9 +94,7 @@ void refresh_share_ghosts(World& w, int me, int team) {
   const auto t = static_cast<std::size_t>(me);
   const auto ranges = static_cast<std::size_t>(team);
   // split_rows made the lists with the split, for this list's ghosts (force_stage.cpp)
-  const bool listed = s.row_split.size() == ranges + 1 && s.row_split.back() == p.n_real &&
-                      s.split_rebuild == w.rebuilds && s.split_ghosts == ghosts && s.ghost_start.size() == ranges + 1;
-  if (listed) {
+  if (s.split_for(w.rebuilds, ranges, ghosts) && s.row_split.back() == p.n_real) {
     refresh_listed_ghosts(p, w.domain, s.range_ghosts.data() + s.ghost_start[t], s.ghost_start[t + 1] - s.ghost_start[t]);
     return;
   }
