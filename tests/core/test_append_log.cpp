@@ -109,8 +109,30 @@ TEST(AppendLog, OpenStartsAFreshRunAndResumesARestartSayingWhenRowsAreMissing) {
 
   AppendLog elsewhere;  // a restart directory without the log
   elsewhere.open(other, "t.csv", other / "missing", 4, "h\n", said);
-  EXPECT_NE(said.str().find("t.csv: the checkpoint's t.csv is missing or short"), std::string::npos) << said.str();
+  EXPECT_NE(said.str().find("t.csv: the checkpoint's t.csv is missing, short or has other columns"),
+            std::string::npos)
+      << said.str();
   EXPECT_NE(slurp(other / "t.csv").find("h\n"), std::string::npos);
+}
+
+// A run that writes other columns than the checkpoint's log (a shadow solve switched on)
+// starts a new log rather than appending rows of another width; comments do not count.
+TEST(AppendLog, ResumeWithOtherColumnsStartsANewLog) {
+  const fs::path from = scratch("columns_from");
+  const fs::path to = scratch("columns_to");
+  AppendLog log;
+  log.start(from / "a.csv", "# rows\nx,y\n");
+  log.add("1,2\n");
+  log.flush();
+  AppendLog same;  // the same columns under another comment: continued
+  ASSERT_TRUE(same.resume(to / "a.csv", from / "a.csv", log.length(), "# other words\nx,y\n"));
+  EXPECT_EQ(slurp(to / "a.csv"), "# rows\nx,y\n1,2\n");
+  AppendLog wider;
+  EXPECT_FALSE(wider.resume(to / "a.csv", from / "a.csv", log.length(), "# rows\nx,y,z\n"));
+  const std::string text = slurp(to / "a.csv");
+  EXPECT_NE(text.find("has other columns"), std::string::npos) << text;
+  EXPECT_EQ(text.substr(text.size() - 13), "# rows\nx,y,z\n") << text;
+  EXPECT_EQ(slurp(fs::path(to / "a.csv") += ".orphan"), "# rows\nx,y\n1,2\n") << "the old copy is kept";
 }
 
 }  // namespace

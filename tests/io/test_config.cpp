@@ -217,6 +217,34 @@ TEST(Config, DefaultsRoundTripAndEveryTableIsWritten) {
   expect_same(parse_config(text, "defaults.toml"), SimulationSpec{});
 }
 
+// [contact_dynamics.shadow] differs from [contact_dynamics] only where it says so: given, it
+// is on, and each loop setting it leaves out is the run's own, not the library default.
+TEST(Config, ShadowTakesTheRunsLoopSettingsItDoesNotSet) {
+  const SimulationSpec s = parse_config(
+      "[run]\nmethod = \"contact_dynamics\"\n[contact_dynamics]\nrelaxation = 1.8\nmax_iterations = 500\n"
+      "check_every = 4\nfocus_sweeps = 3\n[contact_dynamics.shadow]\nfocus_fraction = 0.08\nrelaxation = 1.5\n",
+      "shadow.toml");
+  const ShadowSolve& h = s.contact_dynamics.shadow;
+  EXPECT_TRUE(h.enabled);
+  EXPECT_EQ(h.relaxation, 1.5);
+  EXPECT_EQ(h.focus_fraction, 0.08);
+  EXPECT_EQ(h.max_iterations, 500);
+  EXPECT_EQ(h.check_every, 4);
+  EXPECT_EQ(h.focus_sweeps, 3);
+  EXPECT_EQ(h.tolerance, s.contact_dynamics.tolerance);
+  const ContactDynamicsSettings merged = shadow_settings(s.contact_dynamics);
+  EXPECT_EQ(merged.relaxation, 1.5);
+  EXPECT_EQ(merged.focus_fraction, 0.08);
+  EXPECT_EQ(merged.order, s.contact_dynamics.order) << "the order is the step's";
+  EXPECT_FALSE(merged.shadow.enabled) << "a shadow has no shadow";
+  expect_same(parse_config(to_toml(s), "again.toml"), s);
+
+  const SimulationSpec off =
+      parse_config("[contact_dynamics.shadow]\nenabled = false\nrelaxation = 1.2\n", "off.toml");
+  EXPECT_FALSE(off.contact_dynamics.shadow.enabled);
+  EXPECT_FALSE(parse_config("", "none.toml").contact_dynamics.shadow.enabled);
+}
+
 TEST(Config, UnknownKeyListsValidKeysAndSuggestsTheNearest) {
   try {
     parse_config("[chute]\nthetadeg = 30\n", "typo.toml");
@@ -414,6 +442,14 @@ const BadCase bad_cases[] = {
     {"UnknownMethod", "[run]\nmethod = \"dem\"\n", "run.method", "\"soft_sphere\", \"contact_dynamics\""},
     {"ContactDynamicsTheta", "[run]\nmethod = \"contact_dynamics\"\n[contact_dynamics]\ntheta = 0.0\n",
      "contact_dynamics.theta", "(0, 1]"},
+    {"ShadowRelaxation", "[run]\nmethod = \"contact_dynamics\"\n[contact_dynamics.shadow]\nrelaxation = 2.0\n",
+     "contact_dynamics.shadow.relaxation", "(0, 2)"},
+    {"ShadowCheckBeyondCap",
+     "[run]\nmethod = \"contact_dynamics\"\n[contact_dynamics]\nmax_iterations = 100\n[contact_dynamics.shadow]\n"
+     "check_every = 200\n",
+     "contact_dynamics.shadow.check_every", "max_iterations"},
+    {"ShadowSweepOrder", "[contact_dynamics.shadow]\norder = \"slabs\"\n", "contact_dynamics.shadow.order",
+     "unknown key"},
     {"ContactDynamicsAlertBeyondSkin", "[run]\nmethod = \"contact_dynamics\"\n[contact_dynamics]\nalert_distance = 0.3\n",
      "contact_dynamics.alert_distance", "neighbor.skin"},
     {"ContactDynamicsNorm", "[contact_dynamics]\nnorm = \"L2\"\n", "contact_dynamics.norm", "\"Quad\", \"Maxm\""},

@@ -1,5 +1,6 @@
 #include "granflow/analysis/convergence_stats.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -29,7 +30,10 @@ ConvergenceStats convergence_stats(const std::filesystem::path& solver_csv, cons
                             active = t.numbers("active"), penetration = t.numbers("max_penetration");
   ConvergenceStats s;
   s.histogram.assign(kSweepBins, 0);
-  double sum_sweeps = 0, sum_contacts = 0, sum_active = 0;
+  s.has_shadow = std::find(t.names.begin(), t.names.end(), "shadow_iterations") != t.names.end();
+  const std::vector<double> shadow_sweeps = s.has_shadow ? t.numbers("shadow_iterations") : std::vector<double>{},
+                            shadow_converged = s.has_shadow ? t.numbers("shadow_converged") : std::vector<double>{};
+  double sum_sweeps = 0, sum_contacts = 0, sum_active = 0, sum_shadow = 0;
   for (std::size_t r = 0; r < time.size(); ++r) {
     if (!std::isfinite(time[r]))
       throw InputError(fmt::format("{}:{}", t.file.string(), t.lines[r]), "column 'time': not a finite number");
@@ -51,6 +55,15 @@ ConvergenceStats convergence_stats(const std::filesystem::path& solver_csv, cons
     // a NaN interpenetration (a blown-up step) is kept, not lost in a comparison
     if (std::isnan(penetration[r]) || penetration[r] > s.max_penetration) s.max_penetration = penetration[r];
     ++s.histogram[sweep_bin(n)];
+    if (s.has_shadow) {
+      const int m = whole(shadow_sweeps[r], t, r, "shadow_iterations");
+      sum_shadow += m;
+      s.shadow_max_sweeps = std::max(s.shadow_max_sweeps, m);
+      if (m > window.budget) ++s.shadow_over_budget;
+      if (whole(shadow_converged[r], t, r, "shadow_converged") == 0) ++s.shadow_capped;
+      if (m < n) ++s.shadow_fewer;
+      if (m > n) ++s.shadow_more;
+    }
   }
   if (s.steps == 0)
     throw InputError(solver_csv.string(), fmt::format("no step between t = {} and t = {}", window.from, window.to));
@@ -58,11 +71,12 @@ ConvergenceStats convergence_stats(const std::filesystem::path& solver_csv, cons
   s.mean_sweeps = sum_sweeps / n;
   s.mean_contacts = sum_contacts / n;
   s.mean_active = sum_active / n;
+  s.shadow_mean_sweeps = sum_shadow / n;
   return s;
 }
 
 std::string format_convergence(const ConvergenceStats& s, const ConvergenceWindow& window) {
-  return fmt::format(
+  std::string text = fmt::format(
       "steps: {} (t = {} to {})\n"
       "sweeps per step: mean {:.1f}, max {} (t = {})\n"
       "steps over {} sweeps: {} ({:.2f} %), capped (not converged): {}\n"
@@ -71,6 +85,15 @@ std::string format_convergence(const ConvergenceStats& s, const ConvergenceWindo
       s.steps, s.first_time, s.last_time, s.mean_sweeps, s.max_sweeps, s.max_sweeps_time, window.budget,
       s.over_budget, 100.0 * static_cast<double>(s.over_budget) / static_cast<double>(s.steps), s.capped,
       s.mean_contacts, s.mean_active, s.max_penetration, sweep_histogram_text(s.histogram));
+  std::string shadow;
+  if (s.has_shadow)
+    shadow = fmt::format(
+        "shadow solve, same steps: mean {:.1f}, max {}; over {} sweeps: {} ({:.2f} %), capped: {}; "
+        "fewer sweeps than the run on {} steps, more on {}\n",
+        s.shadow_mean_sweeps, s.shadow_max_sweeps, window.budget, s.shadow_over_budget,
+        100.0 * static_cast<double>(s.shadow_over_budget) / static_cast<double>(s.steps), s.shadow_capped,
+        s.shadow_fewer, s.shadow_more);
+  return text + shadow;
 }
 
 }  // namespace granflow

@@ -28,6 +28,16 @@ struct ConvergenceStats {
   double mean_active = 0;                // with a nonzero impulse
   double max_penetration = 0;            // <d>; NaN if any step's was
   std::vector<std::uint64_t> histogram;  // by sweep_bin (solver/contact_dynamics/cd_state.hpp)
+  // With a shadow solve (columns shadow_*: the same problems with other loop settings,
+  // solver/contact_dynamics/cd_settings.hpp), the shadow's figures over the same steps and
+  // the step-by-step comparison.
+  bool has_shadow = false;
+  double shadow_mean_sweeps = 0;
+  int shadow_max_sweeps = 0;
+  std::uint64_t shadow_over_budget = 0;
+  std::uint64_t shadow_capped = 0;
+  std::uint64_t shadow_fewer = 0;  // steps where the shadow took fewer sweeps than the run
+  std::uint64_t shadow_more = 0;   // more
 };
 
 // The statistics of the rows of `solver_csv` whose time is in the window. InputError naming
@@ -36,7 +46,7 @@ struct ConvergenceStats {
 ConvergenceStats convergence_stats(const std::filesystem::path& solver_csv, const ConvergenceWindow& window);
 
 // A few lines of text: the window, mean and slowest step, steps over the budget and
-// capped, contacts, the histogram.
+// capped, contacts, the histogram; and the shadow's line when there is one.
 std::string format_convergence(const ConvergenceStats& s, const ConvergenceWindow& window);
 
 }  // namespace granflow

@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
+#include <string>
+#include <string_view>
 #include <system_error>
 
 #include <unistd.h>
@@ -20,14 +22,44 @@ void AppendLog::start(const fs::path& file, std::string_view header) {
   flushed_ = header.size();
 }
 
+namespace {
+
+// The first line of `text` that is not a comment: a log's column names.
+std::string_view column_line(std::string_view text) {
+  while (!text.empty()) {
+    const std::size_t end = text.find('\n');
+    const std::string_view line = text.substr(0, end);
+    if (line.empty() || line[0] != '#') return line;
+    if (end == std::string_view::npos) break;
+    text.remove_prefix(end + 1);
+  }
+  return {};
+}
+
+// The column line of the log at `source` (empty if it has none).
+std::string source_columns(const fs::path& source) {
+  std::ifstream in(source, std::ios::binary);
+  std::string line;
+  while (std::getline(in, line))
+    if (line.empty() || line[0] != '#') return line;
+  return {};
+}
+
+}  // namespace
+
 bool AppendLog::resume(const fs::path& file, const fs::path& source, std::uint64_t length, std::string_view header) {
   std::error_code ec;
   const std::uintmax_t have = fs::exists(source, ec) ? fs::file_size(source, ec) : 0;
+  std::string why;
   if (ec || have < length) {
+    why = source.string() + " held " + std::to_string(have) + " of the checkpoint's " + std::to_string(length) + " bytes";
+  } else if (source_columns(source) != column_line(header)) {
+    why = source.string() + " has other columns than this run writes";
+  }
+  if (!why.empty()) {
     // Keep what is there: in the same directory it is the only copy of the earlier rows.
     if (fs::exists(file)) fs::rename(file, fs::path(file) += ".orphan");
-    start(file, "# the rows before this restart are not here: " + source.string() + " held " + std::to_string(have) +
-                    " of the checkpoint's " + std::to_string(length) + " bytes\n" + std::string(header));
+    start(file, "# the rows before this restart are not here: " + why + "\n" + std::string(header));
     return false;
   }
   if (fs::exists(file) && fs::equivalent(file, source)) {
@@ -63,7 +95,8 @@ void AppendLog::open(const std::filesystem::path& dir, std::string_view name,
   if (!restart_dir) {
     start(dir / name, header);
   } else if (!resume(dir / name, *restart_dir / name, length, header)) {
-    log << name << ": the checkpoint's " << name << " is missing or short; the new one starts at the restart\n";
+    log << name << ": the checkpoint's " << name
+        << " is missing, short or has other columns; the new one starts at the restart\n";
   }
 }
 

@@ -21,9 +21,11 @@ class AppendLog {
  public:
   // A new log at `file` holding `header` (written atomically).
   void start(const std::filesystem::path& file, std::string_view header);
-  // Continues `file` from the first `length` bytes of `source`. If `source` holds fewer,
-  // the log starts anew with a comment line saying so, then `header`, and resume() returns
-  // false; a `file` already there is kept as "<file>.orphan".
+  // Continues `file` from the first `length` bytes of `source`. If `source` holds fewer, or
+  // its column line (its first line that is not a comment) is not `header`'s (the run
+  // writes other columns, e.g. a shadow solve was switched on), the log starts anew with a
+  // comment line saying why, then `header`, and resume() returns false; a `file` already
+  // there is kept as "<file>.orphan".
   bool resume(const std::filesystem::path& file, const std::filesystem::path& source, std::uint64_t length,
               std::string_view header);
   // The run loop's way in: start() the log `name` in `dir` for a fresh run (no

@@ -404,6 +404,20 @@ const std::vector<Section>& schema() {
               [](auto& s) -> auto& { return s.contact_dynamics.alert_distance; }),
         field("max_penetration", "blow-up guard on interpenetration, <d>",
               [](auto& s) -> auto& { return s.contact_dynamics.max_penetration; })}},
+      {"contact_dynamics.shadow",
+       {field("enabled", "solve each step again with these loop settings, record its sweeps (on when the table is given)",
+              [](auto& s) -> auto& { return s.contact_dynamics.shadow.enabled; }),
+        field("tolerance", "the shadow's tolerance", [](auto& s) -> auto& { return s.contact_dynamics.shadow.tolerance; }),
+        field("norm", "the shadow's norm", [](auto& s) -> auto& { return s.contact_dynamics.shadow.norm; }),
+        field("check_every", "the shadow's sweeps between checks",
+              [](auto& s) -> auto& { return s.contact_dynamics.shadow.check_every; }),
+        field("max_iterations", "the shadow's sweep cap", [](auto& s) -> auto& { return s.contact_dynamics.shadow.max_iterations; }),
+        field("relaxation", "the shadow's omega", [](auto& s) -> auto& { return s.contact_dynamics.shadow.relaxation; }),
+        field("focus_fraction", "the shadow's focus fraction",
+              [](auto& s) -> auto& { return s.contact_dynamics.shadow.focus_fraction; }),
+        field("focus_sweeps", "the shadow's focus sweeps", [](auto& s) -> auto& { return s.contact_dynamics.shadow.focus_sweeps; }),
+        field("focus_relaxation", "the shadow's focus omega",
+              [](auto& s) -> auto& { return s.contact_dynamics.shadow.focus_relaxation; })}},
   };
   return sections;
 }
@@ -502,6 +516,25 @@ void read_table(const toml::table& table, const std::string& path, SimulationSpe
   }
 }
 
+// [contact_dynamics.shadow]: given, it is on unless it says enabled = false, and every loop
+// setting it leaves out is [contact_dynamics]'s, so that it differs only where it says so.
+void resolve_shadow(const toml::table& doc, SimulationSpec& spec) {
+  const toml::node_view<const toml::node> table = doc.at_path("contact_dynamics.shadow");
+  if (!table) return;
+  const auto given = [&](const char* key) { return static_cast<bool>(table[key]); };
+  ShadowSolve& h = spec.contact_dynamics.shadow;
+  const ShadowSolve like = shadow_like(spec.contact_dynamics);
+  if (!given("enabled")) h.enabled = true;
+  if (!given("tolerance")) h.tolerance = like.tolerance;
+  if (!given("norm")) h.norm = like.norm;
+  if (!given("check_every")) h.check_every = like.check_every;
+  if (!given("max_iterations")) h.max_iterations = like.max_iterations;
+  if (!given("relaxation")) h.relaxation = like.relaxation;
+  if (!given("focus_fraction")) h.focus_fraction = like.focus_fraction;
+  if (!given("focus_sweeps")) h.focus_sweeps = like.focus_sweeps;
+  if (!given("focus_relaxation")) h.focus_relaxation = like.focus_relaxation;
+}
+
 }  // namespace
 
 SimulationSpec parse_config(std::string_view toml_text, const std::string& source_name) {
@@ -516,6 +549,7 @@ SimulationSpec parse_config(std::string_view toml_text, const std::string& sourc
 
   SimulationSpec spec;
   read_table(doc, "", spec);
+  resolve_shadow(doc, spec);
 
   try {
     validate_spec(spec);

@@ -1,6 +1,7 @@
 #include "granflow/run/stepper.hpp"
 
 #include <filesystem>
+#include <string>
 
 #include <fmt/format.h>
 
@@ -14,12 +15,21 @@ namespace granflow {
 
 namespace {
 
-constexpr const char* kSolverHeader =
-    "# contact dynamics, one row per step: NLGS sweeps, the deciding LMGC90 norm over the tolerance at the\n"
-    "# last check, converged (0: the step hit max_iterations), candidate and active contacts, colours\n"
-    "# (the parallel groups: colours, or 2 for the slab order), contacts in the serial group, largest\n"
-    "# interpenetration after the step (<d>)\n"
-    "step,time,iterations,error,converged,contacts,active,colours,serial,max_penetration\n";
+// solver.csv's header; with a shadow solve (cd_settings.hpp, ShadowSolve), its sweeps, norm
+// and verdict on the same problem are three more columns.
+std::string solver_header(bool shadow) {
+  std::string h =
+      "# contact dynamics, one row per step: NLGS sweeps, the deciding LMGC90 norm over the tolerance at the\n"
+      "# last check, converged (0: the step hit max_iterations), candidate and active contacts, colours\n"
+      "# (the parallel groups: colours, or 2 for the slab order), contacts in the serial group, largest\n"
+      "# interpenetration after the step (<d>)";
+  if (shadow)
+    h += "; then the same step's problem solved with the shadow's loop settings\n"
+         "# ([contact_dynamics.shadow]): its sweeps, norm and converged flag (its result is dropped)";
+  h += "\nstep,time,iterations,error,converged,contacts,active,colours,serial,max_penetration";
+  if (shadow) h += ",shadow_iterations,shadow_error,shadow_converged";
+  return h + "\n";
+}
 
 }  // namespace
 
@@ -54,8 +64,11 @@ void Stepper::advance(World& w, std::uint64_t n) {
   }
   for (std::uint64_t k = 0; k < n; ++k) {
     const CdStepReport r = cd_step(w, cd_state_, cd_);
-    log_.add(fmt::format("{},{:.10g},{},{:.6g},{},{},{},{},{},{:.6g}\n", w.step, w.time, r.iterations, r.error,
-                         r.converged ? 1 : 0, r.contacts, r.active, r.colours, r.serial, r.max_penetration));
+    std::string row = fmt::format("{},{:.10g},{},{:.6g},{},{},{},{},{},{:.6g}", w.step, w.time, r.iterations, r.error,
+                                  r.converged ? 1 : 0, r.contacts, r.active, r.colours, r.serial, r.max_penetration);
+    if (cd_.shadow.enabled)
+      row += fmt::format(",{},{:.6g},{}", r.shadow_iterations, r.shadow_error, r.shadow_converged ? 1 : 0);
+    log_.add(row + "\n");
   }
 }
 
@@ -68,7 +81,7 @@ void Stepper::save(RunRecord& record) const {
 void Stepper::open_log(const std::filesystem::path& dir, const std::optional<std::filesystem::path>& restart_dir,
                        std::ostream& log) {
   if (!contact_dynamics()) return;
-  log_.open(dir, "solver.csv", restart_dir, resume_bytes_, kSolverHeader, log);
+  log_.open(dir, "solver.csv", restart_dir, resume_bytes_, solver_header(cd_.shadow.enabled), log);
 }
 
 std::string Stepper::summary() const {

@@ -11,9 +11,9 @@ namespace {
 void require(bool ok, const char* field, const std::string& what) {
   if (!ok) throw InputError(std::string("contact_dynamics.") + field, what);
 }
-}  // namespace
 
-void validate(const ContactDynamicsSettings& s) {
+// The checks of one set of settings (the step's, or the shadow's merged in).
+void validate_own(const ContactDynamicsSettings& s) {
   require(std::isfinite(s.theta) && s.theta > 0.0 && s.theta <= 1.0, "theta", "must be in (0, 1]");
   require(std::isfinite(s.dt) && s.dt > 0.0, "dt", "must be a positive time step");
   require(std::isfinite(s.tolerance) && s.tolerance > 0.0 && s.tolerance < 1.0, "tolerance", "must be in (0, 1)");
@@ -30,6 +30,50 @@ void validate(const ContactDynamicsSettings& s) {
   require(std::isfinite(s.alert_distance) && s.alert_distance >= 0.0, "alert_distance", "must be >= 0");
   require(std::isfinite(s.max_penetration) && s.max_penetration > 0.0, "max_penetration", "must be positive");
   require(s.threads >= 0, "threads", "must be >= 0 (0: all OpenMP threads)");
+}
+
+// The loop settings a shadow may change, from one to the other (ShadowSolve and
+// ContactDynamicsSettings name them alike).
+template <class From, class To>
+void copy_loop_settings(const From& from, To& to) {
+  to.tolerance = from.tolerance;
+  to.norm = from.norm;
+  to.check_every = from.check_every;
+  to.max_iterations = from.max_iterations;
+  to.relaxation = from.relaxation;
+  to.focus_fraction = from.focus_fraction;
+  to.focus_sweeps = from.focus_sweeps;
+  to.focus_relaxation = from.focus_relaxation;
+}
+
+}  // namespace
+
+ContactDynamicsSettings shadow_settings(const ContactDynamicsSettings& s) {
+  ContactDynamicsSettings out = s;
+  copy_loop_settings(s.shadow, out);
+  out.shadow = {};
+  return out;
+}
+
+ShadowSolve shadow_like(const ContactDynamicsSettings& s) {
+  ShadowSolve h;
+  h.enabled = s.shadow.enabled;
+  copy_loop_settings(s, h);
+  return h;
+}
+
+void validate(const ContactDynamicsSettings& s) {
+  validate_own(s);
+  if (!s.shadow.enabled) return;
+  try {
+    validate_own(shadow_settings(s));
+  } catch (const InputError& e) {
+    // the same checks, on the shadow's values: name the shadow's key
+    const std::string prefix = "contact_dynamics.";
+    const std::string field = e.where().substr(prefix.size());
+    const std::string what = std::string(e.what()).substr(e.where().size() + 2);
+    throw InputError(prefix + "shadow." + field, what);
+  }
 }
 
 }  // namespace granflow

@@ -18,6 +18,26 @@ enum class CdNorm { Quad, Maxm };
 //   (slab_order.hpp): two parallel groups per sweep instead of one per colour.
 enum class CdOrder { RandomColours, Colours, Slabs };
 
+// A second solve of every step's contact problem with other loop settings: same contacts,
+// same warm start, same velocities, on copies; its sweep count, norm and verdict are
+// recorded beside the step's (solver.csv) and its result is dropped, so the run is the
+// one it would be without it. Why: the run is chaotic, so two runs with different loop
+// settings soon solve different problems, and their sweep statistics differ by more than
+// the settings do (docs/performance.md, "Paired comparisons"); a shadow compares both
+// settings on the same problems, step by step. Only what the loop reads can differ (the
+// sweep order and the colouring are those of the step). Costs a second solve per step.
+struct ShadowSolve {
+  bool enabled = false;
+  double tolerance = 1.666e-4;
+  CdNorm norm = CdNorm::Quad;
+  int check_every = 5;
+  int max_iterations = 2000;
+  double relaxation = 1.0;
+  double focus_fraction = 0.0;
+  int focus_sweeps = 2;
+  double focus_relaxation = 1.8;
+};
+
 struct ContactDynamicsSettings {
   double theta = 0.5;            // θ of x^{n+1} = x^n + dt((1-θ) v^n + θ v^{n+1}), in (0, 1]
   double dt = 1.0e-3;            // time step, sqrt(<d>/g)
@@ -35,9 +55,16 @@ struct ContactDynamicsSettings {
   double max_penetration = 0.1;  // blow-up guard on the interpenetration, <d>
   int threads = 0;               // OpenMP threads of the sweep; 0: up to omp_get_max_threads(), one per
                                  // 5 000 (slabs) or 12 000 (colours) contacts (nlgs.cpp)
+  ShadowSolve shadow;            // off by default
 };
 
-// Throws InputError naming the first bad field ("contact_dynamics.<field>").
+// s with the shadow's loop settings in place of its own (the settings of the shadow solve).
+ContactDynamicsSettings shadow_settings(const ContactDynamicsSettings& s);
+// The shadow with every loop setting of s (what an unset key of [contact_dynamics.shadow] takes).
+ShadowSolve shadow_like(const ContactDynamicsSettings& s);
+
+// Throws InputError naming the first bad field ("contact_dynamics.<field>", or
+// "contact_dynamics.shadow.<field>" for an enabled shadow's).
 void validate(const ContactDynamicsSettings& s);
 
 }  // namespace granflow

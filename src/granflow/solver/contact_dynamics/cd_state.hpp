@@ -63,6 +63,11 @@ struct ContactDynamicsState {
   SolverVelocities velocities;
   FocusSet focus;  // the focus sweeps' contacts (focus_sweeps.hpp)
   std::vector<Vec3> v_start;  // v^n of the real grains
+  // copies the shadow solve works on (cd_settings.hpp, ShadowSolve), kept to reuse their capacity
+  ContactSet shadow_contacts;
+  ContactLanes shadow_lanes;
+  SolverVelocities shadow_velocities;
+  FocusSet shadow_focus;
 };
 
 ContactDynamicsRecords cd_to_records(const ContactDynamicsState& s);

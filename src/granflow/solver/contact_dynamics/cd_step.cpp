@@ -178,6 +178,19 @@ void count(ContactDynamicsState& st, const CdStepReport& report) {
   c.max_penetration = std::max(c.max_penetration, report.max_penetration);
 }
 
+// The shadow solve: the step's problem as it stands before the sweeps (contacts, lanes,
+// warm-started velocities), copied and solved with the shadow's loop settings. Nothing of
+// it flows back into the step. Disabled: an empty result.
+NlgsResult solve_shadow(ContactDynamicsState& st, const ContactDynamicsSettings& s, std::uint64_t seed,
+                        SimdLevel level) {
+  if (!s.shadow.enabled) return {};
+  st.shadow_contacts = st.contacts;
+  st.shadow_lanes = st.lanes;
+  st.shadow_velocities = st.velocities;
+  return run_nlgs(st.shadow_contacts, st.shadow_lanes, st.shadow_velocities, shadow_settings(s), seed, level,
+                  st.shadow_focus);
+}
+
 }  // namespace
 
 bool cd_needs_rebuild(const World& w, double alert_distance) {
@@ -217,6 +230,7 @@ CdStepReport cd_step(World& w, ContactDynamicsState& st, const ContactDynamicsSe
   else colour_contacts(set, st.velocities, s.order == CdOrder::RandomColours ? seed : 0);
   apply_impulses(set, st.velocities);
   pack_lanes(set, st.velocities, st.lanes, pack_width(w.simd));
+  const NlgsResult shadow = solve_shadow(st, s, seed, w.simd);
   const NlgsResult solved = run_nlgs(set, st.lanes, st.velocities, s, seed, w.simd, st.focus);
   unpack_impulses(st.lanes, set);
   integrate(w, s, st);
@@ -225,6 +239,9 @@ CdStepReport cd_step(World& w, ContactDynamicsState& st, const ContactDynamicsSe
   report.iterations = solved.iterations;
   report.error = solved.norms.error;
   report.converged = solved.converged;
+  report.shadow_iterations = shadow.iterations;
+  report.shadow_error = shadow.norms.error;
+  report.shadow_converged = shadow.converged;
   report.contacts = set.size();
   report.colours = set.groups() > 0 ? set.groups() - 1 : 0;
   report.serial = set.groups() > 0 ? set.group_start.back() - set.group_start[set.groups() - 1] : 0;

@@ -5,6 +5,8 @@
 //   -> free velocities   v_free = v^n + dt M^-1 F_ext        (gravity; a LoadedBody's
 //                        V_free = V^n + dt F_applied / M along its axis)
 //   -> colour            (colouring.hpp)
+//   -> shadow            (if enabled) the same problem solved on copies with the shadow's
+//                        loop settings; only its sweeps, norm and verdict are kept
 //   -> solve             Signorini (e = 0) + Coulomb by NLGS: v^{n+1} = v_free + M^-1 H r
 //   -> integrate         x^{n+1} = x^n + dt((1-θ) v^n + θ v^{n+1}); glued grains move at
 //                        their imposed velocity, body members with their body
@@ -30,6 +32,10 @@ struct CdStepReport {
   std::size_t colours = 0;     // parallel colours (the serial group not counted)
   std::size_t serial = 0;      // contacts in the serial group
   double max_penetration = 0;  // largest interpenetration after the step, <d>
+  // the shadow solve's (cd_settings.hpp, ShadowSolve), when enabled
+  int shadow_iterations = 0;
+  double shadow_error = 0;
+  bool shadow_converged = false;
 };
 
 // Builds the neighbour list for the current positions and sets the LoadedBody members'
