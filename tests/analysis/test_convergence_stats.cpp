@@ -111,12 +111,12 @@ TEST(ConvergenceStats, ShadowColumnsAreComparedStepByStep) {
   fs::create_directories(dir);
   std::ofstream(dir / "solver.csv")
       << "step,time,iterations,error,converged,contacts,active,colours,serial,max_penetration,shadow_iterations,"
-         "shadow_error,shadow_converged\n"
-         "1,0.1,5,0,1,100,50,2,3,0.001,5,0,1\n"
-         "2,0.2,40,1e-4,1,110,60,2,3,0.002,60,1e-4,1\n"
-         "3,0.3,310,1.6e-4,1,120,70,2,3,0.004,200,1e-4,1\n"
-         "4,0.4,1000,3e-3,0,130,80,2,3,0.003,1000,2e-3,0\n"
-         "5,0.5,64,1e-4,1,140,90,2,3,0.001,64,1e-4,1\n";
+         "shadow_error,shadow_converged,solve_seconds,shadow_seconds\n"
+         "1,0.1,5,0,1,100,50,2,3,0.001,5,0,1,0.001,0.002\n"
+         "2,0.2,40,1e-4,1,110,60,2,3,0.002,60,1e-4,1,0.002,0.003\n"
+         "3,0.3,310,1.6e-4,1,120,70,2,3,0.004,200,1e-4,1,0.003,0.004\n"
+         "4,0.4,1000,3e-3,0,130,80,2,3,0.003,1000,2e-3,0,0.004,0.005\n"
+         "5,0.5,64,1e-4,1,140,90,2,3,0.001,64,1e-4,1,0.005,0.006\n";
   const ConvergenceStats s = convergence_stats(dir / "solver.csv", {});
   ASSERT_TRUE(s.has_shadow);
   EXPECT_DOUBLE_EQ(s.shadow_mean_sweeps, (5 + 60 + 200 + 1000 + 64) / 5.0);
@@ -125,9 +125,12 @@ TEST(ConvergenceStats, ShadowColumnsAreComparedStepByStep) {
   EXPECT_EQ(s.shadow_capped, 1u);
   EXPECT_EQ(s.shadow_fewer, 1u);
   EXPECT_EQ(s.shadow_more, 1u);
+  EXPECT_NEAR(s.solve_ms, 3.0, 1e-12);   // (1 + 2 + 3 + 4 + 5) ms / 5
+  EXPECT_NEAR(s.shadow_ms, 4.0, 1e-12);
   const std::string text = format_convergence(s, {});
   EXPECT_NE(text.find("shadow solve, same steps: mean 265.8, max 1000"), std::string::npos) << text;
   EXPECT_NE(text.find("fewer sweeps than the run on 1 steps, more on 1"), std::string::npos) << text;
+  EXPECT_NE(text.find("3.000 ms the run's sweeps, 4.000 ms the shadow's (1.33x)"), std::string::npos) << text;
   EXPECT_FALSE(convergence_stats(write_log("no_shadow", kRows), {}).has_shadow);
 }
 

@@ -31,8 +31,15 @@ ConvergenceStats convergence_stats(const std::filesystem::path& solver_csv, cons
   ConvergenceStats s;
   s.histogram.assign(kSweepBins, 0);
   s.has_shadow = std::find(t.names.begin(), t.names.end(), "shadow_iterations") != t.names.end();
-  const std::vector<double> shadow_sweeps = s.has_shadow ? t.numbers("shadow_iterations") : std::vector<double>{},
-                            shadow_converged = s.has_shadow ? t.numbers("shadow_converged") : std::vector<double>{};
+  const auto optional_column = [&t](const char* name) {
+    return std::find(t.names.begin(), t.names.end(), name) != t.names.end() ? t.numbers(name) : std::vector<double>{};
+  };
+  const std::vector<double> shadow_sweeps = optional_column("shadow_iterations"),
+                            shadow_converged = optional_column("shadow_converged"),
+                            solve_seconds = optional_column("solve_seconds"),
+                            shadow_seconds = optional_column("shadow_seconds");
+  const bool timed = s.has_shadow && !solve_seconds.empty() && !shadow_seconds.empty();
+  double sum_solve = 0, sum_shadow_time = 0;
   double sum_sweeps = 0, sum_contacts = 0, sum_active = 0, sum_shadow = 0;
   for (std::size_t r = 0; r < time.size(); ++r) {
     if (!std::isfinite(time[r]))
@@ -63,6 +70,10 @@ ConvergenceStats convergence_stats(const std::filesystem::path& solver_csv, cons
       if (whole(shadow_converged[r], t, r, "shadow_converged") == 0) ++s.shadow_capped;
       if (m < n) ++s.shadow_fewer;
       if (m > n) ++s.shadow_more;
+      if (timed) {
+        sum_solve += solve_seconds[r];
+        sum_shadow_time += shadow_seconds[r];
+      }
     }
   }
   if (s.steps == 0)
@@ -72,6 +83,8 @@ ConvergenceStats convergence_stats(const std::filesystem::path& solver_csv, cons
   s.mean_contacts = sum_contacts / n;
   s.mean_active = sum_active / n;
   s.shadow_mean_sweeps = sum_shadow / n;
+  s.solve_ms = 1e3 * sum_solve / n;
+  s.shadow_ms = 1e3 * sum_shadow_time / n;
   return s;
 }
 
@@ -93,6 +106,9 @@ std::string format_convergence(const ConvergenceStats& s, const ConvergenceWindo
         s.shadow_mean_sweeps, s.shadow_max_sweeps, window.budget, s.shadow_over_budget,
         100.0 * static_cast<double>(s.shadow_over_budget) / static_cast<double>(s.steps), s.shadow_capped,
         s.shadow_fewer, s.shadow_more);
+  if (s.has_shadow && s.solve_ms > 0)
+    shadow += fmt::format("time per step, same steps: {:.3f} ms the run's sweeps, {:.3f} ms the shadow's ({:.2f}x)\n",
+                          s.solve_ms, s.shadow_ms, s.shadow_ms / s.solve_ms);
   return text + shadow;
 }
 

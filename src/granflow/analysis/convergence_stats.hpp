@@ -38,6 +38,7 @@ struct ConvergenceStats {
   std::uint64_t shadow_capped = 0;
   std::uint64_t shadow_fewer = 0;  // steps where the shadow took fewer sweeps than the run
   std::uint64_t shadow_more = 0;   // more
+  double solve_ms = 0, shadow_ms = 0;  // mean wall-clock milliseconds per step of each (0: not recorded)
 };
 
 // The statistics of the rows of `solver_csv` whose time is in the window. InputError naming

@@ -25,9 +25,10 @@ std::string solver_header(bool shadow) {
       "# interpenetration after the step (<d>)";
   if (shadow)
     h += "; then the same step's problem solved with the shadow's loop settings\n"
-         "# ([contact_dynamics.shadow]): its sweeps, norm and converged flag (its result is dropped)";
+         "# ([contact_dynamics.shadow]): its sweeps, norm and converged flag (its result is dropped); the\n"
+         "# wall-clock seconds of the step's sweeps and of the shadow's (measured, so they differ between runs)";
   h += "\nstep,time,iterations,error,converged,contacts,active,colours,serial,max_penetration";
-  if (shadow) h += ",shadow_iterations,shadow_error,shadow_converged";
+  if (shadow) h += ",shadow_iterations,shadow_error,shadow_converged,solve_seconds,shadow_seconds";
   return h + "\n";
 }
 
@@ -67,7 +68,8 @@ void Stepper::advance(World& w, std::uint64_t n) {
     std::string row = fmt::format("{},{:.10g},{},{:.6g},{},{},{},{},{},{:.6g}", w.step, w.time, r.iterations, r.error,
                                   r.converged ? 1 : 0, r.contacts, r.active, r.colours, r.serial, r.max_penetration);
     if (cd_.shadow.enabled)
-      row += fmt::format(",{},{:.6g},{}", r.shadow_iterations, r.shadow_error, r.shadow_converged ? 1 : 0);
+      row += fmt::format(",{},{:.6g},{},{:.4g},{:.4g}", r.shadow_iterations, r.shadow_error, r.shadow_converged ? 1 : 0,
+                         r.solve_seconds, r.shadow_seconds);
     log_.add(row + "\n");
   }
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <chrono>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -230,8 +231,11 @@ CdStepReport cd_step(World& w, ContactDynamicsState& st, const ContactDynamicsSe
   else colour_contacts(set, st.velocities, s.order == CdOrder::RandomColours ? seed : 0);
   apply_impulses(set, st.velocities);
   pack_lanes(set, st.velocities, st.lanes, pack_width(w.simd));
+  const auto t0 = std::chrono::steady_clock::now();
   const NlgsResult shadow = solve_shadow(st, s, seed, w.simd);
+  const auto t1 = std::chrono::steady_clock::now();
   const NlgsResult solved = run_nlgs(set, st.lanes, st.velocities, s, seed, w.simd, st.focus);
+  const auto t2 = std::chrono::steady_clock::now();
   unpack_impulses(st.lanes, set);
   integrate(w, s, st);
 
@@ -242,6 +246,10 @@ CdStepReport cd_step(World& w, ContactDynamicsState& st, const ContactDynamicsSe
   report.shadow_iterations = shadow.iterations;
   report.shadow_error = shadow.norms.error;
   report.shadow_converged = shadow.converged;
+  if (s.shadow.enabled) {
+    report.solve_seconds = std::chrono::duration<double>(t2 - t1).count();
+    report.shadow_seconds = std::chrono::duration<double>(t1 - t0).count();
+  }
   report.contacts = set.size();
   report.colours = set.groups() > 0 ? set.groups() - 1 : 0;
   report.serial = set.groups() > 0 ? set.group_start.back() - set.group_start[set.groups() - 1] : 0;

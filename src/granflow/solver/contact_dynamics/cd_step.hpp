@@ -36,6 +36,11 @@ struct CdStepReport {
   int shadow_iterations = 0;
   double shadow_error = 0;
   bool shadow_converged = false;
+  // wall-clock seconds of the step's sweeps and of the shadow's (its copies included), taken
+  // only with a shadow: one after the other on the same problem, so that the host's noise
+  // falls on both alike
+  double solve_seconds = 0;
+  double shadow_seconds = 0;
 };
 
 // Builds the neighbour list for the current positions and sets the LoadedBody members'
