@@ -130,7 +130,7 @@ TEST(ConvergenceStats, ShadowColumnsAreComparedStepByStep) {
   const std::string text = format_convergence(s, {});
   EXPECT_NE(text.find("shadow solve, same steps: mean 265.8, max 1000"), std::string::npos) << text;
   EXPECT_NE(text.find("fewer sweeps than the run on 1 steps, more on 1"), std::string::npos) << text;
-  EXPECT_NE(text.find("3.000 ms the run's sweeps, 4.000 ms the shadow's (1.33x)"), std::string::npos) << text;
+  EXPECT_NE(text.find("3.000 ms the run's sweeps, 4.000 ms the shadow's, its copies included (1.33x)"), std::string::npos) << text;
   EXPECT_FALSE(convergence_stats(write_log("no_shadow", kRows), {}).has_shadow);
 }
 

@@ -5,7 +5,12 @@
 //   same step (world and solver state copied just before) taken with the shadow's settings
 //   as the step's own;
 // - with the run's own settings it takes the run's sweeps.
+// Each on a heap whose top layer is a LoadedBody (its contacts are the serial group, whose
+// impulses live in the contact set, not in the lanes), with the default random colour
+// order (the group sequence is drawn from the step's seed), and the first on 2 threads.
 #include <gtest/gtest.h>
+
+#include <algorithm>
 
 #include "../support/same_motion.hpp"
 #include "cd_scenes.hpp"
@@ -15,48 +20,70 @@ namespace {
 
 ContactDynamicsSettings heap_settings() {
   ContactDynamicsSettings s;
-  s.order = CdOrder::Slabs;
+  s.order = CdOrder::RandomColours;
   s.relaxation = 1.8;
   s.max_iterations = 2000;
   return s;
 }
 
+// periodic_heap with its top layer of 40 grains glued into one LoadedBody of mass 10, free
+// along z under its weight, falling on the rest.
+World loaded_heap(std::uint64_t seed) {
+  constexpr int kColumns = 10, kLayers = 6;
+  World w = periodic_heap(seed, kColumns, kLayers);
+  LoadedBody b;
+  b.mass = 10.0;
+  b.axis = {0, 0, 1};
+  b.applied_force = -b.mass;  // weight, g = 1
+  w.bodies.push_back(b);
+  for (std::uint32_t id = 4 * kColumns * (kLayers - 1); id < 4 * kColumns * kLayers; ++id) make_member(w, id, 0);
+  return w;
+}
+
 constexpr int kSteps = 25;
 
 TEST(CdShadowSolve, LeavesTheRunAsItIs) {
-  World plain = periodic_heap(13, 10, 6);
+  World plain = loaded_heap(13);
   World shadowed = plain;
   ContactDynamicsState st_plain, st_shadowed;
   cd_prepare(plain, st_plain);
   cd_prepare(shadowed, st_shadowed);
-  const ContactDynamicsSettings s = heap_settings();
+  ContactDynamicsSettings s = heap_settings();
+  s.threads = 2;
   ContactDynamicsSettings with_shadow = s;
   with_shadow.shadow = shadow_like(s);
   with_shadow.shadow.enabled = true;
   with_shadow.shadow.relaxation = 1.0;
   with_shadow.shadow.focus_fraction = 0.1;
   std::uint64_t differ = 0;
+  std::size_t serial = 0;
   for (int k = 0; k < kSteps; ++k) {
     const CdStepReport a = cd_step(plain, st_plain, s);
     const CdStepReport b = cd_step(shadowed, st_shadowed, with_shadow);
     ASSERT_EQ(a.iterations, b.iterations) << "step " << k;
+    serial = std::max(serial, a.serial);
     EXPECT_EQ(a.shadow_iterations, 0) << "no shadow, no shadow sweeps";
     differ += b.shadow_iterations != b.iterations ? 1 : 0;
   }
   expect_same_motion(plain, shadowed);
+  EXPECT_EQ(plain.bodies[0].velocity, shadowed.bodies[0].velocity);
   EXPECT_EQ(st_plain.counters.total_iterations, st_shadowed.counters.total_iterations);
+  EXPECT_GT(serial, 0u) << "the body's contacts were solved (the serial group)";
   EXPECT_GT(differ, 0u) << "other settings took other sweep counts somewhere";
 }
 
 TEST(CdShadowSolve, SolvesTheStepsOwnProblem) {
-  World w = periodic_heap(17, 10, 6);
+  World w = loaded_heap(17);
   ContactDynamicsState st;
   cd_prepare(w, st);
   ContactDynamicsSettings s = heap_settings();
   s.shadow = shadow_like(s);
   s.shadow.enabled = true;
   s.shadow.relaxation = 1.3;
-  const ContactDynamicsSettings as_own = shadow_settings(s);
+  s.shadow.check_every = 3;
+  ContactDynamicsSettings as_own = heap_settings();  // the shadow's settings written out
+  as_own.relaxation = 1.3;
+  as_own.check_every = 3;
   for (int k = 0; k < kSteps; ++k) {
     World w_copy = w;
     ContactDynamicsState st_copy = st;
@@ -70,7 +97,7 @@ TEST(CdShadowSolve, SolvesTheStepsOwnProblem) {
 }
 
 TEST(CdShadowSolve, WithTheRunsSettingsTakesTheRunsSweeps) {
-  World w = periodic_heap(19, 10, 6);
+  World w = loaded_heap(19);
   ContactDynamicsState st;
   cd_prepare(w, st);
   ContactDynamicsSettings s = heap_settings();

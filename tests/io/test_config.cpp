@@ -237,7 +237,16 @@ TEST(Config, ShadowTakesTheRunsLoopSettingsItDoesNotSet) {
   EXPECT_EQ(merged.focus_fraction, 0.08);
   EXPECT_EQ(merged.order, s.contact_dynamics.order) << "the order is the step's";
   EXPECT_FALSE(merged.shadow.enabled) << "a shadow has no shadow";
-  expect_same(parse_config(to_toml(s), "again.toml"), s);
+  const std::string text = to_toml(s);
+  EXPECT_EQ(to_toml(parse_config(text, "again.toml")), text) << "every shadow key round-trips";
+  EXPECT_NE(text.find("[contact_dynamics.shadow]\nenabled = true"), std::string::npos) << text;
+
+  // Without the table the written config holds a shadow like the run, switched off, so
+  // that switching it on in a copy of that file compares nothing but what one then edits.
+  const SimulationSpec none = parse_config("[contact_dynamics]\nrelaxation = 1.8\nmax_iterations = 500\n", "none.toml");
+  EXPECT_FALSE(none.contact_dynamics.shadow.enabled);
+  EXPECT_EQ(none.contact_dynamics.shadow.relaxation, 1.8);
+  EXPECT_EQ(none.contact_dynamics.shadow.max_iterations, 500);
 
   const SimulationSpec off =
       parse_config("[contact_dynamics.shadow]\nenabled = false\nrelaxation = 1.2\n", "off.toml");

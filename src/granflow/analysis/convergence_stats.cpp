@@ -34,8 +34,9 @@ ConvergenceStats convergence_stats(const std::filesystem::path& solver_csv, cons
   const auto optional_column = [&t](const char* name) {
     return std::find(t.names.begin(), t.names.end(), name) != t.names.end() ? t.numbers(name) : std::vector<double>{};
   };
-  const std::vector<double> shadow_sweeps = optional_column("shadow_iterations"),
-                            shadow_converged = optional_column("shadow_converged"),
+  // a shadow's columns come together: one missing is an InputError naming it
+  const std::vector<double> shadow_sweeps = s.has_shadow ? t.numbers("shadow_iterations") : std::vector<double>{},
+                            shadow_converged = s.has_shadow ? t.numbers("shadow_converged") : std::vector<double>{},
                             solve_seconds = optional_column("solve_seconds"),
                             shadow_seconds = optional_column("shadow_seconds");
   const bool timed = s.has_shadow && !solve_seconds.empty() && !shadow_seconds.empty();
@@ -107,7 +108,8 @@ std::string format_convergence(const ConvergenceStats& s, const ConvergenceWindo
         100.0 * static_cast<double>(s.shadow_over_budget) / static_cast<double>(s.steps), s.shadow_capped,
         s.shadow_fewer, s.shadow_more);
   if (s.has_shadow && s.solve_ms > 0)
-    shadow += fmt::format("time per step, same steps: {:.3f} ms the run's sweeps, {:.3f} ms the shadow's ({:.2f}x)\n",
+    shadow += fmt::format("time per step, same steps: {:.3f} ms the run's sweeps, {:.3f} ms the shadow's, its copies "
+                          "included ({:.2f}x)\n",
                           s.solve_ms, s.shadow_ms, s.shadow_ms / s.solve_ms);
   return text + shadow;
 }

@@ -36,13 +36,13 @@ std::string_view column_line(std::string_view text) {
   return {};
 }
 
-// The column line of the log at `source` (empty if it has none).
+// The column line of the log at `source` (empty if it has none in its first 64 KiB).
 std::string source_columns(const fs::path& source) {
   std::ifstream in(source, std::ios::binary);
-  std::string line;
-  while (std::getline(in, line))
-    if (line.empty() || line[0] != '#') return line;
-  return {};
+  std::string head(64 * 1024, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  return std::string(column_line(head));
 }
 
 }  // namespace

@@ -6,7 +6,8 @@
 //
 // A restart calls resume(): the file becomes the first `length` bytes of the log beside the
 // checkpoint (the same file when the run goes on in its own directory, else a copy), so a
-// resumed run's log is byte-identical to that of a run never stopped. A partial line that a
+// resumed run's log is byte-identical to that of a run never stopped (save for measured
+// columns, such as the times of a shadow solve in solver.csv). A partial line that a
 // crash left after the last flush is cut off by the same truncation.
 #include <cstdint>
 #include <filesystem>

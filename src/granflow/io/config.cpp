@@ -517,13 +517,19 @@ void read_table(const toml::table& table, const std::string& path, SimulationSpe
 }
 
 // [contact_dynamics.shadow]: given, it is on unless it says enabled = false, and every loop
-// setting it leaves out is [contact_dynamics]'s, so that it differs only where it says so.
+// setting it leaves out is [contact_dynamics]'s, so that it differs only where it says so;
+// not given, it is off and like [contact_dynamics].
 void resolve_shadow(const toml::table& doc, SimulationSpec& spec) {
   const toml::node_view<const toml::node> table = doc.at_path("contact_dynamics.shadow");
-  if (!table) return;
-  const auto given = [&](const char* key) { return static_cast<bool>(table[key]); };
-  ShadowSolve& h = spec.contact_dynamics.shadow;
   const ShadowSolve like = shadow_like(spec.contact_dynamics);
+  ShadowSolve& h = spec.contact_dynamics.shadow;
+  if (!table) {
+    // off, and written (to_toml) like the run, so that a copy switched on differs in nothing else
+    h = like;
+    h.enabled = false;
+    return;
+  }
+  const auto given = [&](const char* key) { return static_cast<bool>(table[key]); };
   if (!given("enabled")) h.enabled = true;
   if (!given("tolerance")) h.tolerance = like.tolerance;
   if (!given("norm")) h.norm = like.norm;

@@ -16,7 +16,7 @@ namespace granflow {
 namespace {
 
 // solver.csv's header; with a shadow solve (cd_settings.hpp, ShadowSolve), its sweeps, norm
-// and verdict on the same problem are three more columns.
+// and verdict on the same problem and the time of both solves are five more columns.
 std::string solver_header(bool shadow) {
   std::string h =
       "# contact dynamics, one row per step: NLGS sweeps, the deciding LMGC90 norm over the tolerance at the\n"

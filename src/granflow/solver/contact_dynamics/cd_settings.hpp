@@ -19,15 +19,18 @@ enum class CdNorm { Quad, Maxm };
 enum class CdOrder { RandomColours, Colours, Slabs };
 
 // A second solve of every step's contact problem with other loop settings: same contacts,
-// same warm start, same velocities, on copies; its sweep count, norm and verdict are
-// recorded beside the step's (solver.csv) and its result is dropped, so the run is the
-// one it would be without it. Why: the run is chaotic, so two runs with different loop
+// same warm start, same velocities, on copies; its sweep count, norm, verdict and time
+// are recorded beside the step's (solver.csv) and its result is dropped, so the run is
+// the one it would be without it. Setting B is then scored on setting A's problems and
+// warm starts (the run's), which is not the same as a run with B. Why: the run is chaotic, so two runs with different loop
 // settings soon solve different problems, and their sweep statistics differ by more than
 // the settings do (docs/performance.md, "Paired comparisons"); a shadow compares both
 // settings on the same problems, step by step. Only what the loop reads can differ (the
 // sweep order and the colouring are those of the step). Costs a second solve per step.
 struct ShadowSolve {
   bool enabled = false;
+  // the loop settings, as in ContactDynamicsSettings (a config without the table sets
+  // them like the run's, io/config.cpp)
   double tolerance = 1.666e-4;
   CdNorm norm = CdNorm::Quad;
   int check_every = 5;

@@ -179,17 +179,50 @@ void count(ContactDynamicsState& st, const CdStepReport& report) {
   c.max_penetration = std::max(c.max_penetration, report.max_penetration);
 }
 
-// The shadow solve: the step's problem as it stands before the sweeps (contacts, lanes,
-// warm-started velocities), copied and solved with the shadow's loop settings. Nothing of
-// it flows back into the step. Disabled: an empty result.
-NlgsResult solve_shadow(ContactDynamicsState& st, const ContactDynamicsSettings& s, std::uint64_t seed,
-                        SimdLevel level) {
-  if (!s.shadow.enabled) return {};
-  st.shadow_contacts = st.contacts;
+// The shadow solve's copies of the step's problem as it stands before the sweeps: what
+// run_nlgs reads and writes of the contact set (the records and the group and block
+// bounds, not the colouring's scratch), the lanes and the warm-started velocities.
+void copy_for_shadow(ContactDynamicsState& st) {
+  st.shadow_contacts.hot = st.contacts.hot;
+  st.shadow_contacts.group_start = st.contacts.group_start;
+  st.shadow_contacts.block_start = st.contacts.block_start;
+  st.shadow_contacts.group_block = st.contacts.group_block;
   st.shadow_lanes = st.lanes;
   st.shadow_velocities = st.velocities;
-  return run_nlgs(st.shadow_contacts, st.shadow_lanes, st.shadow_velocities, shadow_settings(s), seed, level,
-                  st.shadow_focus);
+}
+
+// The solve of the step (into `solved`) and, when enabled, the shadow's on the copies (into
+// `shadow`), each timed. Nothing of the shadow flows back into the step. The two run in
+// turn first by step parity, so that what the first leaves in the caches falls on both
+// alike in a run's mean.
+void solve(ContactDynamicsState& st, const ContactDynamicsSettings& s, std::uint64_t seed, SimdLevel level,
+           std::uint64_t step, NlgsResult& solved, NlgsResult& shadow, CdStepReport& report) {
+  using Clock = std::chrono::steady_clock;
+  const auto run_own = [&] {
+    const auto t0 = Clock::now();
+    solved = run_nlgs(st.contacts, st.lanes, st.velocities, s, seed, level, st.focus);
+    report.solve_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  };
+  if (!s.shadow.enabled) {
+    solved = run_nlgs(st.contacts, st.lanes, st.velocities, s, seed, level, st.focus);
+    return;
+  }
+  const auto t0 = Clock::now();
+  copy_for_shadow(st);
+  const auto run_shadow = [&] {
+    const auto t1 = Clock::now();
+    shadow = run_nlgs(st.shadow_contacts, st.shadow_lanes, st.shadow_velocities, shadow_settings(s), seed, level,
+                      st.shadow_focus);
+    report.shadow_seconds += std::chrono::duration<double>(Clock::now() - t1).count();
+  };
+  report.shadow_seconds = std::chrono::duration<double>(Clock::now() - t0).count();  // the copies
+  if (step % 2 == 0) {
+    run_shadow();
+    run_own();
+  } else {
+    run_own();
+    run_shadow();
+  }
 }
 
 }  // namespace
@@ -231,25 +264,18 @@ CdStepReport cd_step(World& w, ContactDynamicsState& st, const ContactDynamicsSe
   else colour_contacts(set, st.velocities, s.order == CdOrder::RandomColours ? seed : 0);
   apply_impulses(set, st.velocities);
   pack_lanes(set, st.velocities, st.lanes, pack_width(w.simd));
-  const auto t0 = std::chrono::steady_clock::now();
-  const NlgsResult shadow = solve_shadow(st, s, seed, w.simd);
-  const auto t1 = std::chrono::steady_clock::now();
-  const NlgsResult solved = run_nlgs(set, st.lanes, st.velocities, s, seed, w.simd, st.focus);
-  const auto t2 = std::chrono::steady_clock::now();
+  CdStepReport report;
+  NlgsResult solved, shadow;
+  solve(st, s, seed, w.simd, w.step, solved, shadow, report);
   unpack_impulses(st.lanes, set);
   integrate(w, s, st);
 
-  CdStepReport report;
   report.iterations = solved.iterations;
   report.error = solved.norms.error;
   report.converged = solved.converged;
   report.shadow_iterations = shadow.iterations;
   report.shadow_error = shadow.norms.error;
   report.shadow_converged = shadow.converged;
-  if (s.shadow.enabled) {
-    report.solve_seconds = std::chrono::duration<double>(t2 - t1).count();
-    report.shadow_seconds = std::chrono::duration<double>(t1 - t0).count();
-  }
   report.contacts = set.size();
   report.colours = set.groups() > 0 ? set.groups() - 1 : 0;
   report.serial = set.groups() > 0 ? set.group_start.back() - set.group_start[set.groups() - 1] : 0;

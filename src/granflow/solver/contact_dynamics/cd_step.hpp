@@ -6,7 +6,7 @@
 //                        V_free = V^n + dt F_applied / M along its axis)
 //   -> colour            (colouring.hpp)
 //   -> shadow            (if enabled) the same problem solved on copies with the shadow's
-//                        loop settings; only its sweeps, norm and verdict are kept
+//                        loop settings; only its sweeps, norm, verdict and time are kept
 //   -> solve             Signorini (e = 0) + Coulomb by NLGS: v^{n+1} = v_free + M^-1 H r
 //   -> integrate         x^{n+1} = x^n + dt((1-θ) v^n + θ v^{n+1}); glued grains move at
 //                        their imposed velocity, body members with their body
@@ -37,8 +37,8 @@ struct CdStepReport {
   double shadow_error = 0;
   bool shadow_converged = false;
   // wall-clock seconds of the step's sweeps and of the shadow's (its copies included), taken
-  // only with a shadow: one after the other on the same problem, so that the host's noise
-  // falls on both alike
+  // only with a shadow: one after the other on the same problem (which first alternates by
+  // step), so that the host's noise falls on both alike
   double solve_seconds = 0;
   double shadow_seconds = 0;
 };
