@@ -132,6 +132,15 @@ TEST(ConvergenceStats, ShadowColumnsAreComparedStepByStep) {
   EXPECT_NE(text.find("fewer sweeps than the run on 1 steps, more on 1"), std::string::npos) << text;
   EXPECT_NE(text.find("3.000 ms the run's sweeps, 4.000 ms the shadow's, its copies included (1.33x)"), std::string::npos) << text;
   EXPECT_FALSE(convergence_stats(write_log("no_shadow", kRows), {}).has_shadow);
+
+  // a shadow's columns come together
+  std::ofstream(dir / "half.csv") << "step,time,iterations,error,converged,contacts,active,colours,serial,"
+                                     "max_penetration,shadow_iterations\n1,0.1,5,0,1,100,50,2,3,0.001,5\n";
+  EXPECT_THROW(convergence_stats(dir / "half.csv", {}), InputError);
+  std::ofstream(dir / "one_time.csv")
+      << "step,time,iterations,error,converged,contacts,active,colours,serial,max_penetration,shadow_iterations,"
+         "shadow_error,shadow_converged,solve_seconds\n1,0.1,5,0,1,100,50,2,3,0.001,5,0,1,0.001\n";
+  EXPECT_THROW(convergence_stats(dir / "one_time.csv", {}), InputError);
 }
 
 }  // namespace

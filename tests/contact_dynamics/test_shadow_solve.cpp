@@ -26,24 +26,26 @@ ContactDynamicsSettings heap_settings() {
   return s;
 }
 
-// periodic_heap with its top layer of 40 grains glued into one LoadedBody of mass 10, free
-// along z under its weight, falling on the rest.
-World loaded_heap(std::uint64_t seed) {
-  constexpr int kColumns = 10, kLayers = 6;
-  World w = periodic_heap(seed, kColumns, kLayers);
+// periodic_heap (14 columns, `layers` layers) with its top layer of 56 grains glued into one
+// LoadedBody of mass 10, free along z under its weight, falling on the rest.
+World loaded_heap(std::uint64_t seed, int layers = 6) {
+  constexpr int kColumns = 14;
+  World w = periodic_heap(seed, kColumns, layers);
   LoadedBody b;
   b.mass = 10.0;
   b.axis = {0, 0, 1};
   b.applied_force = -b.mass;  // weight, g = 1
   w.bodies.push_back(b);
-  for (std::uint32_t id = 4 * kColumns * (kLayers - 1); id < 4 * kColumns * kLayers; ++id) make_member(w, id, 0);
+  for (std::uint32_t id = 4 * kColumns * static_cast<std::uint32_t>(layers - 1);
+       id < 4 * kColumns * static_cast<std::uint32_t>(layers); ++id)
+    make_member(w, id, 0);
   return w;
 }
 
 constexpr int kSteps = 25;
 
 TEST(CdShadowSolve, LeavesTheRunAsItIs) {
-  World plain = loaded_heap(13);
+  World plain = loaded_heap(13, 10);  // enough contacts (>= 1 024) for the sweeps to take 2 threads
   World shadowed = plain;
   ContactDynamicsState st_plain, st_shadowed;
   cd_prepare(plain, st_plain);
@@ -57,10 +59,11 @@ TEST(CdShadowSolve, LeavesTheRunAsItIs) {
   with_shadow.shadow.focus_fraction = 0.1;
   std::uint64_t differ = 0;
   std::size_t serial = 0;
-  for (int k = 0; k < kSteps; ++k) {
+  for (int k = 0; k < 15; ++k) {  // 15 steps: the bigger heap
     const CdStepReport a = cd_step(plain, st_plain, s);
     const CdStepReport b = cd_step(shadowed, st_shadowed, with_shadow);
     ASSERT_EQ(a.iterations, b.iterations) << "step " << k;
+    ASSERT_GE(a.contacts, 1024u) << "below it the sweeps run on one thread (nlgs.cpp)";
     serial = std::max(serial, a.serial);
     EXPECT_EQ(a.shadow_iterations, 0) << "no shadow, no shadow sweeps";
     differ += b.shadow_iterations != b.iterations ? 1 : 0;

@@ -237,9 +237,28 @@ TEST(Config, ShadowTakesTheRunsLoopSettingsItDoesNotSet) {
   EXPECT_EQ(merged.focus_fraction, 0.08);
   EXPECT_EQ(merged.order, s.contact_dynamics.order) << "the order is the step's";
   EXPECT_FALSE(merged.shadow.enabled) << "a shadow has no shadow";
-  const std::string text = to_toml(s);
-  EXPECT_EQ(to_toml(parse_config(text, "again.toml")), text) << "every shadow key round-trips";
+  // every key of the shadow apart from the run's, so that a key read into the wrong field shows
+  const SimulationSpec all = parse_config(
+      "[run]\nmethod = \"contact_dynamics\"\n[contact_dynamics.shadow]\ntolerance = 1e-5\nnorm = \"Maxm\"\n"
+      "check_every = 7\nmax_iterations = 777\nrelaxation = 1.25\nfocus_fraction = 0.3\nfocus_sweeps = 5\n"
+      "focus_relaxation = 1.1\n",
+      "all.toml");
+  const ShadowSolve& a = all.contact_dynamics.shadow;
+  EXPECT_EQ(a.tolerance, 1e-5);
+  EXPECT_EQ(a.norm, CdNorm::Maxm);
+  EXPECT_EQ(a.check_every, 7);
+  EXPECT_EQ(a.max_iterations, 777);
+  EXPECT_EQ(a.relaxation, 1.25);
+  EXPECT_EQ(a.focus_fraction, 0.3);
+  EXPECT_EQ(a.focus_sweeps, 5);
+  EXPECT_EQ(a.focus_relaxation, 1.1);
+  const std::string text = to_toml(all);
+  const SimulationSpec back = parse_config(text, "again.toml");
+  EXPECT_EQ(to_toml(back), text) << "every shadow key round-trips";
+  EXPECT_EQ(back.contact_dynamics.shadow.max_iterations, 777);
+  EXPECT_EQ(back.contact_dynamics.shadow.focus_relaxation, 1.1);
   EXPECT_NE(text.find("[contact_dynamics.shadow]\nenabled = true"), std::string::npos) << text;
+  EXPECT_EQ(to_toml(parse_config(to_toml(s), "again2.toml")), to_toml(s));
 
   // Without the table the written config holds a shadow like the run, switched off, so
   // that switching it on in a copy of that file compares nothing but what one then edits.

@@ -34,12 +34,16 @@ ConvergenceStats convergence_stats(const std::filesystem::path& solver_csv, cons
   const auto optional_column = [&t](const char* name) {
     return std::find(t.names.begin(), t.names.end(), name) != t.names.end() ? t.numbers(name) : std::vector<double>{};
   };
-  // a shadow's columns come together: one missing is an InputError naming it
+  // a shadow's columns come together: one missing is an InputError naming it (the two time
+  // columns are optional together: logs written before they were added have neither)
   const std::vector<double> shadow_sweeps = s.has_shadow ? t.numbers("shadow_iterations") : std::vector<double>{},
                             shadow_converged = s.has_shadow ? t.numbers("shadow_converged") : std::vector<double>{},
                             solve_seconds = optional_column("solve_seconds"),
                             shadow_seconds = optional_column("shadow_seconds");
-  const bool timed = s.has_shadow && !solve_seconds.empty() && !shadow_seconds.empty();
+  if (solve_seconds.empty() != shadow_seconds.empty())
+    throw InputError(fmt::format("{}:{}", t.file.string(), t.header_line),
+                     "one of the columns 'solve_seconds' and 'shadow_seconds' without the other");
+  const bool timed = s.has_shadow && !solve_seconds.empty();
   double sum_solve = 0, sum_shadow_time = 0;
   double sum_sweeps = 0, sum_contacts = 0, sum_active = 0, sum_shadow = 0;
   for (std::size_t r = 0; r < time.size(); ++r) {

@@ -5,9 +5,10 @@
 //   -> free velocities   v_free = v^n + dt M^-1 F_ext        (gravity; a LoadedBody's
 //                        V_free = V^n + dt F_applied / M along its axis)
 //   -> colour            (colouring.hpp)
-//   -> shadow            (if enabled) the same problem solved on copies with the shadow's
-//                        loop settings; only its sweeps, norm, verdict and time are kept
-//   -> solve             Signorini (e = 0) + Coulomb by NLGS: v^{n+1} = v_free + M^-1 H r
+//   -> solve             Signorini (e = 0) + Coulomb by NLGS: v^{n+1} = v_free + M^-1 H r;
+//                        with a shadow, the same problem also solved on copies with the
+//                        shadow's loop settings (before or after, by step parity): only its
+//                        sweeps, norm, verdict and time are kept
 //   -> integrate         x^{n+1} = x^n + dt((1-θ) v^n + θ v^{n+1}); glued grains move at
 //                        their imposed velocity, body members with their body
 //   -> detect            neighbour list valid for x^{n+1} (ghosts refreshed)
