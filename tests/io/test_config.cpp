@@ -267,6 +267,15 @@ TEST(Config, ShadowTakesTheRunsLoopSettingsItDoesNotSet) {
   EXPECT_EQ(none.contact_dynamics.shadow.relaxation, 1.8);
   EXPECT_EQ(none.contact_dynamics.shadow.max_iterations, 500);
 
+  // the shadow's table written before [contact_dynamics]: it still inherits the run's values
+  const SimulationSpec first = parse_config(
+      "[contact_dynamics.shadow]\nfocus_fraction = 0.08\n[contact_dynamics]\nrelaxation = 1.8\nmax_iterations = 500\n",
+      "first.toml");
+  EXPECT_TRUE(first.contact_dynamics.shadow.enabled);
+  EXPECT_EQ(first.contact_dynamics.shadow.relaxation, 1.8);
+  EXPECT_EQ(first.contact_dynamics.shadow.max_iterations, 500);
+  EXPECT_EQ(first.contact_dynamics.shadow.focus_fraction, 0.08);
+
   const SimulationSpec off =
       parse_config("[contact_dynamics.shadow]\nenabled = false\nrelaxation = 1.2\n", "off.toml");
   EXPECT_FALSE(off.contact_dynamics.shadow.enabled);

@@ -30,10 +30,13 @@ ConvergenceStats convergence_stats(const std::filesystem::path& solver_csv, cons
                             active = t.numbers("active"), penetration = t.numbers("max_penetration");
   ConvergenceStats s;
   s.histogram.assign(kSweepBins, 0);
-  s.has_shadow = std::find(t.names.begin(), t.names.end(), "shadow_iterations") != t.names.end();
-  const auto optional_column = [&t](const char* name) {
-    return std::find(t.names.begin(), t.names.end(), name) != t.names.end() ? t.numbers(name) : std::vector<double>{};
+  const auto has_column = [&t](const char* name) {
+    return std::find(t.names.begin(), t.names.end(), name) != t.names.end();
   };
+  const auto optional_column = [&](const char* name) {
+    return has_column(name) ? t.numbers(name) : std::vector<double>{};
+  };
+  s.has_shadow = has_column("shadow_iterations");
   // a shadow's columns come together: one missing is an InputError naming it (the two time
   // columns are optional together: logs written before they were added have neither)
   const std::vector<double> shadow_sweeps = s.has_shadow ? t.numbers("shadow_iterations") : std::vector<double>{},

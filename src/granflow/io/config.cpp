@@ -518,27 +518,14 @@ void read_table(const toml::table& table, const std::string& path, SimulationSpe
 
 // [contact_dynamics.shadow]: given, it is on unless it says enabled = false, and every loop
 // setting it leaves out is [contact_dynamics]'s, so that it differs only where it says so;
-// not given, it is off and like [contact_dynamics].
+// not given, it is off and like [contact_dynamics]. Its table is read once more for that,
+// onto a shadow like the run's, once [contact_dynamics] is known whatever the order of the
+// tables in the file (its keys were checked by the first reading).
 void resolve_shadow(const toml::table& doc, SimulationSpec& spec) {
-  const toml::node_view<const toml::node> table = doc.at_path("contact_dynamics.shadow");
-  const ShadowSolve like = shadow_like(spec.contact_dynamics);
-  ShadowSolve& h = spec.contact_dynamics.shadow;
-  if (!table) {
-    // off, and written (to_toml) like the run, so that a copy switched on differs in nothing else
-    h = like;
-    h.enabled = false;
-    return;
-  }
-  const auto given = [&](const char* key) { return static_cast<bool>(table[key]); };
-  if (!given("enabled")) h.enabled = true;
-  if (!given("tolerance")) h.tolerance = like.tolerance;
-  if (!given("norm")) h.norm = like.norm;
-  if (!given("check_every")) h.check_every = like.check_every;
-  if (!given("max_iterations")) h.max_iterations = like.max_iterations;
-  if (!given("relaxation")) h.relaxation = like.relaxation;
-  if (!given("focus_fraction")) h.focus_fraction = like.focus_fraction;
-  if (!given("focus_sweeps")) h.focus_sweeps = like.focus_sweeps;
-  if (!given("focus_relaxation")) h.focus_relaxation = like.focus_relaxation;
+  const toml::table* table = doc.at_path("contact_dynamics.shadow").as_table();
+  spec.contact_dynamics.shadow = shadow_like(spec.contact_dynamics);
+  spec.contact_dynamics.shadow.enabled = table != nullptr;
+  if (table != nullptr) read_table(*table, "contact_dynamics.shadow", spec);
 }
 
 }  // namespace

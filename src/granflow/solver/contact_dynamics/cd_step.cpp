@@ -192,7 +192,7 @@ void copy_for_shadow(ContactDynamicsState& st) {
 }
 
 // The solve of the step (into `solved`) and, when enabled, the shadow's on the copies (into
-// `shadow`), each timed. Nothing of the shadow flows back into the step. The two run in
+// `shadow`), each timed (two clock reads a solve). Nothing of the shadow flows back into the step. The two run in
 // turn first by step parity, so that what the first leaves in the caches falls on both
 // alike in a run's mean.
 void solve(ContactDynamicsState& st, const ContactDynamicsSettings& s, std::uint64_t seed, SimdLevel level,
@@ -204,7 +204,7 @@ void solve(ContactDynamicsState& st, const ContactDynamicsSettings& s, std::uint
     report.solve_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   };
   if (!s.shadow.enabled) {
-    solved = run_nlgs(st.contacts, st.lanes, st.velocities, s, seed, level, st.focus);
+    run_own();
     return;
   }
   const auto t0 = Clock::now();

@@ -37,9 +37,9 @@ struct CdStepReport {
   int shadow_iterations = 0;
   double shadow_error = 0;
   bool shadow_converged = false;
-  // wall-clock seconds of the step's sweeps and of the shadow's (its copies included), taken
-  // only with a shadow: one after the other on the same problem (which first alternates by
-  // step), so that the host's noise falls on both alike
+  // wall-clock seconds of the step's sweeps, and of the shadow's (its copies included) when
+  // enabled: one after the other on the same problem (which first alternates by step), so
+  // that the host's noise falls on both alike; solver.csv has them only with a shadow
   double solve_seconds = 0;
   double shadow_seconds = 0;
 };
