@@ -32,25 +32,11 @@ void validate_own(const ContactDynamicsSettings& s) {
   require(s.threads >= 0, "threads", "must be >= 0 (0: all OpenMP threads)");
 }
 
-// The loop settings a shadow may change, from one to the other (ShadowSolve and
-// ContactDynamicsSettings name them alike).
-template <class From, class To>
-void copy_loop_settings(const From& from, To& to) {
-  to.tolerance = from.tolerance;
-  to.norm = from.norm;
-  to.check_every = from.check_every;
-  to.max_iterations = from.max_iterations;
-  to.relaxation = from.relaxation;
-  to.focus_fraction = from.focus_fraction;
-  to.focus_sweeps = from.focus_sweeps;
-  to.focus_relaxation = from.focus_relaxation;
-}
-
 }  // namespace
 
 ContactDynamicsSettings shadow_settings(const ContactDynamicsSettings& s) {
   ContactDynamicsSettings out = s;
-  copy_loop_settings(s.shadow, out);
+  static_cast<CdLoopSettings&>(out) = s.shadow;
   out.shadow = {};
   return out;
 }
@@ -58,7 +44,7 @@ ContactDynamicsSettings shadow_settings(const ContactDynamicsSettings& s) {
 ShadowSolve shadow_like(const ContactDynamicsSettings& s) {
   ShadowSolve h;
   h.enabled = s.shadow.enabled;
-  copy_loop_settings(s, h);
+  static_cast<CdLoopSettings&>(h) = s;
   return h;
 }
 

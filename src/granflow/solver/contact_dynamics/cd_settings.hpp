@@ -18,6 +18,19 @@ enum class CdNorm { Quad, Maxm };
 //   (slab_order.hpp): two parallel groups per sweep instead of one per colour.
 enum class CdOrder { RandomColours, Colours, Slabs };
 
+// The settings of the nonlinear Gauss–Seidel loop (nlgs.hpp): what a step's solve and its
+// shadow (below) may set apart, written once for both.
+struct CdLoopSettings {
+  double tolerance = 1.666e-4;   // LMGC90's default nlgs tolerance
+  CdNorm norm = CdNorm::Quad;
+  int check_every = 5;           // sweeps between two convergence checks (>= 1)
+  int max_iterations = 2000;     // sweep cap; a step reaching it is counted, never silent
+  double relaxation = 1.0;       // ω of the projected SOR step (local_solve.hpp), in (0, 2)
+  double focus_fraction = 0.0;   // K/contacts of the focus sweeps (focus_sweeps.hpp), in [0, 1]; 0: none
+  int focus_sweeps = 2;          // M: extra solves of the K contacts after each full sweep (>= 1)
+  double focus_relaxation = 1.8; // ω of the focus sweeps, in (0, 2)
+};
+
 // A second solve of every step's contact problem with other loop settings: same contacts,
 // same warm start, same velocities, on copies; its sweep count, norm, verdict and time
 // are recorded beside the step's (solver.csv) and its result is dropped, so the run is
@@ -27,31 +40,17 @@ enum class CdOrder { RandomColours, Colours, Slabs };
 // the settings do (docs/performance.md, "Paired comparisons"); a shadow compares both
 // settings on the same problems, step by step. Only what the loop reads can differ (the
 // sweep order and the colouring are those of the step). Costs a second solve per step.
-struct ShadowSolve {
+// The loop settings are the base (a config without the table sets them like the run's,
+// io/config.cpp).
+struct ShadowSolve : CdLoopSettings {
   bool enabled = false;
-  // the loop settings, as in ContactDynamicsSettings (a config without the table sets
-  // them like the run's, io/config.cpp)
-  double tolerance = 1.666e-4;
-  CdNorm norm = CdNorm::Quad;
-  int check_every = 5;
-  int max_iterations = 2000;
-  double relaxation = 1.0;
-  double focus_fraction = 0.0;
-  int focus_sweeps = 2;
-  double focus_relaxation = 1.8;
 };
 
-struct ContactDynamicsSettings {
+// The loop settings are the base, so that the loop reads s.relaxation, s.check_every… of
+// either struct.
+struct ContactDynamicsSettings : CdLoopSettings {
   double theta = 0.5;            // θ of x^{n+1} = x^n + dt((1-θ) v^n + θ v^{n+1}), in (0, 1]
   double dt = 1.0e-3;            // time step, sqrt(<d>/g)
-  double tolerance = 1.666e-4;   // LMGC90's default nlgs tolerance
-  CdNorm norm = CdNorm::Quad;
-  int check_every = 5;           // sweeps between two convergence checks (>= 1)
-  int max_iterations = 2000;     // sweep cap; a step reaching it is counted, never silent
-  double relaxation = 1.0;       // ω of the projected SOR step (local_solve.hpp), in (0, 2)
-  double focus_fraction = 0.0;   // K/contacts of the focus sweeps (focus_sweeps.hpp), in [0, 1]; 0: none
-  int focus_sweeps = 2;          // M: extra solves of the K contacts after each full sweep (>= 1)
-  double focus_relaxation = 1.8; // ω of the focus sweeps, in (0, 2)
   CdOrder order = CdOrder::RandomColours;
   std::uint64_t seed = 12345;    // of the RandomColours shuffle: (seed, step, sweep) fix the order
   double alert_distance = 0.05;  // candidate contacts: gap below this, <d> (< World::skin)
