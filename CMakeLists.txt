@@ -24,6 +24,7 @@ find_package(CLI11 REQUIRED)
 find_package(OpenMP REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 set(GRANFLOW_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wnon-virtual-dtor
     -Wold-style-cast -Woverloaded-virtual)
@@ -47,7 +48,7 @@ endif()
 file(GLOB_RECURSE GRANFLOW_SOURCES CONFIGURE_DEPENDS src/granflow/*.cpp)
 add_library(granflow_lib STATIC ${GRANFLOW_SOURCES})
 target_include_directories(granflow_lib PUBLIC src)
-target_link_libraries(granflow_lib PUBLIC fmt::fmt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
+target_link_libraries(granflow_lib PUBLIC Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
                       granflow_warnings)
 
 file(GLOB GRANFLOW_APP_SOURCES CONFIGURE_DEPENDS apps/granflow/*.cpp)

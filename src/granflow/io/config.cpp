@@ -397,6 +397,8 @@ const std::vector<Section>& schema() {
               [](auto& s) -> auto& { return s.contact_dynamics.focus_sweeps; }),
         field("focus_relaxation", "omega of the focus solves, (0, 2)",
               [](auto& s) -> auto& { return s.contact_dynamics.focus_relaxation; }),
+        field("block_solves", "grains of the largest-error contacts whose contacts with immobile partners are solved as a block after each sweep (0: none)",
+              [](auto& s) -> auto& { return s.contact_dynamics.block_solves; }),
         field("order", "sweep order: \"random_colours\", \"colours\" or \"slabs\"",
               [](auto& s) -> auto& { return s.contact_dynamics.order; }),
         field("seed", "seed of the random_colours shuffle", [](auto& s) -> auto& { return s.contact_dynamics.seed; }),
@@ -417,7 +419,9 @@ const std::vector<Section>& schema() {
               [](auto& s) -> auto& { return s.contact_dynamics.shadow.focus_fraction; }),
         field("focus_sweeps", "the shadow's focus sweeps", [](auto& s) -> auto& { return s.contact_dynamics.shadow.focus_sweeps; }),
         field("focus_relaxation", "the shadow's focus omega",
-              [](auto& s) -> auto& { return s.contact_dynamics.shadow.focus_relaxation; })}},
+              [](auto& s) -> auto& { return s.contact_dynamics.shadow.focus_relaxation; }),
+        field("block_solves", "the shadow's block solves",
+              [](auto& s) -> auto& { return s.contact_dynamics.shadow.block_solves; })}},
   };
   return sections;
 }

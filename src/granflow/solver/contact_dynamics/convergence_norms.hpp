@@ -30,6 +30,10 @@ namespace granflow {
 struct CheckSums {
   double sum_dvdv = 0, max_dvdv = 0, sum_dvdvrr = 0, max_dvdvrr = 0, sum_dvor = 0, sum_wrr = 0, sum_wrwr = 0;
   std::uint64_t active = 0;  // N_act: contacts with a nonzero mean impulse
+  // the first contact (index into ContactSet::hot) with DVDVRR = max_dvdvrr > 0, where the
+  // sums come from the lanes (sum_terms); the block solves' choice (wedged_grains.hpp)
+  std::uint32_t max_dvdvrr_contact = kNoContact;
+  static constexpr std::uint32_t kNoContact = 0xffffffffu;
 };
 
 struct CheckNorms {
