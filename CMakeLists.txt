@@ -48,8 +48,14 @@ endif()
 file(GLOB_RECURSE GRANFLOW_SOURCES CONFIGURE_DEPENDS src/granflow/*.cpp)
 add_library(granflow_lib STATIC ${GRANFLOW_SOURCES})
 target_include_directories(granflow_lib PUBLIC src)
-target_link_libraries(granflow_lib PUBLIC Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
+# Eigen in the block solve (solver/contact_dynamics/block_solve.cpp) without its own vector
+# code: its packets and explicit FMAs follow -march, and the results must be the same bits
+# in a GRANFLOW_NATIVE build (see above) as in the default one.
+set_source_files_properties(src/granflow/solver/contact_dynamics/block_solve.cpp PROPERTIES
+                            COMPILE_DEFINITIONS "EIGEN_DONT_VECTORIZE;EIGEN_DONT_PARALLELIZE")
+target_link_libraries(granflow_lib PUBLIC fmt::fmt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
                       granflow_warnings)
+target_link_libraries(granflow_lib PRIVATE Eigen3::Eigen)
 
 file(GLOB GRANFLOW_APP_SOURCES CONFIGURE_DEPENDS apps/granflow/*.cpp)
 add_executable(granflow ${GRANFLOW_APP_SOURCES})

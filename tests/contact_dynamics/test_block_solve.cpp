@@ -4,12 +4,16 @@
 //   grain's new velocity computed here from u = v - a ω × n - P;
 // - the grain's momentum and angular momentum change by the impulses' change;
 // - with every contact sticking the grain ends in its partners' rigid motion;
-// - a contact with a gap bias that cannot close with the others sticking ends open;
-// - a solution is left as it is, and the self-stress (the impulses that change no
-//   velocity) is not changed by the solve.
+// - a pocket whose laws cannot all hold with every contact closed and sticking (a gap bias
+//   on one) is solved, from a restart where Newton from the warm start stalls;
+// - a grain coming in too fast for friction slides;
+// - two grains pressed onto each other, each in a half pocket, are solved together;
+// - a solution is left as it is (not taken, the same bits), and the self-stress (the
+//   impulses that change no velocity) is not changed by the solve.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include "granflow/core/rng.hpp"
@@ -163,7 +167,7 @@ TEST(CdBlockSolve, RandomPocketsSatisfyTheLaws) {
     const Vec3 bottom{uniform(0.0, 1.0), 0.0, 0.0};
     std::vector<BlockContact> cs;
     for (int q = 0; q < k; ++q) {
-      const double phi = 2.0 * M_PI * (q + uniform(-0.2, 0.2)) / k;
+      const double phi = 2.0 * std::numbers::pi * (q + uniform(-0.2, 0.2)) / k;
       cs.push_back(contact({std::cos(phi), std::sin(phi), uniform(0.3, 1.2)}, bottom, uniform(0.1, 0.8),
                            trial % 4 == 0 ? uniform(0.0, 0.02) : 0.0));
       cs.back().rn = uniform(0.0, 5.0);
@@ -177,7 +181,11 @@ TEST(CdBlockSolve, RandomPocketsSatisfyTheLaws) {
     if (!r.taken) {
       // left to the sweep: then nothing changed
       EXPECT_EQ(g.v, g0.v);
-      for (std::size_t q = 0; q < cs.size(); ++q) EXPECT_EQ(cs[q].rn, cs0[q].rn);
+      EXPECT_EQ(g.w, g0.w);
+      for (std::size_t q = 0; q < cs.size(); ++q) {
+        EXPECT_EQ(cs[q].rn, cs0[q].rn);
+        EXPECT_EQ(cs[q].rt, cs0[q].rt);
+      }
       continue;
     }
     ++taken;
@@ -195,11 +203,13 @@ TEST(CdBlockSolve, ASolutionIsLeftAsItIs) {
   const BlockGrain g1 = g;
   const std::vector<BlockContact> cs1 = cs;
   const BlockResult again = solve_block(g, cs);
+  EXPECT_FALSE(again.taken) << "already solved: left as it is";
   EXPECT_EQ(again.iterations, 0);
-  EXPECT_LT(norm(g.v - g1.v), 1e-14);
+  EXPECT_EQ(g.v, g1.v);
+  EXPECT_EQ(g.w, g1.w);
   for (std::size_t q = 0; q < cs.size(); ++q) {
-    EXPECT_NEAR(cs[q].rn, cs1[q].rn, 1e-14);
-    EXPECT_LT(norm(cs[q].rt - cs1[q].rt), 1e-14);
+    EXPECT_EQ(cs[q].rn, cs1[q].rn);
+    EXPECT_EQ(cs[q].rt, cs1[q].rt);
   }
 }
 
@@ -232,6 +242,65 @@ TEST(CdBlockSolve, KeepsTheSelfStress) {
   ASSERT_TRUE(r.taken);
   expect_laws(g, cs);
   EXPECT_NEAR(squeeze_of(cs), squeeze, 1e-9);
+}
+
+// Two grains, each in a half pocket of two glued grains, pressed onto each other: the
+// contact between them is in the block, with both grains' velocities.
+TEST(CdBlockSolve, TwoWedgedGrainsTouching) {
+  const Vec3 bottom{1.0, 0.0, 0.0};
+  BlockGrain g[2] = {grain(bottom + Vec3{0.05, 0.0, -0.05}, {0.0, 0.2, 0.0}),
+                     grain(bottom + Vec3{-0.05, 0.01, -0.04}, {0.1, 0.0, 0.0})};
+  std::vector<BlockContact> cs = {contact({-1.0, 0.0, 0.05}, {}, 0.5),  // a on b: filled in below
+                                  contact({0.3, 0.8, 0.6}, bottom, 0.5), contact({0.3, -0.8, 0.6}, bottom, 0.5),
+                                  contact({-0.3, 0.8, 0.6}, bottom, 0.5), contact({-0.3, -0.8, 0.6}, bottom, 0.5)};
+  cs[0].a = 0;
+  cs[0].b = 1;
+  cs[0].arm_b = kRadius;
+  cs[0].inv_wnn = 1.0 / (2.0 / kMass);                                     // W_nn = 1/m_a + 1/m_b
+  cs[0].inv_wtt = 1.0 / (2.0 / kMass + 2.0 * kRadius * kRadius / kInertia);  // + a²/I of each
+  cs[3].a = 1;
+  cs[4].a = 1;
+  cs[1].rn = 2.0;  // a warm start with a squeeze
+  cs[2].rn = 2.0;
+  const BlockGrain g0[2] = {g[0], g[1]};
+  const std::vector<BlockContact> cs0 = cs;
+  const BlockResult r = solve_block(std::span<BlockGrain>(g, 2), cs);
+  ASSERT_TRUE(r.taken);
+  Vec3 force[2], torque[2];
+  for (std::size_t q = 0; q < cs.size(); ++q) {
+    const BlockContact& c = cs[q];
+    SCOPED_TRACE("contact " + std::to_string(q));
+    const int a = c.a;
+    const Vec3 vb = c.b >= 0 ? g[c.b].v : c.partner;
+    const Vec3 wb = c.b >= 0 ? g[c.b].w : Vec3{};
+    const Vec3 u = g[a].v - vb - cross(c.arm * g[a].w + c.arm_b * wb, c.n);
+    const double un = dot(u, c.n);
+    const Vec3 ut = u - un * c.n;
+    EXPECT_GE(c.rn, 0.0);
+    EXPECT_LE(norm(c.rt), c.mu * c.rn + kTol);
+    if (c.rn > kTol) {
+      EXPECT_NEAR(un + c.bias, 0.0, kTol);
+    } else {
+      EXPECT_GE(un + c.bias, -kTol);
+    }
+    if (norm(c.rt) < c.mu * c.rn - kTol) {
+      EXPECT_LT(norm(ut), kTol);
+    } else if (c.rn > kTol) {
+      EXPECT_LE(dot(ut, c.rt), kTol);
+    }
+    const Vec3 dr = impulse(c) - impulse(cs0[q]);
+    force[a] += dr;
+    torque[a] -= c.arm * cross(c.n, dr);
+    if (c.b >= 0) {
+      force[c.b] -= dr;
+      torque[c.b] -= c.arm_b * cross(c.n, dr);
+    }
+  }
+  for (int q = 0; q < 2; ++q) {
+    EXPECT_LT(norm(kMass * (g[q].v - g0[q].v) - force[q]), 1e-12);
+    EXPECT_LT(norm(kInertia * (g[q].w - g0[q].w) - torque[q]), 1e-12);
+  }
+  EXPECT_GT(cs[0].rn, 0.0) << "the two grains press on each other";
 }
 
 TEST(CdBlockSolve, RejectsBlocksItDoesNotTake) {

@@ -397,7 +397,7 @@ const std::vector<Section>& schema() {
               [](auto& s) -> auto& { return s.contact_dynamics.focus_sweeps; }),
         field("focus_relaxation", "omega of the focus solves, (0, 2)",
               [](auto& s) -> auto& { return s.contact_dynamics.focus_relaxation; }),
-        field("block_solves", "grains of the largest-error contacts whose contacts with immobile partners are solved as a block after each sweep (0: none)",
+        field("block_solves", "blocks whose largest-error contact's grains, with their contacts with glued grains and walls, are solved together at each check (0: none)",
               [](auto& s) -> auto& { return s.contact_dynamics.block_solves; }),
         field("order", "sweep order: \"random_colours\", \"colours\" or \"slabs\"",
               [](auto& s) -> auto& { return s.contact_dynamics.order; }),

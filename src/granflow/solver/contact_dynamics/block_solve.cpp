@@ -10,14 +10,17 @@ namespace granflow {
 
 namespace {
 
+constexpr int kMaxRestartSet = 6;         // restarts from every subset opened up to this many contacts
+constexpr int kMaxTotalIterations = 240;  // Newton iterations of all starts of one solve
 constexpr int kMaxRows = 3 * kMaxBlockContacts;
+constexpr int kMaxDofs = 6 * kMaxBlockGrains;
 // fixed capacity: no allocation in the solve
 using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxRows, kMaxRows>;
 using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxRows, 1>;
-using Wrench = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxRows>;
+using Wrench = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDofs, kMaxRows>;
+using Dofs = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDofs, 1>;
 
 Eigen::Vector3d eig(const Vec3& a) { return {a.x, a.y, a.z}; }
-Vec3 vec3(const Eigen::Vector3d& a) { return {a.x(), a.y(), a.z()}; }
 
 // A unit vector normal to n (the first tangent of the local frame).
 Vec3 tangent(const Vec3& n) {
@@ -35,28 +38,44 @@ struct Block {
   Vec x0, u0;
 };
 
-Block make_block(const BlockGrain& gr, std::span<const BlockContact> cs) {
+// The block's grains' velocities, six per grain (v, ω).
+Dofs velocities(std::span<const BlockGrain> grains) {
+  Dofs u(6 * static_cast<int>(grains.size()));
+  for (std::size_t q = 0; q < grains.size(); ++q) u.segment<6>(6 * static_cast<int>(q)) << eig(grains[q].v), eig(grains[q].w);
+  return u;
+}
+
+Block make_block(std::span<const BlockGrain> grains, std::span<const BlockContact> cs) {
   Block b;
   b.k = static_cast<int>(cs.size());
   const int rows = 3 * b.k;
-  b.g.resize(6, rows);
+  const int dofs = 6 * static_cast<int>(grains.size());
+  b.g.setZero(dofs, rows);
   b.x0.resize(rows);
-  b.u0.resize(rows);
   for (int c = 0; c < b.k; ++c) {
     const BlockContact& ct = cs[static_cast<std::size_t>(c)];
     b.e[c][0] = ct.n;
     b.e[c][1] = tangent(ct.n);
     b.e[c][2] = cross(ct.n, b.e[c][1]);
-    const Vec3 rel = gr.v - ct.arm * cross(gr.w, ct.n) - ct.partner;  // u_c, global
     for (int a = 0; a < 3; ++a) {
       const Vec3& ax = b.e[c][a];
-      b.g.col(3 * c + a) << eig(ax), eig(-ct.arm * cross(ct.n, ax));
+      // +R on grain a at arm a along -n; -R on grain b at arm_b along +n (local_solve.hpp)
+      b.g.block<6, 1>(6 * ct.a, 3 * c + a) << eig(ax), eig(-ct.arm * cross(ct.n, ax));
+      if (ct.b >= 0) b.g.block<6, 1>(6 * ct.b, 3 * c + a) << eig(-ax), eig(-ct.arm_b * cross(ct.n, ax));
       b.x0(3 * c + a) = a == 0 ? ct.rn : dot(ct.rt, ax);
-      b.u0(3 * c + a) = dot(rel, ax);
     }
   }
-  Eigen::Matrix<double, 6, 1> minv;
-  minv << gr.im, gr.im, gr.im, gr.ii, gr.ii, gr.ii;
+  b.u0 = b.g.transpose() * velocities(grains);  // u_c = G_cᵀ U - E_cᵀ P_c
+  for (int c = 0; c < b.k; ++c) {
+    const BlockContact& ct = cs[static_cast<std::size_t>(c)];
+    if (ct.b >= 0) continue;
+    for (int a = 0; a < 3; ++a) b.u0(3 * c + a) -= dot(ct.partner, b.e[c][a]);
+  }
+  Dofs minv(dofs);
+  for (std::size_t q = 0; q < grains.size(); ++q) {
+    const BlockGrain& gr = grains[q];
+    minv.segment<6>(6 * static_cast<int>(q)) << gr.im, gr.im, gr.im, gr.ii, gr.ii, gr.ii;
+  }
   b.w = b.g.transpose() * minv.asDiagonal() * b.g;
   return b;
 }
@@ -141,53 +160,79 @@ double newton(const Block& b, std::span<const BlockContact> cs, Vec& x, double s
   return std::sqrt(phi);
 }
 
+// Applies the impulse changes R_new - R_old of every contact to the grains, as the local
+// solve does (local_solve.hpp), and stores the new impulses.
+void apply(std::span<BlockGrain> grains, std::span<BlockContact> contacts, const Block& b, const Vec& x) {
+  for (int c = 0; c < b.k; ++c) {
+    BlockContact& ct = contacts[static_cast<std::size_t>(c)];
+    const Vec3 rt = x(3 * c + 1) * b.e[c][1] + x(3 * c + 2) * b.e[c][2];
+    const Vec3 dr = (x(3 * c) * ct.n + rt) - (ct.rn * ct.n + ct.rt);
+    const Vec3 n_x_dr = cross(ct.n, dr);
+    BlockGrain& ga = grains[static_cast<std::size_t>(ct.a)];
+    ga.v += ga.im * dr;
+    ga.w -= (ct.arm * ga.ii) * n_x_dr;
+    if (ct.b >= 0) {
+      BlockGrain& gb = grains[static_cast<std::size_t>(ct.b)];
+      gb.v -= gb.im * dr;
+      gb.w -= (ct.arm_b * gb.ii) * n_x_dr;
+    }
+    ct.rn = x(3 * c);
+    ct.rt = rt;
+  }
+}
+
 }  // namespace
 
-BlockResult solve_block(BlockGrain& g, std::span<BlockContact> contacts, int max_iterations) {
+BlockResult solve_block(std::span<BlockGrain> grains, std::span<BlockContact> contacts, int max_iterations) {
   BlockResult res;
   if (contacts.size() < 2 || contacts.size() > static_cast<std::size_t>(kMaxBlockContacts)) return res;
+  if (grains.empty() || grains.size() > static_cast<std::size_t>(kMaxBlockGrains)) return res;
   const std::span<const BlockContact> cs(contacts.data(), contacts.size());
-  const Block b = make_block(g, cs);
+  const Block b = make_block(grains, cs);
   Vec f;
   residual(b, cs, b.x0, f, nullptr);
   res.residual_before = f.norm();
-  // |F| of a solution: the round-off of the impulses, the larger of x⁰ and one projected step P(x⁰)
+  // |F| of a solution: the round-off of the impulses, the larger of x⁰ and one projected
+  // step P(x⁰). One threshold for "solved" everywhere: a block already solved is left as it is.
   const double scale = std::max(b.x0.cwiseAbs().maxCoeff(), (b.x0 - f).cwiseAbs().maxCoeff());
-  const double solved = 1e-12 * std::max(scale, std::numeric_limits<double>::min());
+  const double solved = 1e-11 * std::max(scale, std::numeric_limits<double>::min());
+  if (res.residual_before <= solved) return res;
   // From the current impulses first. Where Newton stalls there (a least-squares point of
   // a wrong set of statuses), from each set of contacts opened (impulse 0), the others as
-  // they are; of the solutions found, the nearest to the current impulses (the block's
-  // solutions are not unique: its self-stress is free, and the nearest keeps the most of it).
+  // they are: every subset up to kMaxRestartSet contacts, else each contact alone. Of the
+  // solutions found, the nearest to the current impulses: the block's solutions are not
+  // unique (its self-stress is free), and the nearest keeps the most of it. The Newton
+  // iterations of all starts together are at most kMaxTotalIterations.
+  // Newton aims ten times below the threshold, so that P(x) of its last iterate is under it
+  const double aim = 0.1 * solved;
   Vec x = b.x0;
-  bool found = newton(b, cs, x, solved, max_iterations, res.iterations) <= solved;
-  double nearest = std::numeric_limits<double>::infinity();
-  for (unsigned open = 1; !(found && res.start == 0) && open < (1u << b.k); ++open) {
-    Vec trial = b.x0;
-    for (int c = 0; c < b.k; ++c)
-      if (open & (1u << c)) trial.segment<3>(3 * c).setZero();
-    if (newton(b, cs, trial, solved, max_iterations, res.iterations) > solved) continue;
-    const double distance = (trial - b.x0).squaredNorm();
-    if (distance < nearest) {
-      nearest = distance;
-      x = trial;
-      found = true;
-      res.start = static_cast<int>(open);
+  bool found = newton(b, cs, x, aim, max_iterations, res.iterations) <= solved;
+  if (!found) {
+    double nearest = std::numeric_limits<double>::infinity();
+    const bool subsets = b.k <= kMaxRestartSet;
+    const unsigned starts = subsets ? (1u << b.k) : static_cast<unsigned>(b.k) + 1u;
+    for (unsigned start = 1; start < starts && res.iterations < kMaxTotalIterations; ++start) {
+      const unsigned open = subsets ? start : 1u << (start - 1);
+      Vec trial = b.x0;
+      for (int c = 0; c < b.k; ++c)
+        if (open & (1u << c)) trial.segment<3>(3 * c).setZero();
+      if (newton(b, cs, trial, aim, max_iterations, res.iterations) > solved) continue;
+      const double distance = (trial - b.x0).squaredNorm();
+      if (distance < nearest) {
+        nearest = distance;
+        x = trial;
+        found = true;
+        res.start = static_cast<int>(open);
+      }
     }
   }
   if (!found) return res;
   const Vec xp = project(b, cs, x);
   residual(b, cs, xp, f, nullptr);
   res.residual_after = f.norm();
-  if (!(res.residual_after <= solved * 10.0)) return res;
+  if (!(res.residual_after <= solved)) return res;
   res.taken = true;
-  const Eigen::Matrix<double, 6, 1> wrench = b.g * (xp - b.x0);
-  g.v += g.im * vec3(wrench.head<3>());
-  g.w += g.ii * vec3(wrench.tail<3>());
-  for (int c = 0; c < b.k; ++c) {
-    BlockContact& ct = contacts[static_cast<std::size_t>(c)];
-    ct.rn = xp(3 * c);
-    ct.rt = xp(3 * c + 1) * b.e[c][1] + xp(3 * c + 2) * b.e[c][2];
-  }
+  apply(grains, contacts, b, xp);
   return res;
 }
 

@@ -1,7 +1,8 @@
 #pragma once
-// The exact solve of one grain's contacts with immobile partners, taken together (a block),
-// the other contacts' impulses frozen: a semismooth Newton method on the fixed-point
-// equation of the local solve.
+// The exact solve of a few contacts taken together (a block), the other contacts' impulses
+// frozen: one grain's contacts with immobile partners (glued grains, walls), or two grains'
+// with the contact between them. A semismooth Newton method on the fixed-point equation of
+// the local solve.
 //
 // Why: a grain pressed into a pocket of the bumpy bottom by two to four glued grains is a
 // small problem the contact-by-contact sweep solves very slowly. Its contacts share one
@@ -9,17 +10,19 @@
 // others; when the contacts' laws cannot all hold with every contact sticking and closed
 // (a gap bias on one of them, or partners at different velocities) the sweep moves the
 // impulses toward the contact that must slide or open by a constant step per sweep, and
-// the check waits for it (docs/performance.md, "The tail's last cause"). Newton finds
-// that contact's status in a few iterations.
+// the check waits for it (docs/performance.md, "Block solves of wedged grains"). Newton
+// finds that contact's status in a few iterations.
 //
 // The problem. Contact c has the local frame (n_c, t1_c, t2_c) and the local impulse
-// x_c = (r_n, r_t1, r_t2); grain i has velocity U = (v, ω), inverse mass and inertia
-// 1/m, 1/I. The impulse of x_c on i is the wrench G_c x_c with, for each local axis e,
-// the column (e, -a_c n_c × e) (local_solve.hpp: Δv = R/m, Δω = -(a/I) n × R), and
-// the relative velocity is u_c = G_cᵀ U - E_cᵀ P_c, P_c = v_j + a_j ω_j × n_c the
-// partner's velocity at the contact point (immobile: not changed by the impulse). So
-// u = u⁰ + W (x - x⁰) with the block's Delassus matrix W = Gᵀ M⁻¹ G (3k × 3k, rank <= 6:
-// with two contacts or more it is singular, the self-stress of the grain).
+// x_c = (r_n, r_t1, r_t2); it acts with R on grain a and -R on grain b (a block grain, or
+// an immobile partner). Block grain g has velocity U_g = (v, ω), inverse mass and inertia
+// 1/m, 1/I. The impulse of x_c is the wrench G_c x_c with, for each local axis e, the
+// column (e, -a_c n_c × e) on grain a and (-e, -b_c n_c × e) on grain b (local_solve.hpp:
+// Δv_i = R/m_i, Δω_i = -(a_i/I_i) n × R, Δv_j = -R/m_j, Δω_j = -(a_j/I_j) n × R), and the
+// relative velocity is u_c = G_cᵀ U - E_cᵀ P_c, P_c = v_j + a_j ω_j × n_c an immobile
+// partner's velocity at the contact point (0 for a block grain). So u = u⁰ + W (x - x⁰)
+// with the block's Delassus matrix W = Gᵀ M⁻¹ G (3k × 3k, rank <= 6 per grain: singular
+// as soon as a grain has two contacts or more, the self-stress).
 //
 // The equation. x = P(x), P the projected step of local_solve.hpp at ω = 1 and
 // ρ_n = 1/W_nn, ρ_t = 1/W_tt of each contact:
@@ -33,30 +36,38 @@
 //   slide (|z| >  μ y_n):     dF_n = ρ_n W_n dx,
 //                            dF_t = dx_t - μ ẑ dy_n - (μ y_n/|z|)(1 - ẑẑᵀ) dz,
 //                            dy_n = dx_n - ρ_n W_n dx,  dz = dx_t - ρ_t W_t dx.
-// The step is the least-norm least-squares solution of J Δ = -F (complete orthogonal
-// decomposition: J is singular along the self-stress, and the least-norm step leaves it
-// as it is), with a backtracking line search on |F|². After the last iterate, x ← P(x),
-// so every impulse is in its cone, and the grain's velocity is moved by the change.
+// The step is the least-norm least-squares solution of J Δ = -F (Eigen's complete
+// orthogonal decomposition: J is singular along the self-stress, and the least-norm step
+// leaves it as it is), with a backtracking line search on |F|². Where Newton stalls from
+// the current impulses, it restarts with contacts opened, and keeps the solution nearest
+// to the current impulses. After the last iterate, x ← P(x), so every impulse is in its
+// cone, and the grains' velocities move by the impulses' change, as in the local solve.
 //
-// The result is taken only if |F| fell; a solution of the whole problem has F = 0 and
-// is left as it is, so the fixed points are those of the sweep.
-#include <cstdint>
+// The result is taken only when |F| has reached the round-off of the impulses; a block
+// already there is left as it is (not taken), so the fixed points are those of the sweep.
+// Compiled without Eigen's vectorisation (CMakeLists.txt), so that the result is the same
+// bits in a -march=native build.
 #include <span>
 
 #include "granflow/core/vec3.hpp"
 
 namespace granflow {
 
-constexpr int kMaxBlockContacts = 6;  // a grain's contacts with one immobile body, at most
+constexpr int kMaxBlockContacts = 12;  // contacts of a block, at most
+constexpr int kMaxBlockGrains = 2;     // grains of a block, at most
 
-// One contact of the block, in the global frame (as in CdContact).
+// One contact of the block, in the global frame (as in CdContact): the impulse R acts on
+// block grain `a`, and -R on block grain `b` or on an immobile partner (b = -1).
 struct BlockContact {
-  Vec3 n;             // unit normal, from the partner to the grain
+  Vec3 n;             // unit normal, from the partner to grain a
   double rn = 0;      // normal impulse
   Vec3 rt;            // tangential impulse (⊥ n)
-  double arm = 0;     // lever arm of the contact point from the grain's centre
+  double arm = 0;     // lever arm of the contact point from grain a's centre
   double inv_wnn = 0, inv_wtt = 0, mu = 0, bias = 0;
-  Vec3 partner;       // the partner's velocity at the contact point, v_j + a_j ω_j × n
+  Vec3 partner;       // an immobile partner's velocity at the contact point, v_j + a_j ω_j × n
+  int a = 0;          // index of grain a in the block
+  int b = -1;         // index of grain b in the block, or -1
+  double arm_b = 0;   // lever arm from grain b's centre
 };
 
 struct BlockGrain {
@@ -66,12 +77,17 @@ struct BlockGrain {
 
 struct BlockResult {
   bool taken = false;       // the impulses and the grain's velocity were changed
-  int iterations = 0;       // Newton iterations
-  int start = 0;            // the start that gave the solution: 0 the current impulses, else the set of contacts opened (bit c: contact c)
+  int iterations = 0;       // Newton iterations, of all starts together
+  int start = 0;            // the start of the solution: 0 the current impulses, else the contacts opened (bit c: contact c)
   double residual_before = 0, residual_after = 0;  // |F| (impulse units)
 };
 
-// Solves the block of `contacts` (2 to kMaxBlockContacts) on grain g in place.
-BlockResult solve_block(BlockGrain& g, std::span<BlockContact> contacts, int max_iterations = 20);
+// Solves the block of `contacts` (2 to kMaxBlockContacts) on `grains` (1 to
+// kMaxBlockGrains) in place.
+BlockResult solve_block(std::span<BlockGrain> grains, std::span<BlockContact> contacts, int max_iterations = 20);
+// The block of one grain.
+inline BlockResult solve_block(BlockGrain& g, std::span<BlockContact> contacts, int max_iterations = 20) {
+  return solve_block(std::span<BlockGrain>(&g, 1), contacts, max_iterations);
+}
 
 }  // namespace granflow

@@ -143,7 +143,7 @@ NlgsResult run_nlgs(ContactSet& set, ContactLanes& lanes, SolverVelocities& vel,
         focus_on = !focus.lanes.empty();
         if (!stop && s.block_solves > 0 && sweep < s.max_iterations) {
           choose_wedged(set, lanes, vel, block_sums, s.block_solves, wedged);
-          solve_wedged(wedged, lanes, vel);
+          solve_wedged(wedged, set, lanes, vel);
         }
       }
       if (stop) break;
