@@ -24,7 +24,6 @@ find_package(CLI11 REQUIRED)
 find_package(OpenMP REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json REQUIRED)
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 set(GRANFLOW_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wnon-virtual-dtor
     -Wold-style-cast -Woverloaded-virtual)
@@ -48,14 +47,8 @@ endif()
 file(GLOB_RECURSE GRANFLOW_SOURCES CONFIGURE_DEPENDS src/granflow/*.cpp)
 add_library(granflow_lib STATIC ${GRANFLOW_SOURCES})
 target_include_directories(granflow_lib PUBLIC src)
-# Eigen in the block solve (solver/contact_dynamics/block_solve.cpp) without its own vector
-# code: its packets and explicit FMAs follow -march, and the results must be the same bits
-# in a GRANFLOW_NATIVE build (see above) as in the default one.
-set_source_files_properties(src/granflow/solver/contact_dynamics/block_solve.cpp PROPERTIES
-                            COMPILE_DEFINITIONS "EIGEN_DONT_VECTORIZE;EIGEN_DONT_PARALLELIZE")
 target_link_libraries(granflow_lib PUBLIC fmt::fmt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
                       granflow_warnings)
-target_link_libraries(granflow_lib PRIVATE Eigen3::Eigen)
 
 file(GLOB GRANFLOW_APP_SOURCES CONFIGURE_DEPENDS apps/granflow/*.cpp)
 add_executable(granflow ${GRANFLOW_APP_SOURCES})

@@ -2,7 +2,7 @@
 # Installs the Debian packages granflow builds and runs with, only those missing.
 set -euo pipefail
 packages=(cmake g++ make pkg-config libtomlplusplus-dev libcli11-dev libfmt-dev googletest libgtest-dev
-          libbenchmark-dev nlohmann-json3-dev libeigen3-dev python3 python3-numpy python3-matplotlib)
+          libbenchmark-dev nlohmann-json3-dev python3 python3-numpy python3-matplotlib)
 # --lammps adds LAMMPS, for bench/lammps/ (docs/lammps.md); the tests do not need it.
 if [ "${1:-}" = "--lammps" ]; then packages+=(lammps); fi
 missing=()

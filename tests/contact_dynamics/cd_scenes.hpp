@@ -1,7 +1,6 @@
 #pragma once
 // Small contact-dynamics scenes shared by the tests: a frictional square pyramid of equal
 // spheres in a box (an FCC stack, every neighbour exactly touching), random dense clusters.
-#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -87,46 +86,6 @@ inline Vec3 total_momentum(const Particles& p) {
   Vec3 m;
   for (std::size_t i = 0; i < p.n_real; ++i) m += p.mass[i] * p.vel[i];
   return m;
-}
-
-// A periodic heap run with slabs at ω = 1.8, the given focus fraction and block solves.
-struct HeapRun {
-  std::uint64_t seed = 13;
-  int layers = 8;
-  double fraction = 0.08;
-  int max_iterations = 2000;
-  int threads = 1;
-  SimdLevel level = SimdLevel::scalar;
-  int steps = 40;
-  int block_solves = 0;
-};
-
-struct HeapResult {
-  World world;
-  CdRunCounters counters;
-  std::size_t fewest_contacts = SIZE_MAX;  // over the steps
-  std::uint64_t blocks_taken = 0;          // block solves that took (wedged_grains.hpp)
-};
-
-inline HeapResult run_heap(const HeapRun& r) {
-  HeapResult out{periodic_heap(r.seed, 14, r.layers), {}, SIZE_MAX};
-  out.world.simd = r.level;
-  ContactDynamicsState st;
-  cd_prepare(out.world, st);
-  ContactDynamicsSettings s;
-  s.order = CdOrder::Slabs;
-  s.relaxation = 1.8;
-  s.focus_fraction = r.fraction;
-  s.max_iterations = r.max_iterations;
-  s.threads = r.threads;
-  s.block_solves = r.block_solves;
-  for (int k = 0; k < r.steps; ++k) {
-    cd_step(out.world, st, s);
-    out.fewest_contacts = std::min(out.fewest_contacts, st.contacts.size());
-  }
-  out.counters = st.counters;
-  out.blocks_taken = st.wedged.taken;
-  return out;
 }
 
 }  // namespace granflow::test

@@ -161,8 +161,7 @@ SolverVelocities disturbed(const SolverVelocities& v) {
 }
 
 // Three sweeps over the blocks in order, the last one checking; its sums are each block's
-// in contact order, merged in block order (as run_nlgs does), with the first contact of
-// largest DVDVRR.
+// in contact order, merged in block order (as run_nlgs does).
 Swept sweep_in_block_order(const ContactDynamicsState& st, double relax) {
   Swept out{disturbed(st.velocities), st.contacts, {}, {}};
   const std::uint32_t end = out.set.block_start.back();
@@ -172,11 +171,7 @@ Swept sweep_in_block_order(const ContactDynamicsState& st, double relax) {
       CheckSums block;
       for (std::uint32_t k = out.set.block_start[blk]; k < out.set.block_start[blk + 1]; ++k)
         if (sweep < 2) solve_contact<false>(out.set.hot[k], out.vel, relax, block);
-        else {
-          const double largest = block.max_dvdvrr;
-          out.residual[k] = solve_contact<true>(out.set.hot[k], out.vel, relax, block);
-          if (out.residual[k] > largest) block.max_dvdvrr_contact = k;  // the first of the largest
-        }
+        else out.residual[k] = solve_contact<true>(out.set.hot[k], out.vel, relax, block);
       if (sweep == 2) merge(out.sums, block);
     }
   return out;

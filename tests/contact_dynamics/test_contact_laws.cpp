@@ -41,9 +41,8 @@ World random_dense(std::uint64_t seed, int n) {
 
 // Every sweep order, plain (ω = 1) and over-relaxed (ω = 1.8: the projected SOR step has
 // the same fixed points, and its back-off runs), without and with focus sweeps (a third of
-// the contacts solved twice more after each sweep, focus_sweeps.hpp), without and with
-// block solves of the grains against the box's walls (wedged_grains.hpp).
-class CdContactLaws : public ::testing::TestWithParam<std::tuple<CdOrder, double, double, int>> {};
+// the contacts solved twice more after each sweep, focus_sweeps.hpp).
+class CdContactLaws : public ::testing::TestWithParam<std::tuple<CdOrder, double, double>> {};
 
 TEST_P(CdContactLaws, HoldAtEveryContactOfARandomDenseProblem) {
   World w = random_dense(7, 45);
@@ -53,7 +52,6 @@ TEST_P(CdContactLaws, HoldAtEveryContactOfARandomDenseProblem) {
   s.order = std::get<0>(GetParam());
   s.relaxation = std::get<1>(GetParam());
   s.focus_fraction = std::get<2>(GetParam());
-  s.block_solves = std::get<3>(GetParam());
   s.tolerance = 1e-12;
   s.max_iterations = 200000;
   s.alert_distance = 0.15;
@@ -62,9 +60,6 @@ TEST_P(CdContactLaws, HoldAtEveryContactOfARandomDenseProblem) {
   const std::vector<Vec3> v0(w.particles.vel.begin(), w.particles.vel.begin() + 45);
   const CdStepReport rep = cd_step(w, st, s);
   ASSERT_TRUE(rep.converged);
-  if (s.block_solves > 0) {
-    EXPECT_GT(st.wedged.taken, 0u) << "block solves took part";
-  }
   const Particles& p = w.particles;
   std::size_t active = 0, sliding = 0, sticking = 0;
   for (const CdContact& c : st.contacts.hot) {
@@ -127,8 +122,7 @@ TEST_P(CdContactLaws, HoldAtEveryContactOfARandomDenseProblem) {
 
 INSTANTIATE_TEST_SUITE_P(EveryOrder, CdContactLaws,
                          ::testing::Combine(::testing::Values(CdOrder::RandomColours, CdOrder::Colours, CdOrder::Slabs),
-                                            ::testing::Values(1.0, 1.8), ::testing::Values(0.0, 0.3),
-                                            ::testing::Values(0, 8)));
+                                            ::testing::Values(1.0, 1.8), ::testing::Values(0.0, 0.3)));
 
 TEST(CdSettings, BadFieldsAreNamed) {
   const auto where = [](ContactDynamicsSettings s) {
@@ -158,12 +152,6 @@ TEST(CdSettings, BadFieldsAreNamed) {
   s = {};
   s.focus_sweeps = 0;
   EXPECT_EQ(where(s), "contact_dynamics.focus_sweeps");
-  s = {};
-  s.block_solves = -1;
-  EXPECT_EQ(where(s), "contact_dynamics.block_solves");
-  s = {};
-  s.block_solves = 65;
-  EXPECT_EQ(where(s), "contact_dynamics.block_solves");
   s = {};
   s.focus_relaxation = 2.0;
   EXPECT_EQ(where(s), "contact_dynamics.focus_relaxation");

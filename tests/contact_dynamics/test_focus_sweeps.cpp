@@ -158,6 +158,42 @@ TEST(CdFocusSweeps, AFocusSweepIsSolveContactOnTheChosenContactsInOrder) {
   EXPECT_TRUE(moved) << "the sweep had work to do";
 }
 
+// A periodic heap run with slabs at ω = 1.8 and the given focus fraction.
+struct HeapRun {
+  std::uint64_t seed = 13;
+  int layers = 8;
+  double fraction = 0.08;
+  int max_iterations = 2000;
+  int threads = 1;
+  SimdLevel level = SimdLevel::scalar;
+  int steps = 40;
+};
+
+struct HeapResult {
+  World world;
+  CdRunCounters counters;
+  std::size_t fewest_contacts = SIZE_MAX;  // over the steps
+};
+
+HeapResult run_heap(const HeapRun& r) {
+  HeapResult out{periodic_heap(r.seed, 14, r.layers), {}, SIZE_MAX};
+  out.world.simd = r.level;
+  ContactDynamicsState st;
+  cd_prepare(out.world, st);
+  ContactDynamicsSettings s;
+  s.order = CdOrder::Slabs;
+  s.relaxation = 1.8;
+  s.focus_fraction = r.fraction;
+  s.max_iterations = r.max_iterations;
+  s.threads = r.threads;
+  for (int k = 0; k < r.steps; ++k) {
+    cd_step(out.world, st, s);
+    out.fewest_contacts = std::min(out.fewest_contacts, st.contacts.size());
+  }
+  out.counters = st.counters;
+  return out;
+}
+
 TEST(CdFocusSweeps, CutTheSweepsOfASettledHeapAndAgreeAtBothLevels) {
   const HeapResult plain = run_heap({.fraction = 0.0});
   const HeapResult focus = run_heap({});

@@ -241,7 +241,7 @@ TEST(Config, ShadowTakesTheRunsLoopSettingsItDoesNotSet) {
   const SimulationSpec all = parse_config(
       "[run]\nmethod = \"contact_dynamics\"\n[contact_dynamics.shadow]\ntolerance = 1e-5\nnorm = \"Maxm\"\n"
       "check_every = 7\nmax_iterations = 777\nrelaxation = 1.25\nfocus_fraction = 0.3\nfocus_sweeps = 5\n"
-      "focus_relaxation = 1.1\nblock_solves = 3\n",
+      "focus_relaxation = 1.1\n",
       "all.toml");
   const ShadowSolve& a = all.contact_dynamics.shadow;
   EXPECT_EQ(a.tolerance, 1e-5);
@@ -252,8 +252,6 @@ TEST(Config, ShadowTakesTheRunsLoopSettingsItDoesNotSet) {
   EXPECT_EQ(a.focus_fraction, 0.3);
   EXPECT_EQ(a.focus_sweeps, 5);
   EXPECT_EQ(a.focus_relaxation, 1.1);
-  EXPECT_EQ(a.block_solves, 3);
-  EXPECT_EQ(all.contact_dynamics.block_solves, 0) << "the run's own stays the default";
   const std::string text = to_toml(all);
   const SimulationSpec back = parse_config(text, "again.toml");
   EXPECT_EQ(to_toml(back), text) << "every shadow key round-trips";

@@ -397,8 +397,6 @@ const std::vector<Section>& schema() {
               [](auto& s) -> auto& { return s.contact_dynamics.focus_sweeps; }),
         field("focus_relaxation", "omega of the focus solves, (0, 2)",
               [](auto& s) -> auto& { return s.contact_dynamics.focus_relaxation; }),
-        field("block_solves", "blocks whose largest-error contact's grains, with their contacts with glued grains and walls, are solved together at each check (0: none)",
-              [](auto& s) -> auto& { return s.contact_dynamics.block_solves; }),
         field("order", "sweep order: \"random_colours\", \"colours\" or \"slabs\"",
               [](auto& s) -> auto& { return s.contact_dynamics.order; }),
         field("seed", "seed of the random_colours shuffle", [](auto& s) -> auto& { return s.contact_dynamics.seed; }),
@@ -419,9 +417,7 @@ const std::vector<Section>& schema() {
               [](auto& s) -> auto& { return s.contact_dynamics.shadow.focus_fraction; }),
         field("focus_sweeps", "the shadow's focus sweeps", [](auto& s) -> auto& { return s.contact_dynamics.shadow.focus_sweeps; }),
         field("focus_relaxation", "the shadow's focus omega",
-              [](auto& s) -> auto& { return s.contact_dynamics.shadow.focus_relaxation; }),
-        field("block_solves", "the shadow's block solves",
-              [](auto& s) -> auto& { return s.contact_dynamics.shadow.block_solves; })}},
+              [](auto& s) -> auto& { return s.contact_dynamics.shadow.focus_relaxation; })}},
   };
   return sections;
 }

@@ -27,7 +27,6 @@ void validate_own(const ContactDynamicsSettings& s) {
   require(s.focus_sweeps >= 1, "focus_sweeps", "must be at least 1");
   require(std::isfinite(s.focus_relaxation) && s.focus_relaxation > 0.0 && s.focus_relaxation < 2.0,
           "focus_relaxation", "must be in (0, 2)");
-  require(s.block_solves >= 0 && s.block_solves <= 64, "block_solves", "must be in [0, 64] (0: none)");
   require(std::isfinite(s.alert_distance) && s.alert_distance >= 0.0, "alert_distance", "must be >= 0");
   require(std::isfinite(s.max_penetration) && s.max_penetration > 0.0, "max_penetration", "must be positive");
   require(s.threads >= 0, "threads", "must be >= 0 (0: all OpenMP threads)");

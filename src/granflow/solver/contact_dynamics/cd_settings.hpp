@@ -29,7 +29,6 @@ struct CdLoopSettings {
   double focus_fraction = 0.0;   // K/contacts of the focus sweeps (focus_sweeps.hpp), in [0, 1]; 0: none
   int focus_sweeps = 2;          // M: extra solves of the K contacts after each full sweep (>= 1)
   double focus_relaxation = 1.8; // ω of the focus sweeps, in (0, 2)
-  int block_solves = 0;          // grains of the largest-error contacts solved as blocks (wedged_grains.hpp); 0: none
 };
 
 // A second solve of every step's contact problem with other loop settings: same contacts,

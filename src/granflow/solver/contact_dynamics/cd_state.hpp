@@ -17,7 +17,6 @@
 #include "granflow/solver/contact_dynamics/contact_lanes.hpp"
 #include "granflow/solver/contact_dynamics/contact_set.hpp"
 #include "granflow/solver/contact_dynamics/focus_sweeps.hpp"
-#include "granflow/solver/contact_dynamics/wedged_grains.hpp"
 
 namespace granflow {
 
@@ -62,7 +61,6 @@ struct ContactDynamicsState {
   ContactSet contacts;
   ContactLanes lanes;  // the blocks of `contacts` packed for the sweep (contact_lanes.hpp)
   SolverVelocities velocities;
-  WedgedGrains wedged;  // the wedged grains' blocks (wedged_grains.hpp)
   FocusSet focus;  // the focus sweeps' contacts (focus_sweeps.hpp)
   std::vector<Vec3> v_start;  // v^n of the real grains
   // copies the shadow solve works on (cd_settings.hpp, ShadowSolve), kept to reuse their capacity
@@ -70,7 +68,6 @@ struct ContactDynamicsState {
   ContactLanes shadow_lanes;
   SolverVelocities shadow_velocities;
   FocusSet shadow_focus;
-  WedgedGrains shadow_wedged;
 };
 
 ContactDynamicsRecords cd_to_records(const ContactDynamicsState& s);

@@ -200,7 +200,7 @@ void solve(ContactDynamicsState& st, const ContactDynamicsSettings& s, std::uint
   using Clock = std::chrono::steady_clock;
   const auto run_own = [&] {
     const auto t0 = Clock::now();
-    solved = run_nlgs(st.contacts, st.lanes, st.velocities, s, seed, level, st.focus, st.wedged);
+    solved = run_nlgs(st.contacts, st.lanes, st.velocities, s, seed, level, st.focus);
     report.solve_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   };
   if (!s.shadow.enabled) {
@@ -212,7 +212,7 @@ void solve(ContactDynamicsState& st, const ContactDynamicsSettings& s, std::uint
   const auto run_shadow = [&] {
     const auto t1 = Clock::now();
     shadow = run_nlgs(st.shadow_contacts, st.shadow_lanes, st.shadow_velocities, shadow_settings(s), seed, level,
-                      st.shadow_focus, st.shadow_wedged);
+                      st.shadow_focus);
     report.shadow_seconds += std::chrono::duration<double>(Clock::now() - t1).count();
   };
   report.shadow_seconds = std::chrono::duration<double>(Clock::now() - t0).count();  // the copies

@@ -109,7 +109,6 @@ CheckSums sum_terms(const ContactLanes& lanes, std::uint32_t begin, std::uint32_
     const std::uint32_t code = lanes.slot[k];
     const LaneTerms& t = lanes.terms[code / kLanes];
     const std::uint32_t l = code % kLanes;
-    if (t.dvdvrr[l] > s.max_dvdvrr) s.max_dvdvrr_contact = k;  // rarely taken: predictable
     add(s, {t.dvdv[l], t.dvdvrr[l], t.dvor[l], t.wrr[l], t.wrwr[l], t.counted[l] != 0.0});
   }
   return s;

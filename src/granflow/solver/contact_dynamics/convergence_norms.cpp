@@ -9,7 +9,6 @@ void merge(CheckSums& a, const CheckSums& b) {
   a.sum_dvdv += b.sum_dvdv;
   a.max_dvdv = std::max(a.max_dvdv, b.max_dvdv);
   a.sum_dvdvrr += b.sum_dvdvrr;
-  if (b.max_dvdvrr > a.max_dvdvrr) a.max_dvdvrr_contact = b.max_dvdvrr_contact;
   a.max_dvdvrr = std::max(a.max_dvdvrr, b.max_dvdvrr);
   a.sum_dvor += b.sum_dvor;
   a.sum_wrr += b.sum_wrr;

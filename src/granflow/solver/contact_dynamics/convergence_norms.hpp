@@ -30,11 +30,6 @@ namespace granflow {
 struct CheckSums {
   double sum_dvdv = 0, max_dvdv = 0, sum_dvdvrr = 0, max_dvdvrr = 0, sum_dvor = 0, sum_wrr = 0, sum_wrwr = 0;
   std::uint64_t active = 0;  // N_act: contacts with a nonzero mean impulse
-  // the first contact (index into ContactSet::hot) with DVDVRR = max_dvdvrr > 0, where the
-  // sums come from the lanes (sum_terms); the block solves' choice (wedged_grains.hpp)
-  std::uint32_t max_dvdvrr_contact = kNoContact;
-  std::uint32_t unused = 0;  // the padding, named: sums compared bytewise compare no garbage
-  static constexpr std::uint32_t kNoContact = 0xffffffffu;
 };
 
 struct CheckNorms {
@@ -87,9 +82,7 @@ inline void add(CheckSums& s, const CheckTerms& t) {
   s.active += t.counted ? 1u : 0u;
 }
 
-// Sums b into a (sums add, maxima take the larger: order-independent up to the sums'
-// rounding; the contact of the largest DVDVRR is b's only when b's is strictly larger, so
-// between equal maxima the first merged wins, as run_nlgs merges in block order).
+// Sums b into a (sums add, maxima take the larger: order-independent up to the sums' rounding).
 void merge(CheckSums& a, const CheckSums& b);
 // The norms and the verdict; no active contact (all impulses zero) counts as converged.
 CheckNorms evaluate(const CheckSums& s, const ContactDynamicsSettings& settings);

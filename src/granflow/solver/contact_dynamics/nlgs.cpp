@@ -77,7 +77,7 @@ void apply_impulses(const ContactSet& set, SolverVelocities& vel) {
 }
 
 NlgsResult run_nlgs(ContactSet& set, ContactLanes& lanes, SolverVelocities& vel, const ContactDynamicsSettings& s,
-                    std::uint64_t step_seed, SimdLevel level, FocusSet& focus, WedgedGrains& wedged) {
+                    std::uint64_t step_seed, SimdLevel level, FocusSet& focus) {
   NlgsResult result;
   if (set.size() == 0) {
     result.converged = true;
@@ -97,7 +97,6 @@ NlgsResult run_nlgs(ContactSet& set, ContactLanes& lanes, SolverVelocities& vel,
   focus.lanes.clear();  // chosen at the first check
   bool focus_on = false;  // shared: set in the checking single, read by every thread after its barrier
   const auto focus_k = static_cast<std::size_t>(std::ceil(s.focus_fraction * static_cast<double>(set.size())));
-  reset_wedged(wedged);
 #pragma omp parallel num_threads(threads)
   {
     std::vector<std::uint32_t> seq(groups);
@@ -141,10 +140,6 @@ NlgsResult run_nlgs(ContactSet& set, ContactLanes& lanes, SolverVelocities& vel,
         last_error = result.norms.error;
         if (!stop && focus_k > 0 && sweep < s.max_iterations) choose_focus(lanes, focus_k, focus);
         focus_on = !focus.lanes.empty();
-        if (!stop && s.block_solves > 0 && sweep < s.max_iterations) {
-          choose_wedged(set, lanes, vel, block_sums, s.block_solves, wedged);
-          solve_wedged(wedged, set, lanes, vel);
-        }
       }
       if (stop) break;
       // never after the last sweep: a capped step also ends on a full sweep

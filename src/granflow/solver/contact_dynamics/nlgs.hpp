@@ -19,7 +19,6 @@
 #include "granflow/solver/contact_dynamics/contact_set.hpp"
 #include "granflow/solver/contact_dynamics/convergence_norms.hpp"
 #include "granflow/solver/contact_dynamics/focus_sweeps.hpp"
-#include "granflow/solver/contact_dynamics/wedged_grains.hpp"
 
 namespace granflow {
 
@@ -39,10 +38,8 @@ void apply_impulses(const ContactSet& set, SolverVelocities& vel);
 // in `set`; lanes, set's serial group and vel hold the impulses and velocities v^{n+1} after.
 // The blocks' impulses in set.hot stay those before the sweeps until unpack_impulses.
 // With s.focus_fraction > 0, the focus sweeps (focus_sweeps.hpp) follow each full sweep
-// from the first check on; `focus` is their scratch. With s.block_solves > 0, every check
-// that does not stop ends with the block solves of the wedged grains (wedged_grains.hpp);
-// `wedged` is their scratch.
+// from the first check on; `focus` is their scratch.
 NlgsResult run_nlgs(ContactSet& set, ContactLanes& lanes, SolverVelocities& vel, const ContactDynamicsSettings& s,
-                    std::uint64_t step_seed, SimdLevel level, FocusSet& focus, WedgedGrains& wedged);
+                    std::uint64_t step_seed, SimdLevel level, FocusSet& focus);
 
 }  // namespace granflow
