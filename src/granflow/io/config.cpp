@@ -1,6 +1,7 @@
 #include "granflow/io/config.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cstdint>
 #include <cstring>
@@ -270,6 +271,43 @@ Field field(std::string_view key, std::string_view note, Access access) {
                [access](const SimulationSpec& s) { return toml_value(access(s)); }};
 }
 
+// The notes of the loop settings' keys (CdLoopSettings), in loop_fields' order.
+using LoopNotes = std::array<std::string_view, 8>;
+constexpr LoopNotes kRunLoopNotes = {
+    "NLGS convergence tolerance (LMGC90 norms)",
+    "convergence norm: \"Quad\" or \"Maxm\"",
+    "sweeps between convergence checks",
+    "sweep cap per step (a capped step is counted)",
+    "omega of the projected SOR step, (0, 2); backs off while it overshoots",
+    "fraction of the contacts, those of largest error, solved again after each sweep (0: none)",
+    "extra solves of the focus contacts per sweep",
+    "omega of the focus solves, (0, 2)"};
+constexpr LoopNotes kShadowLoopNotes = {
+    "the shadow's tolerance",      "the shadow's norm",           "the shadow's sweeps between checks",
+    "the shadow's sweep cap",      "the shadow's omega",          "the shadow's focus fraction",
+    "the shadow's focus sweeps",   "the shadow's focus omega"};
+
+// The keys of the loop settings of the CdLoopSettings that `loop` (a generic lambda, as
+// `access` of field()) returns: written once for [contact_dynamics] and its shadow.
+template <class Loop>
+std::vector<Field> loop_fields(Loop loop, const LoopNotes& note) {
+  return {field("tolerance", note[0], [loop](auto& s) -> auto& { return loop(s).tolerance; }),
+          field("norm", note[1], [loop](auto& s) -> auto& { return loop(s).norm; }),
+          field("check_every", note[2], [loop](auto& s) -> auto& { return loop(s).check_every; }),
+          field("max_iterations", note[3], [loop](auto& s) -> auto& { return loop(s).max_iterations; }),
+          field("relaxation", note[4], [loop](auto& s) -> auto& { return loop(s).relaxation; }),
+          field("focus_fraction", note[5], [loop](auto& s) -> auto& { return loop(s).focus_fraction; }),
+          field("focus_sweeps", note[6], [loop](auto& s) -> auto& { return loop(s).focus_sweeps; }),
+          field("focus_relaxation", note[7], [loop](auto& s) -> auto& { return loop(s).focus_relaxation; })};
+}
+
+// The fields of `parts`, in order.
+std::vector<Field> joined(std::initializer_list<std::vector<Field>> parts) {
+  std::vector<Field> out;
+  for (const std::vector<Field>& p : parts) out.insert(out.end(), p.begin(), p.end());
+  return out;
+}
+
 const std::vector<Section>& schema() {
   static const std::vector<Section> sections = {
       {"run",
@@ -382,42 +420,21 @@ const std::vector<Section>& schema() {
               [](auto& s) -> auto& { return s.safety.max_overlap_fraction; }),
         field("max_speed", "largest grain speed, sqrt(g<d>)", [](auto& s) -> auto& { return s.safety.max_speed; })}},
       {"contact_dynamics",
-       {field("theta", "theta of the Moreau-Jean scheme, (0, 1]", [](auto& s) -> auto& { return s.contact_dynamics.theta; }),
-        field("dt", "time step, sqrt(<d>/g)", [](auto& s) -> auto& { return s.contact_dynamics.dt; }),
-        field("tolerance", "NLGS convergence tolerance (LMGC90 norms)",
-              [](auto& s) -> auto& { return s.contact_dynamics.tolerance; }),
-        field("norm", "convergence norm: \"Quad\" or \"Maxm\"", [](auto& s) -> auto& { return s.contact_dynamics.norm; }),
-        field("check_every", "sweeps between convergence checks", [](auto& s) -> auto& { return s.contact_dynamics.check_every; }),
-        field("max_iterations", "sweep cap per step (a capped step is counted)",
-              [](auto& s) -> auto& { return s.contact_dynamics.max_iterations; }),
-        field("relaxation", "omega of the projected SOR step, (0, 2); backs off while it overshoots", [](auto& s) -> auto& { return s.contact_dynamics.relaxation; }),
-        field("focus_fraction", "fraction of the contacts, those of largest error, solved again after each sweep (0: none)",
-              [](auto& s) -> auto& { return s.contact_dynamics.focus_fraction; }),
-        field("focus_sweeps", "extra solves of the focus contacts per sweep",
-              [](auto& s) -> auto& { return s.contact_dynamics.focus_sweeps; }),
-        field("focus_relaxation", "omega of the focus solves, (0, 2)",
-              [](auto& s) -> auto& { return s.contact_dynamics.focus_relaxation; }),
-        field("order", "sweep order: \"random_colours\", \"colours\" or \"slabs\"",
-              [](auto& s) -> auto& { return s.contact_dynamics.order; }),
-        field("seed", "seed of the random_colours shuffle", [](auto& s) -> auto& { return s.contact_dynamics.seed; }),
-        field("alert_distance", "candidate contacts: gap below this, <d>",
-              [](auto& s) -> auto& { return s.contact_dynamics.alert_distance; }),
-        field("max_penetration", "blow-up guard on interpenetration, <d>",
-              [](auto& s) -> auto& { return s.contact_dynamics.max_penetration; })}},
+       joined({{field("theta", "theta of the Moreau-Jean scheme, (0, 1]",
+                      [](auto& s) -> auto& { return s.contact_dynamics.theta; }),
+                field("dt", "time step, sqrt(<d>/g)", [](auto& s) -> auto& { return s.contact_dynamics.dt; })},
+               loop_fields([](auto& s) -> auto& { return s.contact_dynamics; }, kRunLoopNotes),
+               {field("order", "sweep order: \"random_colours\", \"colours\" or \"slabs\"",
+                      [](auto& s) -> auto& { return s.contact_dynamics.order; }),
+                field("seed", "seed of the random_colours shuffle", [](auto& s) -> auto& { return s.contact_dynamics.seed; }),
+                field("alert_distance", "candidate contacts: gap below this, <d>",
+                      [](auto& s) -> auto& { return s.contact_dynamics.alert_distance; }),
+                field("max_penetration", "blow-up guard on interpenetration, <d>",
+                      [](auto& s) -> auto& { return s.contact_dynamics.max_penetration; })}})},
       {"contact_dynamics.shadow",
-       {field("enabled", "solve each step again with these loop settings, record its sweeps (on when the table is given)",
-              [](auto& s) -> auto& { return s.contact_dynamics.shadow.enabled; }),
-        field("tolerance", "the shadow's tolerance", [](auto& s) -> auto& { return s.contact_dynamics.shadow.tolerance; }),
-        field("norm", "the shadow's norm", [](auto& s) -> auto& { return s.contact_dynamics.shadow.norm; }),
-        field("check_every", "the shadow's sweeps between checks",
-              [](auto& s) -> auto& { return s.contact_dynamics.shadow.check_every; }),
-        field("max_iterations", "the shadow's sweep cap", [](auto& s) -> auto& { return s.contact_dynamics.shadow.max_iterations; }),
-        field("relaxation", "the shadow's omega", [](auto& s) -> auto& { return s.contact_dynamics.shadow.relaxation; }),
-        field("focus_fraction", "the shadow's focus fraction",
-              [](auto& s) -> auto& { return s.contact_dynamics.shadow.focus_fraction; }),
-        field("focus_sweeps", "the shadow's focus sweeps", [](auto& s) -> auto& { return s.contact_dynamics.shadow.focus_sweeps; }),
-        field("focus_relaxation", "the shadow's focus omega",
-              [](auto& s) -> auto& { return s.contact_dynamics.shadow.focus_relaxation; })}},
+       joined({{field("enabled", "solve each step again with these loop settings, record its sweeps (on when the table is given)",
+                      [](auto& s) -> auto& { return s.contact_dynamics.shadow.enabled; })},
+               loop_fields([](auto& s) -> auto& { return s.contact_dynamics.shadow; }, kShadowLoopNotes)})},
   };
   return sections;
 }
