@@ -20,7 +20,9 @@ Command add_convergence_command(CLI::App& app) {
   sub->add_option("result_dir", o->dir, "Result directory (holding solver.csv)")->required();
   sub->add_option("--from", o->window.from, "First time counted, sqrt(<d>/g)");
   sub->add_option("--to", o->window.to, "Last time counted, sqrt(<d>/g)");
-  sub->add_option("--budget", o->window.budget, "Count the steps above this many sweeps")->check(CLI::PositiveNumber);
+  sub->add_option("--budget", o->window.budget, "Count the steps above this many sweeps")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   return [o]() {
     const ConvergenceStats s = convergence_stats(std::filesystem::path(o->dir) / "solver.csv", o->window);
     std::cout << format_convergence(s, o->window);

@@ -485,6 +485,11 @@ const BadCase bad_cases[] = {
      "[run]\nmethod = \"contact_dynamics\"\n[contact_dynamics]\nmax_iterations = 100\n[contact_dynamics.shadow]\n"
      "check_every = 200\n",
      "contact_dynamics.shadow.check_every", "max_iterations"},
+    {"ContactDynamicsKeysUnderSoftSphere", "[contact_dynamics]\ndt = -1.0\n", "contact_dynamics.dt", "positive"},
+    {"ContactDynamicsNanUnderSoftSphere", "[contact_dynamics]\ntolerance = nan\n", "contact_dynamics.tolerance",
+     "nan"},
+    {"DisabledShadowRelaxation", "[contact_dynamics.shadow]\nenabled = false\nrelaxation = 2.5\n",
+     "contact_dynamics.shadow.relaxation", "(0, 2)"},
     {"ShadowSweepOrder", "[contact_dynamics.shadow]\norder = \"slabs\"\n", "contact_dynamics.shadow.order",
      "unknown key"},
     {"ContactDynamicsAlertBeyondSkin", "[run]\nmethod = \"contact_dynamics\"\n[contact_dynamics]\nalert_distance = 0.3\n",

@@ -19,8 +19,9 @@ namespace {
 // and verdict on the same problem and the time of both solves are five more columns.
 std::string solver_header(bool shadow) {
   std::string h =
-      "# contact dynamics, one row per step: NLGS sweeps, the deciding LMGC90 norm over the tolerance at the\n"
-      "# last check, converged (0: the step hit max_iterations), candidate and active contacts, colours\n"
+      "# contact dynamics, one row per step: NLGS sweeps, the deciding LMGC90 norm at the last check (on\n"
+      "# the tolerance's scale: below it, converged), converged (0: the step hit max_iterations), candidate\n"
+      "# and active contacts, colours\n"
       "# (the parallel groups: colours, or 2 for the slab order), contacts in the serial group, largest\n"
       "# interpenetration after the step (<d>)";
   if (shadow)

@@ -108,15 +108,17 @@ void check_shear_cell(const ShearCellSpec& c, const NeighborSpec& n) {
   check_bumpy_walls(c.walls, "shear_cell.walls");
 }
 
-// The scene and solver choice; contact dynamics checks its own settings and needs its
-// candidate distance inside the Verlet skin (every pair closer than it is in the list).
+// The scene and solver choice. The contact dynamics settings are checked whatever the
+// method, as every key written is (a value out of range is an error even where it is not
+// used); the candidate distance must lie inside the Verlet skin (every pair closer than it
+// is in the list) only when contact dynamics runs.
 void check_scene_and_method(const SimulationSpec& spec) {
   if (spec.run.scene != SceneKind::chute && spec.run.scene != SceneKind::shear_cell) {
     throw InputError("run.scene", fmt::format("must be \"chute\" or \"shear_cell\", got enum value {}",
                                               static_cast<int>(spec.run.scene)));
   }
+  validate(spec.contact_dynamics);
   if (spec.run.method == Method::contact_dynamics) {
-    validate(spec.contact_dynamics);
     if (!(spec.contact_dynamics.alert_distance < spec.neighbor.skin))
       throw InputError("contact_dynamics.alert_distance",
                        fmt::format("must be below neighbor.skin ({}), got {}", spec.neighbor.skin,
