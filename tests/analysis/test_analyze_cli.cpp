@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <iterator>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -92,6 +94,46 @@ TEST(AnalyzeCli, BadGeometryInMeasureJson) {
   const auto r = run_granflow("analyze " + dir.string(), dir / "log.txt");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("measure.json: geometry"), std::string::npos) << r.output;
+}
+
+// Replaces the first occurrence of `from` in `file` by `to`.
+void replace_in(const test::fs::path& file, const std::string& from, const std::string& to) {
+  std::ifstream in(file);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t at = text.find(from);
+  ASSERT_NE(at, std::string::npos) << from << " not in " << file;
+  text.replace(at, from.size(), to);
+  std::ofstream(file) << text;
+}
+
+TEST(AnalyzeCli, NonFiniteProfileCellIsRejectedNamingTheLine) {
+  const auto dir = fixture_copy("analysis_chute", "nan_cell");
+  replace_in(dir / "profiles" / "profile_z.csv", "0.00015989661", "nan");  // vx of the bin at z = 0.75, line 5
+  const auto r = run_granflow("analyze " + dir.string(), dir / "log.txt");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("profile_z.csv:5: column 'vx': 'nan' is not a finite number"), std::string::npos) << r.output;
+  EXPECT_FALSE(test::fs::exists(dir / "summary.json"));
+}
+
+TEST(AnalyzeCli, RunThatAveragedNothingIsNotAnalysed) {
+  const auto dir = fixture_copy("analysis_chute", "no_samples");
+  replace_in(dir / "profiles" / "measure.json", "\"samples\": 2000", "\"samples\": 0");
+  const auto r = run_granflow("analyze " + dir.string(), dir / "log.txt");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("measure.json: samples: no profiles were averaged"), std::string::npos) << r.output;
+  EXPECT_FALSE(test::fs::exists(dir / "summary.json"));
+}
+
+TEST(AnalyzeCli, MissingOrNegativeWallFrictionIsRejected) {
+  const auto dir = fixture_copy("analysis_chute", "mu_pw");
+  replace_in(dir / "profiles" / "measure.json", "\"mu_pw\": 0.5", "\"mu_pw\": -3");
+  auto r = run_granflow("analyze " + dir.string(), dir / "log.txt");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("measure.json: mu_pw: must be finite and >= 0, got -3"), std::string::npos) << r.output;
+  replace_in(dir / "profiles" / "measure.json", ",\n  \"mu_pw\": -3", "");
+  r = run_granflow("analyze " + dir.string(), dir / "log.txt");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("measure.json: mu_pw: missing"), std::string::npos) << r.output;
 }
 
 }  // namespace

@@ -153,5 +153,77 @@ TEST(RunCli, CorruptRestartFileIsRejected) {
   EXPECT_NE(r.output.find("bad.gfc"), std::string::npos) << r.output;
 }
 
+TEST(RunCli, OutputDirThatIsAFileIsRejectedBeforeAnyWork) {
+  const fs::path dir = scratch("dir_is_file");
+  write(dir / "taken", "a file, not a directory");
+  write(dir / "c.toml", config(dir / "taken", 1.0));
+  Result r = granflow("run " + (dir / "c.toml").string(), dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("output.dir: '" + (dir / "taken").string() + "' exists and is not a directory"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.output.find("building chute"), std::string::npos) << r.output;
+  write(dir / "c.toml", config(dir / "taken" / "sub", 1.0));
+  r = granflow("run " + (dir / "c.toml").string(), dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("is not a directory"), std::string::npos) << r.output;
+}
+
+TEST(RunCli, DurationOfMoreStepsThanACounterHoldsIsRejected) {
+  const fs::path dir = scratch("long_duration");
+  std::string text = config(dir / "out", 1.0);
+  text.replace(text.find("duration = 1"), 12, "duration = 1e20");
+  write(dir / "c.toml", text);
+  const Result r = granflow("run " + (dir / "c.toml").string(), dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("run.duration: 1e+20 is"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+TEST(RunCli, RefusedRestartLeavesItsDirectoryAsItWas) {
+  const fs::path dir = scratch("refused_restart");
+  const std::string measure = "checkpoint_interval = 0.2\n[measure]\nenabled = true\nsample_interval = 0.02\nsfd_window = 0.4\n";
+  std::string first = config(dir / "out", 0.4, "");
+  first.replace(first.find("checkpoint_interval = 0\n"), 24, measure);
+  write(dir / "a.toml", first);
+  ASSERT_EQ(granflow("run " + (dir / "a.toml").string(), dir).code, 0);
+  const std::string config_before = slurp(dir / "out" / "config.toml");
+  const std::string thermo_before = slurp(dir / "out" / "thermo.csv");
+  std::string second = first;
+  second.replace(second.find("sfd_window = 0.4"), 16, "sfd_window = 0.8");
+  write(dir / "b.toml", second);
+  const std::string restart = fmt::format("--restart {}", (dir / "out" / "checkpoint.gfc").string());
+  Result r = granflow(fmt::format("run {} {}", (dir / "b.toml").string(), restart), dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("the [measure] settings differ from those of the checkpoint " +
+                          (dir / "out" / "checkpoint.gfc").string()),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(slurp(dir / "out" / "config.toml"), config_before);
+  EXPECT_EQ(slurp(dir / "out" / "thermo.csv"), thermo_before);
+  r = granflow(fmt::format("run {} {} -o {}", (dir / "b.toml").string(), restart, (dir / "elsewhere").string()), dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_FALSE(fs::exists(dir / "elsewhere"));
+}
+
+TEST(RunCli, FreshRunRemovesAnEarlierRunsProducts) {
+  const fs::path dir = scratch("earlier_products");
+  const fs::path out = dir / "out";
+  fs::create_directories(out / "profiles");
+  fs::create_directories(out / "snapshots");
+  for (const fs::path& f : {out / "profiles" / "profile_z.csv", out / "profiles" / "measure.json", out / "summary.json",
+                            out / "snapshots" / "grains_0000099999.vtu", out / "blowup_last_good.gfc"})
+    write(f, "an earlier run's");
+  write(out / "notes.txt", "the user's");
+  write(dir / "c.toml", config(out, 0.1));
+  ASSERT_EQ(granflow("run " + (dir / "c.toml").string(), dir).code, 0);
+  EXPECT_FALSE(fs::exists(out / "profiles"));  // no [measure]: nothing of its own there
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  EXPECT_FALSE(fs::exists(out / "snapshots" / "grains_0000099999.vtu"));
+  EXPECT_FALSE(fs::exists(out / "blowup_last_good.gfc"));
+  EXPECT_EQ(slurp(out / "notes.txt"), "the user's");
+  EXPECT_TRUE(fs::exists(out / "checkpoint.gfc"));
+}
+
 }  // namespace
 }  // namespace granflow

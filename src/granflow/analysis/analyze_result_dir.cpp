@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "granflow/analysis/local_exponent.hpp"
 #include "granflow/analysis/summary_json.hpp"
 #include "granflow/core/atomic_file.hpp"
@@ -82,6 +84,14 @@ void analyze_result_dir(const fs::path& dir) {
   const fs::path mfile = measure_file(dir);
   const json measure = read_measure_json(mfile);
   const RunInfo info = run_info(measure, mfile);
+  // A run that averaged nothing has no profiles to analyse (and any profile files beside
+  // its measure.json would be another run's).
+  const auto samples = measure.find("samples");
+  if (samples == measure.end() || !samples->is_number() || !(samples->get<double>() > 0.0))
+    throw InputError(mfile.string() + ": samples",
+                     fmt::format("no profiles were averaged (samples = {}, sfd_reached = {}): nothing to analyse",
+                                 samples == measure.end() ? "missing" : samples->dump(),
+                                 measure.contains("sfd_reached") ? measure["sfd_reached"].dump() : "missing"));
   const ProfileZ p = read_profile_z(profiles / "profile_z.csv");
   const WallProfile w = read_wall_z(profiles / "wall_z.csv");
   json summary = {{"geometry", info.geometry}};

@@ -1,6 +1,8 @@
 #include "granflow/core/atomic_file.hpp"
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -13,7 +15,7 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view conte
   std::filesystem::path tmp = path;
   tmp += ".tmp";
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (f == nullptr) throw std::runtime_error("cannot open " + tmp.string() + " for writing");
+  if (f == nullptr) throw std::runtime_error("cannot open " + tmp.string() + " for writing: " + std::strerror(errno));
   const bool written = std::fwrite(content.data(), 1, content.size(), f) == content.size();
   const bool flushed = std::fflush(f) == 0 && ::fsync(fileno(f)) == 0;
   const bool closed = std::fclose(f) == 0;

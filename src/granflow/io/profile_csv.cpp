@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 
 #include <fmt/format.h>
 
@@ -54,6 +56,15 @@ std::vector<double> CsvTable::numbers(const std::string& name) const {
   return out;
 }
 
+std::vector<double> CsvTable::finite_numbers(const std::string& name) const {
+  std::vector<double> out = numbers(name);
+  const std::size_t c = column(name);
+  for (std::size_t r = 0; r < out.size(); ++r)
+    if (!std::isfinite(out[r]))
+      throw InputError(where(file, lines[r]), fmt::format("column '{}': '{}' is not a finite number", name, rows[r][c]));
+  return out;
+}
+
 std::vector<std::string> CsvTable::text(const std::string& name) const {
   const std::size_t c = column(name);
   std::vector<std::string> out;
@@ -101,15 +112,15 @@ void write_csv_table(const std::filesystem::path& file, const std::vector<std::s
 ProfileZ read_profile_z(const std::filesystem::path& file) {
   const CsvTable t = read_csv_table(file);
   ProfileZ p;
-  p.z = t.numbers("z");
-  p.phi = t.numbers("phi");
-  p.phi_err = t.numbers("phi_err");
-  p.vx = t.numbers("vx");
-  p.vx_err = t.numbers("vx_err");
-  p.t = t.numbers("T");
-  p.t_err = t.numbers("T_err");
-  p.gamma_dot = t.numbers("gamma_dot");
-  p.gamma_dot_err = t.numbers("gamma_dot_err");
+  p.z = t.finite_numbers("z");
+  p.phi = t.finite_numbers("phi");
+  p.phi_err = t.finite_numbers("phi_err");
+  p.vx = t.finite_numbers("vx");
+  p.vx_err = t.finite_numbers("vx_err");
+  p.t = t.finite_numbers("T");
+  p.t_err = t.finite_numbers("T_err");
+  p.gamma_dot = t.finite_numbers("gamma_dot");
+  p.gamma_dot_err = t.finite_numbers("gamma_dot_err");
   if (!std::is_sorted(p.z.begin(), p.z.end())) throw InputError(file.string(), "z is not ascending");
   return p;
 }
@@ -139,7 +150,7 @@ WallProfile read_wall_z(const std::filesystem::path& file) {
   const std::vector<std::string> side = t.text("side");
   const bool has_both = std::find(side.begin(), side.end(), "both") != side.end();
   const std::string wanted = has_both ? "both" : "low";
-  const std::vector<double> z = t.numbers("z");
+  const std::vector<double> z = t.finite_numbers("z");
   std::vector<std::size_t> idx;
   for (std::size_t r = 0; r < side.size(); ++r) {
     if (side[r] != "both" && side[r] != "low" && side[r] != "high")
@@ -149,13 +160,13 @@ WallProfile read_wall_z(const std::filesystem::path& file) {
   std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return z[a] < z[b]; });
   WallProfile w;
   w.z = pick(z, idx);
-  w.mu_tau = pick(t.numbers("mu_tau"), idx);
-  w.mu_tau_err = pick(t.numbers("mu_tau_err"), idx);
-  w.mu_tau_x = pick(t.numbers("mu_tau_x"), idx);
-  w.mu_tau_x_err = pick(t.numbers("mu_tau_x_err"), idx);
-  w.slip = pick(t.numbers("slip"), idx);
-  w.slip_err = pick(t.numbers("slip_err"), idx);
-  w.samples = pick(t.numbers("samples"), idx);
+  w.mu_tau = pick(t.finite_numbers("mu_tau"), idx);
+  w.mu_tau_err = pick(t.finite_numbers("mu_tau_err"), idx);
+  w.mu_tau_x = pick(t.finite_numbers("mu_tau_x"), idx);
+  w.mu_tau_x_err = pick(t.finite_numbers("mu_tau_x_err"), idx);
+  w.slip = pick(t.finite_numbers("slip"), idx);
+  w.slip_err = pick(t.finite_numbers("slip_err"), idx);
+  w.samples = pick(t.finite_numbers("samples"), idx);
   return w;
 }
 
@@ -181,10 +192,15 @@ RunInfo run_info(const nlohmann::json& measure, const std::filesystem::path& fil
     throw InputError(file.string() + ": geometry", "must be \"chute\" or \"shear_cell\", not \"" + info.geometry + "\"");
   for (auto [key, dest] : {std::pair{"mu_pw", &info.mu_pw}, std::pair{"bin_width", &info.bin_width}}) {
     const auto it = measure.find(key);
-    if (it == measure.end() || it->is_null()) continue;
+    if (it == measure.end() || it->is_null()) {
+      if (std::string_view(key) == "mu_pw") throw InputError(file.string() + ": mu_pw", "missing (the sidewall friction of the run)");
+      continue;
+    }
     if (!it->is_number()) throw InputError(file.string() + ": " + key, "not a number");
     *dest = it->get<double>();
   }
+  if (!(std::isfinite(info.mu_pw) && info.mu_pw >= 0.0))
+    throw InputError(file.string() + ": mu_pw", fmt::format("must be finite and >= 0, got {}", info.mu_pw));
   return info;
 }
 

@@ -25,6 +25,9 @@ struct CsvTable {
   // A column as numbers (from_chars; "nan" and "inf" accepted); InputError at the first
   // cell that is not a number.
   std::vector<double> numbers(const std::string& name) const;
+  // The same, with nan and inf refused too: the measured profiles (profile_z.csv,
+  // wall_z.csv) are finite in every bin, so a non-finite cell there is a damaged file.
+  std::vector<double> finite_numbers(const std::string& name) const;
   std::vector<std::string> text(const std::string& name) const;
 };
 
@@ -41,7 +44,7 @@ ProfileYZ read_profile_yz(const std::filesystem::path& file);
 WallProfile read_wall_z(const std::filesystem::path& file);
 
 // The parsed document (InputError on a syntax error or a non-object) and its RunInfo
-// (geometry required, "chute" or "shear_cell"; mu_pw and bin_width optional numbers).
+// (geometry required, "chute" or "shear_cell"; mu_pw required, finite and >= 0; bin_width optional).
 nlohmann::json read_measure_json(const std::filesystem::path& file);
 RunInfo run_info(const nlohmann::json& measure, const std::filesystem::path& file);
 

@@ -18,6 +18,7 @@
 #include "granflow/measure/measurement.hpp"
 #include "granflow/measure/thermo.hpp"
 #include "granflow/measure/trigger.hpp"
+#include "granflow/run/output_dir.hpp"
 #include "granflow/run/progress.hpp"
 #include "granflow/run/restart_check.hpp"
 #include "granflow/run/run_record.hpp"
@@ -59,9 +60,10 @@ MeasureContext measure_context(const SimulationSpec& spec, std::size_t mobile) {
 // The observers of a run and where they write. Each is scheduled by its trigger.
 class RunOutputs {
  public:
-  // restart_dir: the directory of the checkpoint a restart continues (its logs are continued).
+  // Checks what it continues (a restart's measurement state against the config) and
+  // touches no file: open_logs() does, once the output directory is made.
   RunOutputs(const SimulationSpec& spec, const World& w, RunRecord record, Stepper& stepper,
-             const std::optional<fs::path>& restart_dir, std::ostream& log)
+             const std::optional<fs::path>& restart, std::ostream& log)
       : dir_(spec.output.dir),
         thermo_(PeriodicTrigger::from_interval(spec.output.thermo_interval, w.dt)),
         snapshot_(PeriodicTrigger::from_interval(spec.output.snapshot_interval, w.dt)),
@@ -72,8 +74,14 @@ class RunOutputs {
         with_top_(!w.bodies.empty()),
         stepper_(stepper),
         log_(log) {
-    if (spec.measure.enabled) start_measurement(spec, w);
-    open_logs(restart_dir);
+    if (spec.measure.enabled) start_measurement(spec, w, restart);
+  }
+
+  // thermo.csv and solver.csv: new, or continued from the checkpoint's at its lengths
+  // (restart_dir: the directory of the checkpoint a restart continues).
+  void open_logs(const std::optional<fs::path>& restart_dir) {
+    thermo_log_.open(dir_, "thermo.csv", restart_dir, record_.thermo_bytes, thermo_csv_header(with_top_), log_);
+    stepper_.open_log(dir_, restart_dir, log_);
   }
 
   // The first step after `step` at which observe or measurement_finished acts: the run
@@ -161,23 +169,17 @@ class RunOutputs {
   std::ostream& log_;
   std::optional<Measurement> measure_;
 
-  // thermo.csv and solver.csv: new, or continued from the checkpoint's at its lengths.
-  void open_logs(const std::optional<fs::path>& restart_dir) {
-    thermo_log_.open(dir_, "thermo.csv", restart_dir, record_.thermo_bytes, thermo_csv_header(with_top_), log_);
-    stepper_.open_log(dir_, restart_dir, log_);
-  }
-
   // A restart continues the checkpoint's accumulators (blowup_last_good.gfc holds the guard's
   // copy of them); without them (a checkpoint of a run without [measure]) detection and
   // averaging start afresh.
-  void start_measurement(const SimulationSpec& spec, const World& w) {
+  void start_measurement(const SimulationSpec& spec, const World& w, const std::optional<fs::path>& restart) {
     std::size_t mobile = 0;
     for (std::size_t i = 0; i < w.particles.n_real; ++i) mobile += w.particles.glued[i] ? 0 : 1;
     MeasureContext context = measure_context(spec, mobile);
     if (!w.bodies.empty()) context.top_load = -w.bodies[0].applied_force;
     measure_.emplace(spec.measure, context, w.dt);
     if (!record_.measure_state.empty()) {
-      measure_->load(record_.measure_state, "checkpoint run record");
+      measure_->load(record_.measure_state, restart ? restart->string() : std::string("being continued"));
       record_.measure_state.clear();
     } else if (w.step != 0) {
       log_ << "measurement: the checkpoint has no measurement state; SFD detection and averaging start afresh\n";
@@ -257,18 +259,39 @@ void describe(const World& w, std::uint64_t end_step, const Stepper& stepper, st
 // takes microseconds, one of the paper's chutes ~1 ms on one core).
 constexpr std::uint64_t kProgressSteps = 1000;
 
+namespace {
+
+// The run's last step, duration / dt rounded; a duration of more steps than a step counter
+// can count exactly (2^53) is refused rather than left to overflow.
+std::uint64_t last_step(const SimulationSpec& spec, double dt) {
+  const double steps = std::round(spec.run.duration / dt);
+  constexpr double kMaxSteps = 9007199254740992.0;  // 2^53
+  if (!(steps <= kMaxSteps))
+    throw InputError("run.duration", fmt::format("{} is {:.6g} steps of dt = {:.6g}: more than 2^53, the most a run "
+                                                 "can count exactly",
+                                                 spec.run.duration, steps, dt));
+  return static_cast<std::uint64_t>(steps);
+}
+
+}  // namespace
+
 RunOutcome run_simulation(const SimulationSpec& spec, const std::optional<fs::path>& restart, std::ostream& log) {
+  check_output_dir(spec.output.dir);
   Stepper stepper(spec);
   Start s = start_world(spec, restart, stepper, log);
   World& w = s.world;
-  const auto end_step = static_cast<std::uint64_t>(std::llround(spec.run.duration / w.dt));
+  const std::uint64_t end_step = last_step(spec, w.dt);
   describe(w, end_step, stepper, log);
 
-  fs::create_directories(spec.output.dir);
+  // Everything the run continues is checked before the directory is touched: a refused
+  // restart leaves its directory, config.toml and logs as they were.
+  RunOutputs out(spec, w, std::move(s.record), stepper, restart, log);
+  make_output_dir(spec.output.dir);
+  clear_earlier_outputs(spec.output.dir, s.fresh);
   write_file_atomic(fs::path(spec.output.dir) / "config.toml", to_toml(spec));
   std::optional<fs::path> restart_dir;
   if (restart) restart_dir = restart->has_parent_path() ? restart->parent_path() : fs::path(".");
-  RunOutputs out(spec, w, std::move(s.record), stepper, restart_dir, log);
+  out.open_logs(restart_dir);
   if (s.fresh) {
     out.add_thermo(w);
     if (out.snapshot_due(0)) out.write_snapshot(w);
