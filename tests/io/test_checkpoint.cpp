@@ -395,6 +395,28 @@ TEST_F(CheckpointTest, InvalidGrainsAreRejected) {
   }
 }
 
+// A checkpoint written from a world with one impossible value (a valid file otherwise,
+// checksum included) is refused naming what is wrong, rather than run.
+TEST_F(CheckpointTest, NonFiniteOrImpossibleStateIsRejected) {
+  const fs::path file = dir_ / "state.gfckpt";
+  const double nan = std::nan("");
+  const auto rejected_after = [&](const auto& spoil, const std::string& why) {
+    World w = warmed_world();
+    spoil(w);
+    write_checkpoint(file, w, "");
+    expect_rejected(file, why);
+  };
+  rejected_after([&](World& w) { w.particles.pos[5].y = nan; }, "has a non-finite position, velocity, spin");
+  rejected_after([&](World& w) { w.particles.omega[9].z = INFINITY; }, "has a non-finite position, velocity, spin");
+  rejected_after([&](World& w) { w.contact.mu_pp = nan; }, "contact mu_pp = nan");
+  rejected_after([&](World& w) { w.contact.normal.kn = -1.0; }, "contact kn = -1");
+  rejected_after([&](World& w) { w.walls[0].mu = nan; }, "has mu = nan");
+  rejected_after([&](World& w) { w.time = -1e300; }, "time = -1e+300 is not finite and >= 0");
+  rejected_after([&](World& w) { w.step = std::uint64_t{1} << 63; }, "is beyond 2^53");
+  rejected_after([&](World& w) { w.ref_pos[3].x = nan; }, "reference positions: entry 3 is not finite");
+  rejected_after([&](World& w) { std::fill(w.particles.glued.begin(), w.particles.glued.end(), 1); }, "no free grain");
+}
+
 TEST_F(CheckpointTest, RunBlobRoundTrips) {
   const World w = warmed_world();
   const fs::path file = dir_ / "blob.gfckpt";

@@ -268,7 +268,17 @@ void check_settings(const World& w, ByteReader& in) {
   if (!positive_finite(w.domain.lx)) in.fail(fmt::format("domain.lx = {} is not positive and finite", w.domain.lx));
   if (!positive_finite(w.dt)) in.fail(fmt::format("dt = {} is not positive and finite", w.dt));
   if (!std::isfinite(w.skin) || w.skin < 0.0) in.fail(fmt::format("skin = {} is not finite and >= 0", w.skin));
-  if (!std::isfinite(w.time)) in.fail(fmt::format("time = {} is not finite", w.time));
+  if (!std::isfinite(w.time) || w.time < 0.0) in.fail(fmt::format("time = {} is not finite and >= 0", w.time));
+  if (w.step > (std::uint64_t{1} << 53)) in.fail(fmt::format("step = {} is beyond 2^53", w.step));
+  if (!is_finite(w.gravity)) in.fail("gravity is not finite");
+  const ContactModel& c = w.contact;
+  if (!positive_finite(c.normal.kn)) in.fail(fmt::format("contact kn = {} is not positive and finite", c.normal.kn));
+  for (const auto& [what, v] : {std::pair{"contact damping factor", c.normal.damping_factor},
+                                std::pair{"contact kt", c.tangential.kt}, std::pair{"contact mu_pp", c.mu_pp}})
+    if (!std::isfinite(v) || v < 0.0) in.fail(fmt::format("{} = {} is not finite and >= 0", what, v));
+  if (!(c.en >= 0.0 && c.en <= 1.0)) in.fail(fmt::format("contact en = {} is not in [0, 1]", c.en));
+  if (!(c.lever_overlap_fraction >= 0.0 && c.lever_overlap_fraction <= 1.0))
+    in.fail(fmt::format("contact lever_overlap_fraction = {} is not in [0, 1]", c.lever_overlap_fraction));
 }
 
 void read_settings(ByteReader& in, World& w) {
@@ -307,6 +317,11 @@ void read_walls(ByteReader& in, World& w) {
     wall.mu = in.read<double>("wall mu");
     wall.velocity = in.read<Vec3>("wall velocity");
     w.wall_force[q] = in.read<Vec3>("wall force");
+    if (!is_finite(wall.normal) || std::abs(norm2(wall.normal) - 1.0) > 1e-12 || !std::isfinite(wall.offset) ||
+        !is_finite(wall.velocity) || !is_finite(w.wall_force[q]))
+      in.fail(fmt::format("wall '{}' has a non-finite or non-unit normal, or a non-finite offset, velocity or force",
+                          wall.name));
+    if (!std::isfinite(wall.mu) || wall.mu < 0.0) in.fail(fmt::format("wall '{}' has mu = {}, expected finite and >= 0", wall.name, wall.mu));
   }
 }
 
@@ -342,6 +357,9 @@ void check_grains(const Particles& p, std::size_t bodies, ByteReader& in) {
     if (!positive_finite(p.mass[i])) bad("mass", p.mass[i]);
     if (!std::isfinite(p.inv_mass[i]) || p.inv_mass[i] < 0.0) bad("inverse mass", p.inv_mass[i]);
     if (!std::isfinite(p.inv_inertia[i]) || p.inv_inertia[i] < 0.0) bad("inverse inertia", p.inv_inertia[i]);
+    if (!is_finite(p.pos[i]) || !is_finite(p.vel[i]) || !is_finite(p.omega[i]) || !is_finite(p.force[i]) ||
+        !is_finite(p.torque[i]))
+      in.fail(fmt::format("grain id {} (index {}) has a non-finite position, velocity, spin, force or torque", p.id[i], i));
     if (p.glued[i] > body_flag(bodies) - 1)
       in.fail(fmt::format("grain id {} (index {}) has glued flag {}, but the checkpoint has {} bodies (flags 0, 1, "
                           "2 + body index)",
@@ -351,6 +369,9 @@ void check_grains(const Particles& p, std::size_t bodies, ByteReader& in) {
   std::sort(ids.begin(), ids.end());
   const auto dup = std::adjacent_find(ids.begin(), ids.end());
   if (dup != ids.end()) in.fail(fmt::format("duplicate grain id {}", *dup));
+  if (std::none_of(p.glued.begin(), p.glued.begin() + static_cast<std::ptrdiff_t>(p.n_real),
+                   [](std::uint8_t g) { return g == 0; }))
+    in.fail("no free grain: every grain is glued or part of a body");
 }
 
 void read_grains(ByteReader& in, Particles& p, std::size_t bodies) {
@@ -377,7 +398,10 @@ void read_grains(ByteReader& in, Particles& p, std::size_t bodies) {
 std::vector<Vec3> read_sized_vec3s(ByteReader& in, std::uint64_t expected, std::string_view what) {
   const auto n = in.read<std::uint64_t>(what);
   if (n != expected) in.fail(fmt::format("{}: {} entries, expected {}", what, n, expected));
-  return read_array<Vec3>(in, n, what);
+  std::vector<Vec3> out = read_array<Vec3>(in, n, what);
+  for (std::size_t k = 0; k < out.size(); ++k)
+    if (!is_finite(out[k])) in.fail(fmt::format("{}: entry {} is not finite", what, k));
+  return out;
 }
 
 std::vector<HistoryRecord> read_history(ByteReader& in) {
@@ -386,6 +410,7 @@ std::vector<HistoryRecord> read_history(ByteReader& in) {
   for (std::size_t k = 0; k < n; ++k) {
     records[k].key = in.read<std::uint64_t>("contact history key");
     records[k].xi = in.read<Vec3>("contact history");
+    if (!is_finite(records[k].xi)) in.fail(fmt::format("contact history record {} is not finite", k));
     // One record per pair, in the order collect_history writes them: a repeated key would
     // leave which spring a pair gets to the order of the file.
     if (k > 0 && records[k].key <= records[k - 1].key)

@@ -14,7 +14,7 @@ namespace granflow {
 namespace {
 void require_same(const char* key, double config_value, double checkpoint_value, const std::string& name) {
   const double tol = 1e-12 * std::max(std::abs(config_value), std::abs(checkpoint_value));
-  if (std::abs(config_value - checkpoint_value) > tol)
+  if (!(std::abs(config_value - checkpoint_value) <= tol))  // NaN on either side differs too
     throw InputError(key, fmt::format("is {:.17g} in the config but {:.17g} in checkpoint {}; a restart "
                                       "continues the same physics",
                                       config_value, checkpoint_value, name));
