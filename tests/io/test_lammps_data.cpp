@@ -14,6 +14,7 @@
 #include "granflow/core/rng.hpp"
 #include "granflow/scene/chute_walls.hpp"
 #include "granflow/scene/from_lammps_data.hpp"
+#include "granflow/solver/soft_sphere/step.hpp"
 
 namespace granflow {
 namespace {
@@ -116,6 +117,37 @@ TEST(LammpsData, GrainOutsideTheSidewallsNamesItsLine) {
   }
 }
 
+// The start of a chute from a data file is checked against the config and the blow-up
+// guard before the first step: a glued type the file does not declare, an atom faster
+// than safety.max_speed, and two atoms at one place are refused naming the key or line.
+TEST(LammpsData, StartsTheGuardWouldStopAreRefused) {
+  const std::string head = "title\n\n3 atoms\n2 atom types\n0 10 xlo xhi\n-2 2 ylo yhi\n0 5 zlo zhi\n\nAtoms # sphere\n\n";
+  SimulationSpec spec;
+  spec.chute.width = 4.0;
+  const auto refusal = [&](const std::string& atoms, const std::string& velocities) -> std::pair<std::string, std::string> {
+    const LammpsData data = parse_lammps_data(head + atoms + velocities, "s.data");
+    try {
+      World w = build_from_lammps_data(spec, data, "s.data");
+      prepare(w);
+      check_lammps_start(w, data, spec.safety, "s.data");
+    } catch (const InputError& e) {
+      return {e.where(), e.what()};
+    }
+    return {"", "accepted"};
+  };
+  const std::string apart = "1 1 1.0 1.9 1.0 0.0 1.0\n2 2 1.0 1.9 3.0 0.0 1.0\n3 1 1.0 1.9 5.0 0.0 1.0\n";
+  EXPECT_EQ(refusal(apart, "").first, "");
+  spec.input.glued_types = {3};
+  EXPECT_EQ(refusal(apart, "").first, "input.glued_types");
+  spec.input.glued_types = {2};
+  const auto fast = refusal(apart, "\nVelocities\n\n1 0 0 0 0 0 0\n2 0 0 0 0 0 0\n3 2e3 0 0 0 0 0\n");
+  EXPECT_EQ(fast.first, "s.data:13");
+  EXPECT_NE(fast.second.find("beyond safety.max_speed"), std::string::npos) << fast.second;
+  const auto same = refusal("1 1 1.0 1.9 1.0 0.0 1.0\n2 2 1.0 1.9 3.0 0.0 1.0\n3 1 1.0 1.9 1.0 0.0 1.0\n", "");
+  EXPECT_TRUE(same.first == "s.data:11" || same.first == "s.data:13") << same.first;
+  EXPECT_NE(same.second.find("overlaps another grain or a wall by 1 <d>"), std::string::npos) << same.second;
+}
+
 const char* const kHeader = "title\n\n3 atoms\n2 atom types\n0 10 xlo xhi\n-2 2 ylo yhi\n0 5 zlo zhi\n\n";
 const char* const kAtoms =
     "Atoms # sphere\n\n"
@@ -160,6 +192,10 @@ TEST(LammpsData, MalformedFilesNameTheirLine) {
       {"velocity of an unknown atom", header + atoms + "\nVelocities\n\n1 0 0 0 0 0 0\n9 0 0 0 0 0 0\n3 0 0 0 0 0 0\n", 18,
        "atom id 9"},
       {"no Atoms section", header, 8, "no Atoms section"},
+      {"more atoms than the count", header + atoms + "4 1 1.0 1.9 7.0 0.0 1.0\n", 14,
+       "a data row after the section that ended at line 13: the header declares 3 atoms"},
+      {"a second atoms count", "title\n\n3 atoms\n2 atom types\n5 atoms\n0 10 xlo xhi\n\n" + atoms, 5,
+       "a second 'N atoms' line (the first is line 3)"},
   };
   ASSERT_GE(cases.size(), 8u);
   for (const Malformed& c : cases) {

@@ -74,6 +74,12 @@ class Parser {
         if (data_.has_velocities) fail(head.number, "a second Velocities section");
         k = read_velocities(k + 1, head.number);
         data_.has_velocities = true;
+      } else if (!is_section_word(head.tokens[0])) {
+        // A data row where a section header should be: the section before it had more
+        // rows than the header's count.
+        fail(head.number, fmt::format("a data row after the section that ended at line {}: the header declares {} "
+                                      "atoms ('N atoms'), and that section has more rows",
+                                      lines_[k - 1].number, n_atoms_));
       } else {
         fail(head.number, fmt::format("unknown or unsupported section '{}' (granflow reads the Atoms and Velocities "
                                       "sections of an atom_style sphere data file)",
@@ -120,6 +126,7 @@ class Parser {
   // Header lines up to the first section; returns the index of that section's line.
   std::size_t read_header() {
     std::optional<std::size_t> atoms, types;
+    std::size_t atoms_line = 0, types_line = 0;
     bool have_x = false;
     data_.lo = {-0.5, -0.5, -0.5};  // LAMMPS's default box
     data_.hi = {0.5, 0.5, 0.5};
@@ -130,9 +137,13 @@ class Parser {
       if (t.empty()) continue;
       if (is_section_word(t[0])) break;
       if (t.size() == 2 && t[1] == "atoms") {
+        if (atoms) fail(l.number, fmt::format("a second 'N atoms' line (the first is line {})", atoms_line));
         atoms = count(l);
+        atoms_line = l.number;
       } else if (t.size() == 3 && t[1] == "atom" && t[2] == "types") {
+        if (types) fail(l.number, fmt::format("a second 'T atom types' line (the first is line {})", types_line));
         types = count(l);
+        types_line = l.number;
       } else if (t.size() == 4 && t[3].size() == 3 && t[2].size() == 3 && t[2].substr(1) == "lo" &&
                  t[3].substr(1) == "hi" && t[2][0] == t[3][0] && (t[2][0] == 'x' || t[2][0] == 'y' || t[2][0] == 'z')) {
         const double lo = number<double>(l, 0, "box low bound");

@@ -209,10 +209,12 @@ Start start_world(const SimulationSpec& spec, const std::optional<fs::path>& res
   }
   if (!spec.input.lammps_data.empty()) {
     const std::string& file = spec.input.lammps_data;
-    Start s{build_from_lammps_data(spec, read_lammps_data(file), file), {}, true};
+    const LammpsData data = read_lammps_data(file);
+    Start s{build_from_lammps_data(spec, data, file), {}, true};
     log << fmt::format("read {} grains from the LAMMPS data file {}: L_x = {}, theta = {} deg, W = {}\n",
                        s.world.particles.n_real, file, s.world.domain.lx, spec.chute.theta_deg, spec.chute.width);
     stepper.prepare_fresh(s.world);
+    check_lammps_start(s.world, data, spec.safety, file);
     return s;
   }
   if (spec.run.scene == SceneKind::shear_cell) {

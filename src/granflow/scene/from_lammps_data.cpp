@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -27,6 +28,10 @@ World build_from_lammps_data(const SimulationSpec& spec, const LammpsData& data,
   apply_neighbor_settings(w, spec.neighbor);
 
   const auto& glued_types = spec.input.glued_types;
+  for (const int t : glued_types)
+    if (t < 1 || static_cast<std::size_t>(t) > data.atom_types)
+      throw InputError("input.glued_types", fmt::format("type {} is not one of the {} atom types of {}", t,
+                                                        data.atom_types, source));
   const double half_width = 0.5 * spec.chute.width;
   double d_max = 0.0;
   bool any_mobile = false;
@@ -38,6 +43,10 @@ World build_from_lammps_data(const SimulationSpec& spec, const LammpsData& data,
                        fmt::format("atom {} at y = {} lies outside the sidewalls at y = +-{} (chute.width = {})", a.id,
                                    a.pos.y, half_width, spec.chute.width));
     }
+    if (!(norm(a.vel) <= spec.safety.max_speed))
+      throw InputError(fmt::format("{}:{}", source, a.line),
+                       fmt::format("atom {} moves at {} sqrt(g<d>), beyond safety.max_speed = {}", a.id, norm(a.vel),
+                                   spec.safety.max_speed));
     const bool glued = std::find(glued_types.begin(), glued_types.end(), a.type) != glued_types.end();
     const Vec3 pos = data.lo.x == 0.0 ? a.pos : Vec3{a.pos.x - data.lo.x, a.pos.y, a.pos.z};
     p.add(static_cast<std::uint32_t>(a.id - 1), pos, r, a.density, glued);
@@ -60,6 +69,20 @@ World build_from_lammps_data(const SimulationSpec& spec, const LammpsData& data,
   }
   w.dt = shortest_collision_time(w) / spec.run.dt_divisor;
   return w;
+}
+
+void check_lammps_start(const World& w, const LammpsData& data, const SafetyLimits& limits, const std::string& source) {
+  double r_min = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < w.particles.n_real; ++i) r_min = std::min(r_min, w.particles.radius[i]);
+  const double limit = limits.max_overlap_fraction * 2.0 * r_min;
+  if (!(w.stats.max_overlap > limit)) return;
+  const std::int64_t id = static_cast<std::int64_t>(w.stats.max_overlap_grain) + 1;  // grain id = atom id - 1
+  const auto atom = std::find_if(data.atoms.begin(), data.atoms.end(), [&](const LammpsAtom& a) { return a.id == id; });
+  const std::string where = atom == data.atoms.end() ? source : fmt::format("{}:{}", source, atom->line);
+  throw InputError(where, fmt::format("atom {} overlaps another grain or a wall by {:.6g} <d>, beyond the blow-up "
+                                      "guard's safety.max_overlap = {} x d_min ({:.6g}): two atoms at one place, or an "
+                                      "atom inside the base or a sidewall",
+                                      id, w.stats.max_overlap, limits.max_overlap_fraction, limit));
 }
 
 }  // namespace granflow
