@@ -85,7 +85,8 @@ Command add_bench_command(CLI::App& app) {
   sub->add_option("--kn", args->recipe.kn, "Normal stiffness of the measured state")->capture_default_str();
   sub->add_option("--steps", args->steps, "Steps timed")->capture_default_str();
   sub->add_option("--state", args->state_file, "Prepared state (made once, then reused)")->capture_default_str();
-  sub->add_option("--threads", args->threads, "OpenMP threads (default: OMP_NUM_THREADS, else all cores)");
+  sub->add_option("--threads", args->threads, "OpenMP threads (default: OMP_NUM_THREADS, else all cores)")
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--skin", args->skin, "Verlet skin, <d> (default: the state's; the list is rebuilt with it)");
   sub->add_option("--skin-max", args->skin_max,
                   "Let each new list's skin grow up to this, <d>, so that it lasts about --rebuild-steps steps "

@@ -4,6 +4,11 @@
 // set by CMake) unless --script names another. The interpreter is --python, else the
 // system /usr/bin/python3 (where Debian's python3-matplotlib lives; a pyenv or venv python3
 // first on PATH usually lacks it), else python3 on PATH.
+//
+// The profile files are read first by granflow's own readers, so a damaged one is an
+// InputError naming its file and line (exit 2) rather than a traceback; the figures are
+// drawn into OUT_DIR.partial and moved into OUT_DIR only once the script has drawn them
+// all, so a failed plot leaves OUT_DIR as it was.
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -12,6 +17,7 @@
 
 #include "commands.hpp"
 #include "granflow/core/error.hpp"
+#include "granflow/io/profile_csv.hpp"
 #include "granflow/reproduce/child_process.hpp"
 
 namespace granflow::cli {
@@ -24,6 +30,25 @@ struct PlotArgs {
   std::string script = std::string(GRANFLOW_SOURCE_DIR) + "/scripts/plot/plot_results.py";
   std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
 };
+
+namespace fs = std::filesystem;
+
+// Reads each profile file of a result directory that exists, as analyze and the sweep do.
+void check_profiles(const fs::path& dir) {
+  const fs::path p = dir / "profiles";
+  if (fs::exists(p / "profile_z.csv")) read_profile_z(p / "profile_z.csv");
+  if (fs::exists(p / "wall_z.csv")) read_wall_z(p / "wall_z.csv");
+  if (fs::exists(p / "profile_yz.csv")) read_profile_yz(p / "profile_yz.csv");
+  for (const char* name : {"kappa_z.csv", "psi_z.csv"})  // analysis outputs: nan where a fit has too few points
+    if (fs::exists(p / name)) read_csv_table(p / name);
+}
+
+// Moves every file drawn into `partial` into `out`, then removes `partial`.
+void publish(const fs::path& partial, const fs::path& out) {
+  fs::create_directories(out);
+  for (const fs::directory_entry& e : fs::directory_iterator(partial)) fs::rename(e.path(), out / e.path().filename());
+  fs::remove_all(partial);
+}
 
 }  // namespace
 
@@ -38,12 +63,22 @@ Command add_plot_command(CLI::App& app) {
     for (const auto& d : args->dirs)
       if (!std::filesystem::is_directory(d)) throw InputError(d, "not a directory");
     if (!std::filesystem::exists(args->script)) throw InputError(args->script, "plotting script not found");
-    const std::string out = args->out.empty() ? (std::filesystem::path(args->dirs.front()) / "figures").string() : args->out;
-    std::vector<std::string> argv{args->python, args->script, "-o", out};
+    for (const auto& d : args->dirs) check_profiles(d);
+    const fs::path out = args->out.empty() ? fs::path(args->dirs.front()) / "figures" : fs::path(args->out);
+    fs::path partial = out;
+    partial += ".partial";
+    fs::remove_all(partial);
+    std::vector<std::string> argv{args->python, args->script, "-o", partial.string()};
     argv.insert(argv.end(), args->dirs.begin(), args->dirs.end());
     const int rc = wait_process(spawn_process(argv));
-    if (rc != 0) std::cerr << "plot: " << args->script << " exited with status " << rc << "\n";
-    return rc == 0 ? 0 : 1;
+    if (rc != 0) {
+      fs::remove_all(partial);
+      std::cerr << "plot: " << args->script << " exited with status " << rc << "; " << out.string()
+                << " left as it was\n";
+      return 1;
+    }
+    publish(partial, out);
+    return 0;
   };
 }
 

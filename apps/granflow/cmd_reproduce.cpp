@@ -154,8 +154,10 @@ Command add_reproduce_command(CLI::App& app) {
   sub->add_flag("--full", args->full, "The paper's parameters (expected wall time: docs/reproduce.md)");
   sub->add_option("--sweep", args->sweep, "Sweep manifest")->capture_default_str();
   sub->add_option("-o,--out", args->out, "Output directory (default results/paper-quick or results/paper-full)");
-  sub->add_option("--jobs", args->jobs, "Runs at once (default: one per core)");
-  sub->add_option("--threads", args->threads, "OpenMP threads per run")->capture_default_str();
+  sub->add_option("--jobs", args->jobs, "Runs at once (default: one per core)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--threads", args->threads, "OpenMP threads per run")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   sub->add_option("--only", args->only, "Run only these runs of the sweep (names)");
   sub->add_flag("--dry-run", args->dry_run, "Check every config and print the plan; run nothing");
   sub->add_flag("--report-only", args->report_only, "Redraw the figures and report from finished runs");

@@ -27,7 +27,8 @@ Command add_run_command(CLI::App& app) {
   sub->add_option("config", args->config, "TOML configuration file (docs/config.md)");
   sub->add_option("--restart", args->restart, "Continue from this checkpoint (.gfc)");
   sub->add_option("-o,--output", args->output_dir, "Override output.dir");
-  sub->add_option("--threads", args->threads, "OpenMP threads (default: OMP_NUM_THREADS, else all cores)");
+  sub->add_option("--threads", args->threads, "OpenMP threads (default: OMP_NUM_THREADS, else all cores)")
+      ->check(CLI::NonNegativeNumber);
   return [args]() {
     if (args->threads > 0) omp_set_num_threads(args->threads);
     SimulationSpec spec = args->config.empty() ? parse_config(default_example_config(), "default example")

@@ -95,6 +95,11 @@ TEST(ConvergenceStats, NamesTheBadLineAndTheEmptyWindow) {
   EXPECT_NE(text.find("solver.csv:3"), std::string::npos) << text;
   const std::string time = error_of(write_log("time", "1,0.1,5,0,1,100,50,2,3,0\n2,nan,5,0,1,100,50,2,3,0\n"));
   EXPECT_NE(time.find("solver.csv:4"), std::string::npos) << time;
+  const std::string contacts = error_of(write_log("contacts", "1,0.1,5,0,1,100,50,2,3,0\n2,0.2,5,0,1,nan,50,2,3,0\n"));
+  EXPECT_NE(contacts.find("solver.csv:4: column 'contacts': 'nan' is not a finite number"), std::string::npos)
+      << contacts;
+  const std::string active = error_of(write_log("active", "1,0.1,5,0,1,100,150,2,3,0\n"));
+  EXPECT_NE(active.find("solver.csv:3: columns 'contacts' and 'active'"), std::string::npos) << active;
   ConvergenceWindow late;
   late.from = 10.0;
   const std::string empty = error_of(write_log("empty", kRows), late);

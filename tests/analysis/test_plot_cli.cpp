@@ -1,8 +1,11 @@
 // `granflow plot` on two chute fixtures (one figure, two curves) writes every figure as
-// PNG and SVG.
+// PNG and SVG; a damaged profile is refused before anything is drawn.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <fstream>
+#include <iterator>
+#include <string>
 
 #include "cli_support.hpp"
 
@@ -33,6 +36,24 @@ TEST(PlotCli, WritesTheFigures) {
       files += test::fs::exists(f) && test::fs::file_size(f) > 1000;
     }
   EXPECT_EQ(files, 20);
+  EXPECT_FALSE(test::fs::exists(out.string() + ".partial"));
+}
+
+// A damaged profile is named by its file and line before anything is drawn, and the
+// figures already there stay as they were (no script runs: matplotlib is not needed).
+TEST(PlotCli, DamagedProfileIsRejectedAndLeavesTheFigures) {
+  const auto a = test::fixture_copy("analysis_malformed", "plot_bad");
+  const auto out = a.parent_path() / "figures";
+  test::fs::remove_all(out);
+  test::fs::create_directories(out);
+  std::ofstream(out / "vx_z.png") << "an earlier figure";
+  const auto r = test::run_granflow("plot " + a.string() + " -o " + out.string(), a / "plot.txt");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("profile_z.csv:9: column 'vx': '0.1x3' is not a number"), std::string::npos) << r.output;
+  std::ifstream in(out / "vx_z.png");
+  const std::string kept((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(kept, "an earlier figure");
+  EXPECT_EQ(std::distance(test::fs::directory_iterator(out), test::fs::directory_iterator()), 1);
 }
 
 }  // namespace

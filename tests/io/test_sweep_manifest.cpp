@@ -71,6 +71,11 @@ TEST(SweepManifest, EachMalformedOneNamesItsKey) {
       {"duplicate", q + r + r + f, "run[1].name"},
       {"unknown_figure_run", q + r + "[[figure]]\nname = \"f\"\ncaption = \"c\"\nruns = [\"b\"]\n", "figure[0].runs"},
       {"no_figure", q + r, "figure"},
+      {"name_leaves_the_output", q + "[[run]]\nname = \"../../a\"\nconfig = \"run.toml\"\ngeometry = \"chute\"\n" + f,
+       "run[0].name"},
+      {"hidden_name", q + "[[run]]\nname = \".a\"\nconfig = \"run.toml\"\ngeometry = \"chute\"\n" + f, "run[0].name"},
+      {"figure_name_with_a_slash", q + r + "[[figure]]\nname = \"x/f\"\ncaption = \"c\"\nruns = [\"a\"]\n",
+       "figure[0].name"},
   };
   for (const auto& c : cases) {
     const std::string got = where_of(manifest(c.name, c.body));

@@ -169,6 +169,15 @@ TEST(RunCli, OutputDirThatIsAFileIsRejectedBeforeAnyWork) {
   EXPECT_NE(r.output.find("is not a directory"), std::string::npos) << r.output;
 }
 
+TEST(RunCli, NegativeThreadCountIsRejected) {
+  const fs::path dir = scratch("threads");
+  write(dir / "c.toml", config(dir / "out", 0.1));
+  const Result r = granflow("run " + (dir / "c.toml").string() + " --threads -5", dir);
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("--threads"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
 TEST(RunCli, DurationOfMoreStepsThanACounterHoldsIsRejected) {
   const fs::path dir = scratch("long_duration");
   std::string text = config(dir / "out", 1.0);

@@ -25,22 +25,29 @@ int whole(double v, const CsvTable& t, std::size_t row, const char* column) {
 
 ConvergenceStats convergence_stats(const std::filesystem::path& solver_csv, const ConvergenceWindow& window) {
   const CsvTable t = read_csv_table(solver_csv);
-  const std::vector<double> time = t.numbers("time"), sweeps = t.numbers("iterations"),
-                            converged = t.numbers("converged"), contacts = t.numbers("contacts"),
-                            active = t.numbers("active"), penetration = t.numbers("max_penetration");
+  // counts and times are finite in every row (a nan there is a damaged log, named by its
+  // line); the penetration is nan on the step that blew up, which the log keeps
+  const std::vector<double> time = t.finite_numbers("time"), sweeps = t.finite_numbers("iterations"),
+                            converged = t.finite_numbers("converged"), contacts = t.finite_numbers("contacts"),
+                            active = t.finite_numbers("active"), penetration = t.numbers("max_penetration");
+  for (std::size_t r = 0; r < time.size(); ++r)
+    if (contacts[r] < 0.0 || active[r] < 0.0 || active[r] > contacts[r])
+      throw InputError(fmt::format("{}:{}", t.file.string(), t.lines[r]),
+                       fmt::format("columns 'contacts' and 'active': {} and {}, expected 0 <= active <= contacts",
+                                   contacts[r], active[r]));
   ConvergenceStats s;
   s.histogram.assign(kSweepBins, 0);
   const auto has_column = [&t](const char* name) {
     return std::find(t.names.begin(), t.names.end(), name) != t.names.end();
   };
   const auto optional_column = [&](const char* name) {
-    return has_column(name) ? t.numbers(name) : std::vector<double>{};
+    return has_column(name) ? t.finite_numbers(name) : std::vector<double>{};
   };
   s.has_shadow = has_column("shadow_iterations");
   // a shadow's columns come together: one missing is an InputError naming it (the two time
   // columns are optional together: logs written before they were added have neither)
-  const std::vector<double> shadow_sweeps = s.has_shadow ? t.numbers("shadow_iterations") : std::vector<double>{},
-                            shadow_converged = s.has_shadow ? t.numbers("shadow_converged") : std::vector<double>{},
+  const std::vector<double> shadow_sweeps = s.has_shadow ? t.finite_numbers("shadow_iterations") : std::vector<double>{},
+                            shadow_converged = s.has_shadow ? t.finite_numbers("shadow_converged") : std::vector<double>{},
                             solve_seconds = optional_column("solve_seconds"),
                             shadow_seconds = optional_column("shadow_seconds");
   if (solve_seconds.empty() != shadow_seconds.empty())

@@ -1,5 +1,7 @@
 #include "granflow/io/sweep_manifest.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -46,12 +48,26 @@ const toml::array& array_of_tables(const toml::table& doc, std::string_view key,
   return *a;
 }
 
+// A run's or a figure's name becomes a directory or file name under the sweep's output:
+// letters, digits, '_', '-' and '.', not starting with '.', so that it stays there.
+std::string plain_name(const toml::table& t, const std::string& where) {
+  const std::string name = required_string(t, where, "name");
+  const bool plain = name.front() != '.' && std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_' || c == '-' || c == '.';
+  });
+  if (!plain)
+    throw InputError(where + ".name", fmt::format("\"{}\" must be letters, digits, '_', '-' and '.', not starting "
+                                                  "with '.' (it names a directory of the sweep's output)",
+                                                  name));
+  return name;
+}
+
 SweepRun read_run(const toml::node& n, const std::string& where, const fs::path& dir) {
   const toml::table* t = n.as_table();
   if (t == nullptr) throw InputError(where, "must be a table");
   only_keys(*t, where, {"name", "config", "geometry"});
   SweepRun r;
-  r.name = required_string(*t, where, "name");
+  r.name = plain_name(*t, where);
   r.config = existing_file(dir, required_string(*t, where, "config"), where + ".config");
   r.geometry = required_string(*t, where, "geometry");
   if (r.geometry != "chute" && r.geometry != "shear_cell")
@@ -64,7 +80,7 @@ SweepFigure read_figure(const toml::node& n, const std::string& where, const Swe
   if (t == nullptr) throw InputError(where, "must be a table");
   only_keys(*t, where, {"name", "caption", "runs"});
   SweepFigure f;
-  f.name = required_string(*t, where, "name");
+  f.name = plain_name(*t, where);
   f.caption = required_string(*t, where, "caption");
   const toml::array* runs = t->get_as<toml::array>("runs");
   if (runs == nullptr || runs->empty()) throw InputError(where + ".runs", "must be a non-empty array of run names");
