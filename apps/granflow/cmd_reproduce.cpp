@@ -156,7 +156,7 @@ Command add_reproduce_command(CLI::App& app) {
   sub->add_option("-o,--out", args->out, "Output directory (default results/paper-quick or results/paper-full)");
   sub->add_option("--jobs", args->jobs, "Runs at once (default: one per core)")->check(CLI::NonNegativeNumber);
   sub->add_option("--threads", args->threads, "OpenMP threads per run")
-      ->check(CLI::PositiveNumber)
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   sub->add_option("--only", args->only, "Run only these runs of the sweep (names)");
   sub->add_flag("--dry-run", args->dry_run, "Check every config and print the plan; run nothing");

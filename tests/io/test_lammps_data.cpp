@@ -140,11 +140,14 @@ TEST(LammpsData, StartsTheGuardWouldStopAreRefused) {
   spec.input.glued_types = {3};
   EXPECT_EQ(refusal(apart, "").first, "input.glued_types");
   spec.input.glued_types = {2};
+  const std::string one_type = "title\n\n2 atoms\n1 atom types\n0 10 xlo xhi\n-2 2 ylo yhi\n0 5 zlo zhi\n\nAtoms # sphere\n\n"
+                               "1 1 1.0 1.9 1.0 0.0 1.0\n2 1 1.0 1.9 3.0 0.0 1.0\n";
+  EXPECT_NO_THROW(build_from_lammps_data(spec, parse_lammps_data(one_type, "o.data"), "o.data"));  // the default [2]
   const auto fast = refusal(apart, "\nVelocities\n\n1 0 0 0 0 0 0\n2 0 0 0 0 0 0\n3 2e3 0 0 0 0 0\n");
-  EXPECT_EQ(fast.first, "s.data:13");
+  EXPECT_EQ(fast.first, "s.data:19");  // its Velocities row
   EXPECT_NE(fast.second.find("beyond safety.max_speed"), std::string::npos) << fast.second;
   const auto same = refusal("1 1 1.0 1.9 1.0 0.0 1.0\n2 2 1.0 1.9 3.0 0.0 1.0\n3 1 1.0 1.9 1.0 0.0 1.0\n", "");
-  EXPECT_TRUE(same.first == "s.data:11" || same.first == "s.data:13") << same.first;
+  EXPECT_EQ(same.first, "s.data:11") << same.first;  // atom 1, the row of the pair it shares a place with
   EXPECT_NE(same.second.find("overlaps another grain or a wall by 1 <d>"), std::string::npos) << same.second;
 }
 
@@ -194,6 +197,8 @@ TEST(LammpsData, MalformedFilesNameTheirLine) {
       {"no Atoms section", header, 8, "no Atoms section"},
       {"more atoms than the count", header + atoms + "4 1 1.0 1.9 7.0 0.0 1.0\n", 14,
        "a data row after the section that ended at line 13: the header declares 3 atoms"},
+      {"more atoms than the count, after a blank line", header + atoms + "\n4 1 1.0 1.9 7.0 0.0 1.0\n", 15,
+       "a data row after the section that ended at line 13"},
       {"a second atoms count", "title\n\n3 atoms\n2 atom types\n5 atoms\n0 10 xlo xhi\n\n" + atoms, 5,
        "a second 'N atoms' line (the first is line 3)"},
   };

@@ -221,16 +221,20 @@ TEST(RunCli, FreshRunRemovesAnEarlierRunsProducts) {
   fs::create_directories(out / "profiles");
   fs::create_directories(out / "snapshots");
   for (const fs::path& f : {out / "profiles" / "profile_z.csv", out / "profiles" / "measure.json", out / "summary.json",
-                            out / "snapshots" / "grains_0000099999.vtu", out / "blowup_last_good.gfc"})
+                            out / "snapshots" / "grains_0000099999.vtu", out / "blowup_last_good.gfc",
+                            out / "solver.csv"})
     write(f, "an earlier run's");
   write(out / "notes.txt", "the user's");
+  write(out / "snapshots" / "camera.pvsm", "the user's");
   write(dir / "c.toml", config(out, 0.1));
   ASSERT_EQ(granflow("run " + (dir / "c.toml").string(), dir).code, 0);
   EXPECT_FALSE(fs::exists(out / "profiles"));  // no [measure]: nothing of its own there
   EXPECT_FALSE(fs::exists(out / "summary.json"));
   EXPECT_FALSE(fs::exists(out / "snapshots" / "grains_0000099999.vtu"));
   EXPECT_FALSE(fs::exists(out / "blowup_last_good.gfc"));
+  EXPECT_FALSE(fs::exists(out / "solver.csv"));  // a soft-sphere run writes none of its own
   EXPECT_EQ(slurp(out / "notes.txt"), "the user's");
+  EXPECT_EQ(slurp(out / "snapshots" / "camera.pvsm"), "the user's");
   EXPECT_TRUE(fs::exists(out / "checkpoint.gfc"));
 }
 

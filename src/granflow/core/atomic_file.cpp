@@ -15,7 +15,10 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view conte
   std::filesystem::path tmp = path;
   tmp += ".tmp";
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (f == nullptr) throw std::runtime_error("cannot open " + tmp.string() + " for writing: " + std::strerror(errno));
+  if (f == nullptr) {
+    const int err = errno;  // before the message's allocations
+    throw std::runtime_error("cannot open " + tmp.string() + " for writing: " + std::strerror(err));
+  }
   const bool written = std::fwrite(content.data(), 1, content.size(), f) == content.size();
   const bool flushed = std::fflush(f) == 0 && ::fsync(fileno(f)) == 0;
   const bool closed = std::fclose(f) == 0;

@@ -77,9 +77,11 @@ class Parser {
       } else if (!is_section_word(head.tokens[0])) {
         // A data row where a section header should be: the section before it had more
         // rows than the header's count.
+        std::size_t last = k - 1;  // the section's last row: the non-blank line before this one
+        while (last > 0 && lines_[last].tokens.empty()) --last;
         fail(head.number, fmt::format("a data row after the section that ended at line {}: the header declares {} "
                                       "atoms ('N atoms'), and that section has more rows",
-                                      lines_[k - 1].number, n_atoms_));
+                                      lines_[last].number, n_atoms_));
       } else {
         fail(head.number, fmt::format("unknown or unsupported section '{}' (granflow reads the Atoms and Velocities "
                                       "sections of an atom_style sphere data file)",
@@ -262,6 +264,7 @@ class Parser {
       seen_on[it->second] = l->number;
       LammpsAtom& a = data_.atoms[it->second];
       a.vel = {number<double>(*l, 1, "vx"), number<double>(*l, 2, "vy"), number<double>(*l, 3, "vz")};
+      a.velocity_line = l->number;
       a.omega = {number<double>(*l, 4, "wx"), number<double>(*l, 5, "wy"), number<double>(*l, 6, "wz")};
     }
     return k;

@@ -45,6 +45,7 @@ struct LammpsAtom {
   Vec3 vel;              // sqrt(g<d>); zero without a Velocities section
   Vec3 omega;            // sqrt(g/<d>)
   std::size_t line = 0;  // line of its Atoms entry, for messages
+  std::size_t velocity_line = 0;  // line of its Velocities entry (0: none)
 };
 
 struct LammpsData {

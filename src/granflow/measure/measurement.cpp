@@ -64,7 +64,7 @@ void Measurement::observe(const World& w, std::ostream& log) {
   if (!detector_.add(w.time, signals)) {
     // Compared in steps: the time, a sum of dt, can fall just short of the start.
     if (spec_.unsteady_averaging_start > 0 &&
-        w.step >= static_cast<std::uint64_t>(std::llround(spec_.unsteady_averaging_start / dt_))) {
+        w.step >= steps_in(spec_.unsteady_averaging_start, dt_)) {
       unsteady_ = true;
       unsteady_start_time_ = w.time;
       begin_averaging(w);
@@ -82,7 +82,7 @@ void Measurement::observe(const World& w, std::ostream& log) {
 
 void Measurement::begin_averaging(const World& w) {
   sfd_step_ = w.step;
-  end_step_ = w.step + static_cast<std::uint64_t>(std::llround(spec_.averaging_duration / dt_));
+  end_step_ = w.step + steps_in(spec_.averaging_duration, dt_);
 }
 
 void Measurement::average(const World& w) {

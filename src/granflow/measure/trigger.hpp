@@ -6,13 +6,24 @@
 
 namespace granflow {
 
+// The most steps a run may have: 2^53, the step counts a double holds exactly (a longer
+// run.duration is refused, simulation.cpp).
+inline constexpr double kMaxRunSteps = 9007199254740992.0;
+
+// The steps in `time` (>= 0) at step `dt`, rounded, and at most kMaxRunSteps: a longer
+// time is "never" within a run, not an overflow.
+inline std::uint64_t steps_in(double time, double dt) {
+  const double steps = std::round(time / dt);
+  return static_cast<std::uint64_t>(steps < kMaxRunSteps ? steps : kMaxRunSteps);
+}
+
 struct PeriodicTrigger {
   std::uint64_t period = 0;  // steps; 0 never fires
 
   static PeriodicTrigger from_interval(double interval, double dt) {
     if (!(interval > 0.0)) return {};
-    const double steps = std::round(interval / dt);
-    return {steps < 1.0 ? 1 : static_cast<std::uint64_t>(steps)};
+    const std::uint64_t steps = steps_in(interval, dt);
+    return {steps < 1 ? 1 : steps};
   }
   bool operator()(std::uint64_t step) const { return period != 0 && step % period == 0; }
   // The first step after `step` at which it fires (never: the largest step).

@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cstring>
 
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -22,11 +23,12 @@ void require_writable(const fs::path& existing, const fs::path& dir, bool is_dir
     throw InputError("output.dir", is_dir_itself ? fmt::format("'{}' exists and is not a directory", dir.string())
                                                  : fmt::format("cannot make '{}': '{}' is not a directory",
                                                                dir.string(), existing.string()));
-  if (::access(existing.c_str(), W_OK | X_OK) != 0)
-    throw InputError("output.dir", is_dir_itself
-                                       ? fmt::format("cannot write into '{}': {}", dir.string(), std::strerror(errno))
-                                       : fmt::format("cannot make '{}' inside '{}': {}", dir.string(),
-                                                     existing.string(), std::strerror(errno)));
+  if (::faccessat(AT_FDCWD, existing.c_str(), W_OK | X_OK, AT_EACCESS) != 0) {
+    const std::string why = std::strerror(errno);  // before the message's allocations
+    throw InputError("output.dir", is_dir_itself ? fmt::format("cannot write into '{}': {}", dir.string(), why)
+                                                 : fmt::format("cannot make '{}' inside '{}': {}", dir.string(),
+                                                               existing.string(), why));
+  }
 }
 
 }  // namespace
@@ -56,7 +58,15 @@ void clear_earlier_outputs(const fs::path& dir, bool fresh) {
   remove("profiles");
   remove("summary.json");
   if (!fresh) return;
-  for (const char* p : {"snapshots", "grains.pvd", "checkpoint.gfc", "blowup_last_good.gfc"}) remove(p);
+  for (const char* p : {"grains.pvd", "checkpoint.gfc", "blowup_last_good.gfc", "solver.csv", "thermo.csv.orphan",
+                        "solver.csv.orphan"})
+    remove(p);
+  if (!fs::is_directory(dir / "snapshots", ec)) return;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir / "snapshots", ec)) {
+    const std::string name = e.path().filename().string();
+    const bool ours = name.rfind("grains_", 0) == 0 && (e.path().extension() == ".vtu" || e.path().extension() == ".lammpstrj");
+    if (ours) remove(fs::path("snapshots") / name);
+  }
 }
 
 }  // namespace granflow

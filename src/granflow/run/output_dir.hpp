@@ -16,9 +16,10 @@ void make_output_dir(const std::filesystem::path& dir);
 
 // Removes what an earlier run left in `dir` that this run would not overwrite: the
 // measurement's and the analysis's products (profiles/, summary.json), written only at a
-// run's end; and, for a fresh run, the snapshots (snapshots/, grains.pvd), checkpoint.gfc
-// and blowup_last_good.gfc. A restart keeps those: its record lists the snapshots it
-// continues. Without it, a run that averaged nothing would sit beside an earlier run's
+// run's end; and, for a fresh run, the snapshots (snapshots/grains_*.vtu and .lammpstrj,
+// grains.pvd), checkpoint.gfc, blowup_last_good.gfc, solver.csv (a soft-sphere run writes
+// none) and the logs' .orphan copies. A restart keeps those: its record lists the
+// snapshots it continues. Other files, in snapshots/ too, are left alone. Without it, a run that averaged nothing would sit beside an earlier run's
 // profiles, and analyze would read them as its own.
 void clear_earlier_outputs(const std::filesystem::path& dir, bool fresh);
 

@@ -264,11 +264,10 @@ constexpr std::uint64_t kProgressSteps = 1000;
 namespace {
 
 // The run's last step, duration / dt rounded; a duration of more steps than a step counter
-// can count exactly (2^53) is refused rather than left to overflow.
+// can count exactly (kMaxRunSteps, 2^53) is refused rather than left to overflow.
 std::uint64_t last_step(const SimulationSpec& spec, double dt) {
   const double steps = std::round(spec.run.duration / dt);
-  constexpr double kMaxSteps = 9007199254740992.0;  // 2^53
-  if (!(steps <= kMaxSteps))
+  if (!(steps <= kMaxRunSteps))
     throw InputError("run.duration", fmt::format("{} is {:.6g} steps of dt = {:.6g}: more than 2^53, the most a run "
                                                  "can count exactly",
                                                  spec.run.duration, steps, dt));

@@ -28,10 +28,13 @@ World build_from_lammps_data(const SimulationSpec& spec, const LammpsData& data,
   apply_neighbor_settings(w, spec.neighbor);
 
   const auto& glued_types = spec.input.glued_types;
-  for (const int t : glued_types)
-    if (t < 1 || static_cast<std::size_t>(t) > data.atom_types)
-      throw InputError("input.glued_types", fmt::format("type {} is not one of the {} atom types of {}", t,
-                                                        data.atom_types, source));
+  // A listed type the file does not declare is a mistake (the base would move), except
+  // the default [2] on a file of one type, which simply has no glued grains.
+  if (glued_types != InputSpec{}.glued_types)
+    for (const int t : glued_types)
+      if (t < 1 || static_cast<std::size_t>(t) > data.atom_types)
+        throw InputError("input.glued_types", fmt::format("type {} is not one of the {} atom types of {}", t,
+                                                          data.atom_types, source));
   const double half_width = 0.5 * spec.chute.width;
   double d_max = 0.0;
   bool any_mobile = false;
@@ -44,7 +47,7 @@ World build_from_lammps_data(const SimulationSpec& spec, const LammpsData& data,
                                    a.pos.y, half_width, spec.chute.width));
     }
     if (!(norm(a.vel) <= spec.safety.max_speed))
-      throw InputError(fmt::format("{}:{}", source, a.line),
+      throw InputError(fmt::format("{}:{}", source, a.velocity_line),
                        fmt::format("atom {} moves at {} sqrt(g<d>), beyond safety.max_speed = {}", a.id, norm(a.vel),
                                    spec.safety.max_speed));
     const bool glued = std::find(glued_types.begin(), glued_types.end(), a.type) != glued_types.end();
