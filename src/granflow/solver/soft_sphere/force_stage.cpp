@@ -1,9 +1,11 @@
 #include "granflow/solver/soft_sphere/force_stage.hpp"
 
 #include <algorithm>
+#include <cassert>
 
 #include <omp.h>
 
+#include "granflow/solver/soft_sphere/integrator.hpp"
 #include "granflow/solver/soft_sphere/neighbor_update.hpp"
 #include "granflow/solver/soft_sphere/overlap_check.hpp"
 #include "granflow/solver/soft_sphere/pair_damping.hpp"
@@ -282,54 +284,53 @@ void wall_contacts_of_range(World& w, const RowRange& r, Vec3* wall_force, Conta
     wall_contacts_of(w, *c, wall_force, stats);
 }
 
-// The whole stage in one parallel region (one fork/join per step): each range its gravity
-// and pair rows, then into its grains the spills in order and their wall contacts. A
-// thread touches the forces of its own grains only (threading.hpp, grain_share).
-void forces_parallel(World& w, int threads) {
+// Everything of the stage before its parallel region: the near list and the damping
+// brought up to date, the split, the wall candidates and the per-range buffers.
+void prepare_ranges(World& w, int threads) {
+  if (near_outdated(w.near, w.list, w.near_skin)) choose_near(w);
+  if (refresh_pair_damping(w) || w.near.gamma_choice != w.near.choices) gather_damping(w.near, w.pair_damping.gamma_n);
+  w.near.springs_ahead = true;
   ThreadScratch& s = w.scratch;
-  const Particles& p = w.particles;
   const auto ranges = static_cast<std::size_t>(threads);
-  const std::size_t nw = w.walls.size();
   split_rows(w, ranges);
   refresh_wall_candidates(w);
   s.spill.resize(ranges);
   s.pair_stats.assign(ranges, ContactStats{});
   s.wall_stats.assign(ranges, ContactStats{});
-  s.wall_partial.assign(ranges * wall_stride(nw), Vec3{});
-  const std::size_t ghosts = p.size() - p.n_real;
-#pragma omp parallel num_threads(threads)
-  {
-    // Range t is done by thread t mod team size: OpenMP may grant a smaller team
-    // (OMP_THREAD_LIMIT, OMP_DYNAMIC), and every range must still be computed.
-    const auto team = static_cast<std::size_t>(omp_get_num_threads());
-    const auto me = static_cast<std::size_t>(omp_get_thread_num());
-    for (std::size_t t = me; t < ranges; t += team) {
-      const RowRange r = range_of(s, t);
-      s.spill[t].force.assign(r.window + ghosts, Vec3{});
-      s.spill[t].torque.assign(r.window + ghosts, Vec3{});
-      apply_gravity(w, r);
-      pair_rows(w, r, s.spill[t], s.pair_stats[t]);
-    }
-#pragma omp barrier
-    ContactStats wall_stats;
-    Vec3* wall_force = s.wall_partial.data() + me * wall_stride(nw);
-    for (std::size_t t = me; t < ranges; t += team) {
-      const RowRange r = range_of(s, t);
-      fold_spills(w, t);
-      wall_contacts_of_range(w, r, wall_force, wall_stats);
-    }
-    s.wall_stats[me] = wall_stats;
-  }
+  s.wall_partial.assign(ranges * wall_stride(w.walls.size()), Vec3{});
 }
 
-}  // namespace
+// One thread's part of the stage, inside its parallel region: each of its ranges its
+// gravity and pair rows; a barrier; then into its grains the spills in order and their
+// wall contacts. A thread touches the forces of its own grains only (threading.hpp,
+// grain_share), so after this its grains' forces are final.
+void forces_of_thread(World& w, std::size_t me, std::size_t team) {
+  ThreadScratch& s = w.scratch;
+  const Particles& p = w.particles;
+  const std::size_t ranges = s.spill.size();
+  const std::size_t ghosts = p.size() - p.n_real;
+  // Range t is done by thread t mod team size: OpenMP may grant a smaller team
+  // (OMP_THREAD_LIMIT, OMP_DYNAMIC), and every range must still be computed.
+  for (std::size_t t = me; t < ranges; t += team) {
+    const RowRange r = range_of(s, t);
+    s.spill[t].force.assign(r.window + ghosts, Vec3{});
+    s.spill[t].torque.assign(r.window + ghosts, Vec3{});
+    apply_gravity(w, r);
+    pair_rows(w, r, s.spill[t], s.pair_stats[t]);
+  }
+#pragma omp barrier
+  ContactStats wall_stats;
+  Vec3* wall_force = s.wall_partial.data() + me * wall_stride(w.walls.size());
+  for (std::size_t t = me; t < ranges; t += team) {
+    const RowRange r = range_of(s, t);
+    fold_spills(w, t);
+    wall_contacts_of_range(w, r, wall_force, wall_stats);
+  }
+  s.wall_stats[me] = wall_stats;
+}
 
-void step_forces(World& w) {
-  if (near_outdated(w.near, w.list, w.near_skin)) choose_near(w);
-  if (refresh_pair_damping(w) || w.near.gamma_choice != w.near.choices) gather_damping(w.near, w.pair_damping.gamma_n);
-  w.near.springs_ahead = true;
-  const int threads = stage_threads(w.particles.n_real);
-  forces_parallel(w, threads);
+// The threads' statistics and wall forces, merged in thread order.
+void merge_ranges(World& w) {
   const ThreadScratch& s = w.scratch;
   const std::size_t nw = w.walls.size();
   w.stats = {};
@@ -339,6 +340,33 @@ void step_forces(World& w) {
     for (std::size_t q = 0; q < nw; ++q) w.wall_force[q] += s.wall_partial[t * wall_stride(nw) + q];
     merge(w.stats, s.wall_stats[t]);
   }
+}
+
+}  // namespace
+
+void step_forces(World& w) {
+  const int threads = stage_threads(w.particles.n_real);
+  prepare_ranges(w, threads);
+#pragma omp parallel num_threads(threads)
+  forces_of_thread(w, static_cast<std::size_t>(omp_get_thread_num()), static_cast<std::size_t>(omp_get_num_threads()));
+  merge_ranges(w);
+}
+
+KinematicsCheck step_forces_and_kick(World& w) {
+  assert(w.bodies.empty());
+  const int threads = stage_threads(w.particles.n_real);
+  prepare_ranges(w, threads);
+  const NextDriftTest test = next_drift_test(w);
+  std::vector<KinematicsCheck>& slots = kick_check_slots(w, threads);
+#pragma omp parallel num_threads(threads)
+  {
+    const int me = omp_get_thread_num();
+    const int team = omp_get_num_threads();
+    forces_of_thread(w, static_cast<std::size_t>(me), static_cast<std::size_t>(team));
+    slots[static_cast<std::size_t>(me)] = kick_share_and_next_drift(w, test, me, team);
+  }
+  merge_ranges(w);
+  return finish_next_drift(w, test, slots);
 }
 
 void compute_forces(World& w) {

@@ -1,6 +1,7 @@
 #pragma once
 // The "forces" stage: gravity, then every contact of the Verlet list and every
 // grain–wall contact, through the one contact law (contact/contact_model.hpp).
+#include "granflow/state/kinematics_check.hpp"
 #include "granflow/state/world.hpp"
 
 namespace granflow {
@@ -9,5 +10,12 @@ namespace granflow {
 // springs ahead of the Verlet list's (neighbor/near_list.hpp); compute_forces writes them back.
 void compute_forces(World& w);
 void step_forces(World& w);
+
+// step_forces, then half_kick_and_next_drift (integrator.hpp), in one parallel region: a
+// thread kicks and drifts its grains as soon as their forces are final, without waiting
+// for the other threads' forces, so the stages' imbalances add up per thread instead of
+// each ending in its own join. For a world without loaded bodies (their force is summed
+// between the two). The same operations per grain in the same order: the same bits.
+KinematicsCheck step_forces_and_kick(World& w);
 
 }  // namespace granflow

@@ -1,7 +1,6 @@
 #include "granflow/solver/soft_sphere/integrator.hpp"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 
 #include <omp.h>
@@ -114,52 +113,54 @@ KinematicsCheck half_kick(World& w) {
   return merged(slots);
 }
 
-KinematicsCheck half_kick_and_next_drift(World& w) {
-  assert(w.bodies.empty());
+NextDriftTest next_drift_test(const World& w) {
+  const NearList& near = w.near;
+  NextDriftTest t;
+  t.on = near.ref_pos.size() == w.particles.n_real && !near_keeps_all(near.skin, w.skin);
+  t.ref = near.ref_pos.data();
+  t.limit2 = near_moved_limit2(near.skin);
+  return t;
+}
+
+KinematicsCheck kick_share_and_next_drift(World& w, const NextDriftTest& test, int me, int team) {
   Particles& p = w.particles;
   const double h = 0.5 * w.dt;
   const double dt = w.dt;
-  // The next step's near-list displacement test (neighbor_update.cpp), done here on the
-  // positions as they are written: it spares that step a pass over the positions and a
-  // parallel region. Only when that test would run: a near list narrower than the list.
-  NearList& near = w.near;
-  const bool test = near.ref_pos.size() == p.n_real && !near_keeps_all(near.skin, w.skin);
-  const Vec3* ref = near.ref_pos.data();
-  const double limit2 = near_moved_limit2(near.skin);
-  const int threads = stage_threads(p.n_real);
-  std::vector<KinematicsCheck>& slots = kick_slots(w, threads);
-#pragma omp parallel num_threads(threads)
-  {
-    KinematicsCheck c;
-    bool moved = false;
-    const GrainRange g = grain_share(w.scratch, p.n_real, omp_get_thread_num(), omp_get_num_threads());
-    for (std::size_t i = g.begin; i < g.end; ++i) {
-      const Vec3 dv = (h * p.inv_mass[i]) * p.force[i];       // (dt/2) F(t)/m
-      const Vec3 dw = (h * p.inv_inertia[i]) * p.torque[i];  // (dt/2) T(t)/I
-      // the step's end: v(t) = v(t - dt/2) + (dt/2) F(t)/m
-      Vec3 v = p.vel[i] + dv;
-      Vec3 w_i = p.omega[i] + dw;
-      Vec3 x = p.pos[i];
-      inspect(c, p, i, x, v, w_i);
-      // the next step's start: v(t + dt/2) = v(t) + (dt/2) F(t)/m, x(t + dt) = x(t) + dt v(t + dt/2)
-      v += dv;
-      w_i += dw;
-      x += dt * v;
-      p.vel[i] = v;
-      p.omega[i] = w_i;
-      p.pos[i] = x;
-      if (test) moved |= norm2(x - ref[i]) > limit2;
-    }
-    // the ghosts of the grains just moved, while their lines are this core's: spares the
-    // next step's neighbour update a pass and a parallel region
-    refresh_share_ghosts(w, omp_get_thread_num(), omp_get_num_threads());
-    c.moved_near = moved;
-    slots[static_cast<std::size_t>(omp_get_thread_num())] = c;
+  KinematicsCheck c;  // thread-local: adjacent slots would share a cache line
+  bool moved = false;
+  const GrainRange g = grain_share(w.scratch, p.n_real, me, team);
+  for (std::size_t i = g.begin; i < g.end; ++i) {
+    const Vec3 dv = (h * p.inv_mass[i]) * p.force[i];       // (dt/2) F(t)/m
+    const Vec3 dw = (h * p.inv_inertia[i]) * p.torque[i];  // (dt/2) T(t)/I
+    // the step's end: v(t) = v(t - dt/2) + (dt/2) F(t)/m
+    Vec3 v = p.vel[i] + dv;
+    Vec3 w_i = p.omega[i] + dw;
+    Vec3 x = p.pos[i];
+    inspect(c, p, i, x, v, w_i);
+    // the next step's start: v(t + dt/2) = v(t) + (dt/2) F(t)/m, x(t + dt) = x(t) + dt v(t + dt/2)
+    v += dv;
+    w_i += dw;
+    x += dt * v;
+    p.vel[i] = v;
+    p.omega[i] = w_i;
+    p.pos[i] = x;
+    if (test.on) moved |= norm2(x - test.ref[i]) > test.limit2;
   }
+  // the ghosts of the grains just moved, while their lines are this core's: spares the
+  // next step's neighbour update a pass and a parallel region
+  refresh_share_ghosts(w, me, team);
+  c.moved_near = moved;
+  return c;
+}
+
+KinematicsCheck finish_next_drift(World& w, const NextDriftTest& test, const std::vector<KinematicsCheck>& slots) {
   const KinematicsCheck all = merged(slots);
-  near.moved = test ? static_cast<int>(all.moved_near) : -1;
+  w.near.moved = test.on ? static_cast<int>(all.moved_near) : -1;
   w.scratch.ghosts_refreshed = true;
   return all;
 }
+
+std::vector<KinematicsCheck>& kick_check_slots(World& w, int threads) { return kick_slots(w, threads); }
+
 
 }  // namespace granflow

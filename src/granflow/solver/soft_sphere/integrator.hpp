@@ -14,7 +14,9 @@
 // along their axis, and give their member grains their velocity (loaded_body_motion.hpp);
 // their force F(t+dt) must be summed (sum_body_forces) before the second half-kick.
 #include <cstdint>
+#include <vector>
 
+#include "granflow/core/vec3.hpp"
 #include "granflow/state/kinematics_check.hpp"
 #include "granflow/state/world.hpp"
 
@@ -25,7 +27,22 @@ KinematicsCheck half_kick(World& w);
 // half_kick, then the next step's half_kick_and_drift, in one pass over the grains (for a
 // world without loaded bodies): the same operations in the same order per grain, so the
 // same bits as the two stages, with each grain's force, velocity and spin read once. The
-// check sees the velocities of the step's end, as half_kick's does.
-KinematicsCheck half_kick_and_next_drift(World& w);
+// check sees the velocities of the step's end, as half_kick's does. It runs inside the
+// force stage's parallel region (force_stage.hpp, step_forces_and_kick), in three pieces:
+// the next step's near-list displacement test, chosen before the region (the test spares
+// that step a pass over the positions: done on the positions as they are written, only
+// when the near list is narrower than the list); one thread's share of grains
+// (grain_share), kicked, drifted, tested and its ghosts refreshed; the threads' checks
+// merged after the region.
+struct NextDriftTest {
+  bool on = false;            // the near list is narrower than the list: test the displacements
+  const Vec3* ref = nullptr;  // the near list's reference positions
+  double limit2 = 0.0;        // squared displacement beyond which it is outdated
+};
+NextDriftTest next_drift_test(const World& w);
+KinematicsCheck kick_share_and_next_drift(World& w, const NextDriftTest& test, int me, int team);
+// One slot per thread for kick_share_and_next_drift's checks (the world's scratch).
+std::vector<KinematicsCheck>& kick_check_slots(World& w, int threads);
+KinematicsCheck finish_next_drift(World& w, const NextDriftTest& test, const std::vector<KinematicsCheck>& slots);
 
 }  // namespace granflow

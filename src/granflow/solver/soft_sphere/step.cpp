@@ -29,9 +29,14 @@ namespace {
 // first half-kick and drift as well.
 void finish_step(World& w, const SafetyLimits& limits, bool fuse) {
   update_neighbors(w);
-  step_forces(w);
-  sum_body_forces(w);
-  const KinematicsCheck kin = fuse ? half_kick_and_next_drift(w) : half_kick(w);
+  KinematicsCheck kin;
+  if (fuse) {
+    kin = step_forces_and_kick(w);
+  } else {
+    step_forces(w);
+    sum_body_forces(w);
+    kin = half_kick(w);
+  }
   w.max_speed = std::sqrt(kin.max_speed2);
   ++w.step;
   w.time += w.dt;

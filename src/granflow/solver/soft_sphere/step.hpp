@@ -21,8 +21,9 @@ void prepare(World& w);
 void step(World& w, const SafetyLimits& limits);
 // Advances n steps, with the same bits as n calls of step. Between two of them nobody
 // looks at the world, so each step's second half-kick and the next one's first half-kick
-// and drift are one pass over the grains (half_kick_and_next_drift; a world with loaded
-// bodies takes the steps one by one). The run loop calls it up to its next observer.
+// and drift are one pass over the grains, done by each thread in the force stage's
+// parallel region as soon as its grains' forces are final (force_stage.hpp,
+// step_forces_and_kick; a world with loaded bodies takes the steps one by one). The run loop calls it up to its next observer.
 // Throws BlowUpError as step does, with the world then part-way into the next step.
 void steps(World& w, std::uint64_t n, const SafetyLimits& limits);
 
