@@ -363,6 +363,11 @@ KinematicsCheck step_forces_and_kick(World& w) {
     const int me = omp_get_thread_num();
     const int team = omp_get_num_threads();
     forces_of_thread(w, static_cast<std::size_t>(me), static_cast<std::size_t>(team));
+    // A smaller team than ranges (OMP_THREAD_LIMIT, OMP_DYNAMIC) kicks even shares, not
+    // the ranges it summed: those grains' forces are final only once every thread is done.
+    if (static_cast<std::size_t>(team) != w.scratch.spill.size()) {
+#pragma omp barrier
+    }
     slots[static_cast<std::size_t>(me)] = kick_share_and_next_drift(w, test, me, team);
   }
   merge_ranges(w);
