@@ -3,7 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
 
 #include <omp.h>
 
@@ -85,6 +89,35 @@ TEST(Threads, GrainSharesFollowTheRowSplitOfTheirTeam) {
     }
     EXPECT_EQ(next, n);
   }
+}
+
+std::string bytes_of(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// A team smaller than the ranges the forces were split into (OMP_THREAD_LIMIT below
+// OMP_NUM_THREADS): a thread then sums the forces of two ranges and the kick takes even
+// shares, which must wait until every range's forces are final. Run through the binary,
+// since the thread limit is fixed at start-up; without that wait (tried) runs differed.
+TEST(Threads, ASmallerTeamThanRangesIsBitIdenticalRunToRun) {
+  const auto dir = std::filesystem::temp_directory_path() / "granflow_threads_smaller_team";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  World w = test::dense_world();
+  prepare(w);
+  write_checkpoint(dir / "start.gfc", w, "");
+  std::string first;
+  for (int run = 0; run < 3; ++run) {
+    const auto end = dir / ("end_" + std::to_string(run) + ".gfc");
+    const std::string cmd = "OMP_NUM_THREADS=4 OMP_THREAD_LIMIT=2 " + std::string(GRANFLOW_BINARY) + " bench --state " +
+                            (dir / "start.gfc").string() + " --steps 300 --save-end " + end.string() + " > " +
+                            (dir / "log.txt").string() + " 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << bytes_of(dir / "log.txt");
+    if (run == 0) first = bytes_of(end);
+    else EXPECT_TRUE(bytes_of(end) == first) << "run " << run << " differs from run 0";
+  }
+  EXPECT_GT(first.size(), 1000u);
 }
 
 }  // namespace
