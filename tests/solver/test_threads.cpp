@@ -10,6 +10,7 @@
 #include <string>
 
 #include <omp.h>
+#include <unistd.h>
 
 #include "granflow/core/rng.hpp"
 #include "granflow/io/checkpoint.hpp"
@@ -99,25 +100,33 @@ std::string bytes_of(const std::filesystem::path& file) {
 // A team smaller than the ranges the forces were split into (OMP_THREAD_LIMIT below
 // OMP_NUM_THREADS): a thread then sums the forces of two ranges and the kick takes even
 // shares, which must wait until every range's forces are final. Run through the binary,
-// since the thread limit is fixed at start-up; without that wait (tried) runs differed.
-TEST(Threads, ASmallerTeamThanRangesIsBitIdenticalRunToRun) {
-  const auto dir = std::filesystem::temp_directory_path() / "granflow_threads_smaller_team";
+// since the thread limit is fixed at start-up. The runs of a team of 2 must move every
+// grain as a team of 1 does with the same 4 ranges (which cannot race), and as each other;
+// without that wait (tried) the runs differed.
+TEST(Threads, ASmallerTeamThanRangesMovesAsOneThreadDoes) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("granflow_threads_smaller_team_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   World w = test::dense_world();
   prepare(w);
   write_checkpoint(dir / "start.gfc", w, "");
-  std::string first;
-  for (int run = 0; run < 3; ++run) {
-    const auto end = dir / ("end_" + std::to_string(run) + ".gfc");
-    const std::string cmd = "OMP_NUM_THREADS=4 OMP_THREAD_LIMIT=2 " + std::string(GRANFLOW_BINARY) + " bench --state " +
-                            (dir / "start.gfc").string() + " --steps 300 --save-end " + end.string() + " > " +
-                            (dir / "log.txt").string() + " 2>&1";
-    ASSERT_EQ(std::system(cmd.c_str()), 0) << bytes_of(dir / "log.txt");
-    if (run == 0) first = bytes_of(end);
-    else EXPECT_TRUE(bytes_of(end) == first) << "run " << run << " differs from run 0";
+  const auto run = [&](int limit, const std::string& name) {
+    const auto end = dir / (name + ".gfc");
+    const auto log = dir / (name + ".txt");
+    const std::string cmd = "OMP_NUM_THREADS=4 OMP_THREAD_LIMIT=" + std::to_string(limit) + " " +
+                            std::string(GRANFLOW_BINARY) + " bench --state " + (dir / "start.gfc").string() +
+                            " --steps 300 --save-end " + end.string() + " > " + log.string() + " 2>&1";
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << bytes_of(log);
+    EXPECT_NE(bytes_of(log).find(" 4 threads"), std::string::npos) << "the split is not for 4 ranges: " << bytes_of(log);
+    return read_checkpoint(end).world;
+  };
+  const World reference = run(1, "team_of_1");
+  for (int k = 0; k < 3; ++k) {
+    SCOPED_TRACE(k);
+    test::expect_same_motion(reference, run(2, "team_of_2_" + std::to_string(k)));
   }
-  EXPECT_GT(first.size(), 1000u);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -365,7 +365,7 @@ KinematicsCheck step_forces_and_kick(World& w) {
     forces_of_thread(w, static_cast<std::size_t>(me), static_cast<std::size_t>(team));
     // A smaller team than ranges (OMP_THREAD_LIMIT, OMP_DYNAMIC) kicks even shares, not
     // the ranges it summed: those grains' forces are final only once every thread is done.
-    if (static_cast<std::size_t>(team) != w.scratch.spill.size()) {
+    if (!shares_are_ranges(w.scratch, w.particles.n_real, team)) {
 #pragma omp barrier
     }
     slots[static_cast<std::size_t>(me)] = kick_share_and_next_drift(w, test, me, team);

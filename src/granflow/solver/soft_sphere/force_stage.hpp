@@ -11,9 +11,10 @@ namespace granflow {
 void compute_forces(World& w);
 void step_forces(World& w);
 
-// step_forces, then half_kick_and_next_drift (integrator.hpp), in one parallel region: a
-// thread kicks and drifts its grains as soon as their forces are final, without waiting
-// for the other threads' forces, so the stages' imbalances add up per thread instead of
+// step_forces, then the fused kick of integrator.hpp (kick_share_and_next_drift), in one
+// parallel region: a thread kicks and drifts its grains as soon as their forces are final,
+// without waiting for the other threads' (except in a team smaller than the force ranges,
+// whose shares are not its ranges), so the stages' imbalances add up per thread instead of
 // each ending in its own join. For a world without loaded bodies (their force is summed
 // between the two). The same operations per grain in the same order: the same bits.
 KinematicsCheck step_forces_and_kick(World& w);

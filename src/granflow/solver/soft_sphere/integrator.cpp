@@ -16,8 +16,8 @@ namespace {
 // both tests: v² plus zero times the other components is v² when all are finite and NaN
 // when any is not (inf × 0 = NaN), so the common grain costs one comparison.
 // Inlined: as a call, the values it takes went through the stack as 8-byte stores read
-// back 16 bytes at a time, which the store buffer cannot forward (the fused kick pass of
-// half_kick_and_next_drift ran at half speed).
+// back 16 bytes at a time, which the store buffer cannot forward (the fused kick pass,
+// kick_share_and_next_drift, ran at half speed).
 [[gnu::always_inline]] inline void inspect(KinematicsCheck& c, const Particles& p, std::size_t i, const Vec3& x,
                                            const Vec3& v, const Vec3& w) {
   c.min_radius = std::min(c.min_radius, p.radius[i]);
@@ -161,6 +161,5 @@ KinematicsCheck finish_next_drift(World& w, const NextDriftTest& test, const std
 }
 
 std::vector<KinematicsCheck>& kick_check_slots(World& w, int threads) { return kick_slots(w, threads); }
-
 
 }  // namespace granflow

@@ -28,10 +28,16 @@ struct GrainRange {
   std::size_t end;
 };
 
+// Whether the force stage's split is for a team of `team` over n grains, so that each
+// thread's share is its force range.
+inline bool shares_are_ranges(const ThreadScratch& s, std::size_t n, int team) {
+  return s.row_split.size() == static_cast<std::size_t>(team) + 1 && s.row_split.back() == n;
+}
+
 inline GrainRange grain_share(const ThreadScratch& s, std::size_t n, int me, int team) {
   const auto t = static_cast<std::size_t>(me);
   const auto k = static_cast<std::size_t>(team);
-  if (s.row_split.size() == k + 1 && s.row_split.back() == n) return {s.row_split[t], s.row_split[t + 1]};
+  if (shares_are_ranges(s, n, team)) return {s.row_split[t], s.row_split[t + 1]};
   return {n * t / k, n * (t + 1) / k};
 }
 
