@@ -77,7 +77,7 @@ World build_from_lammps_data(const SimulationSpec& spec, const LammpsData& data,
 void check_lammps_start(const World& w, const LammpsData& data, const SafetyLimits& limits, const std::string& source) {
   double r_min = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < w.particles.n_real; ++i) r_min = std::min(r_min, w.particles.radius[i]);
-  const double limit = limits.max_overlap_fraction * 2.0 * r_min;
+  const double limit = overlap_limit(limits, r_min);
   if (!(w.stats.max_overlap > limit)) return;
   const std::int64_t id = static_cast<std::int64_t>(w.stats.max_overlap_grain) + 1;  // grain id = atom id - 1
   const auto atom = std::find_if(data.atoms.begin(), data.atoms.end(), [&](const LammpsAtom& a) { return a.id == id; });

@@ -16,7 +16,7 @@ std::optional<std::string> find_blowup(const World& w, const KinematicsCheck& ki
     return fmt::format("step {} (t = {:.6g}): grain {} has speed {:.6g} > safety.max_speed = {:.6g}", w.step,
                        w.time, kin.fastest_grain, speed, limits.max_speed);
   const double d_min = 2.0 * kin.min_radius;
-  if (w.stats.max_overlap > limits.max_overlap_fraction * d_min)
+  if (w.stats.max_overlap > overlap_limit(limits, kin.min_radius))
     return fmt::format(
         "step {} (t = {:.6g}): grain {} has overlap {:.6g} <d> > safety.max_overlap = {:.6g} x d_min ({:.6g})",
         w.step, w.time, w.stats.max_overlap_grain, w.stats.max_overlap, limits.max_overlap_fraction, d_min);

@@ -16,6 +16,11 @@ struct SafetyLimits {
   double max_speed = 1.0e3;           // sqrt(g<d>)
 };
 
+// The largest overlap the guard allows, <d>: max_overlap_fraction of the smallest diameter.
+inline double overlap_limit(const SafetyLimits& limits, double min_radius) {
+  return limits.max_overlap_fraction * 2.0 * min_radius;
+}
+
 // The problem found in the step just taken, as a message naming step, grain and quantity.
 std::optional<std::string> find_blowup(const World& w, const KinematicsCheck& kin, const SafetyLimits& limits);
 
