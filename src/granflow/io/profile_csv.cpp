@@ -4,8 +4,8 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <sstream>
-#include <string_view>
 
 #include <fmt/format.h>
 
@@ -190,15 +190,17 @@ RunInfo run_info(const nlohmann::json& measure, const std::filesystem::path& fil
   info.geometry = g->get<std::string>();
   if (info.geometry != "chute" && info.geometry != "shear_cell")
     throw InputError(file.string() + ": geometry", "must be \"chute\" or \"shear_cell\", not \"" + info.geometry + "\"");
-  for (auto [key, dest] : {std::pair{"mu_pw", &info.mu_pw}, std::pair{"bin_width", &info.bin_width}}) {
+  // A number of the document, or nothing when it is absent or null.
+  const auto number = [&](const char* key) -> std::optional<double> {
     const auto it = measure.find(key);
-    if (it == measure.end() || it->is_null()) {
-      if (std::string_view(key) == "mu_pw") throw InputError(file.string() + ": mu_pw", "missing (the sidewall friction of the run)");
-      continue;
-    }
+    if (it == measure.end() || it->is_null()) return std::nullopt;
     if (!it->is_number()) throw InputError(file.string() + ": " + key, "not a number");
-    *dest = it->get<double>();
-  }
+    return it->get<double>();
+  };
+  const std::optional<double> mu_pw = number("mu_pw");
+  if (!mu_pw) throw InputError(file.string() + ": mu_pw", "missing (the sidewall friction of the run)");
+  info.mu_pw = *mu_pw;
+  info.bin_width = number("bin_width").value_or(info.bin_width);
   if (!(std::isfinite(info.mu_pw) && info.mu_pw >= 0.0))
     throw InputError(file.string() + ": mu_pw", fmt::format("must be finite and >= 0, got {}", info.mu_pw));
   return info;
