@@ -52,15 +52,6 @@ void merge(KinematicsCheck& into, const KinematicsCheck& c) {
     into.fastest_grain = c.fastest_grain;
   }
 }
-// The threads' checks of a kick, merged in thread order after its region: deterministic,
-// and the shares are contiguous and in order, so the merge names the grain a single pass
-// would (the first of the fastest). A slot per thread in the scratch instead of an ordered
-// merge inside the region: on Zen 5 that merge and its barrier made the kick pass on two
-// threads of 15 194 grains 1.2x faster than on one, not 2x (docs/performance.md).
-std::vector<KinematicsCheck>& kick_slots(World& w, int threads) {
-  w.scratch.kick_checks.assign(static_cast<std::size_t>(threads), KinematicsCheck{});
-  return w.scratch.kick_checks;
-}
 
 KinematicsCheck merged(const std::vector<KinematicsCheck>& slots) {
   KinematicsCheck all;
@@ -73,6 +64,16 @@ KinematicsCheck merged(const std::vector<KinematicsCheck>& slots) {
   return all;
 }
 }  // namespace
+
+// The threads' checks of a kick, merged in thread order after its region: deterministic,
+// and the shares are contiguous and in order, so the merge names the grain a single pass
+// would (the first of the fastest). A slot per thread in the scratch instead of an ordered
+// merge inside the region: on Zen 5 that merge and its barrier made the kick pass on two
+// threads of 15 194 grains 1.2x faster than on one, not 2x (docs/performance.md).
+std::vector<KinematicsCheck>& kick_check_slots(World& w, int threads) {
+  w.scratch.kick_checks.assign(static_cast<std::size_t>(threads), KinematicsCheck{});
+  return w.scratch.kick_checks;
+}
 
 void half_kick_and_drift(World& w) {
   Particles& p = w.particles;
@@ -98,7 +99,7 @@ KinematicsCheck half_kick(World& w) {
   kick_bodies(w, h);
   w.scratch.ghosts_refreshed = false;
   const int threads = stage_threads(p.n_real);
-  std::vector<KinematicsCheck>& slots = kick_slots(w, threads);
+  std::vector<KinematicsCheck>& slots = kick_check_slots(w, threads);
 #pragma omp parallel num_threads(threads)
   {
     KinematicsCheck c;  // thread-local: adjacent slots would share a cache line
@@ -159,7 +160,5 @@ KinematicsCheck finish_next_drift(World& w, const NextDriftTest& test, const std
   w.scratch.ghosts_refreshed = true;
   return all;
 }
-
-std::vector<KinematicsCheck>& kick_check_slots(World& w, int threads) { return kick_slots(w, threads); }
 
 }  // namespace granflow

@@ -41,7 +41,8 @@ struct NextDriftTest {
 };
 NextDriftTest next_drift_test(const World& w);
 KinematicsCheck kick_share_and_next_drift(World& w, const NextDriftTest& test, int me, int team);
-// One slot per thread for kick_share_and_next_drift's checks (the world's scratch).
+// One slot per thread for a kick's checks (half_kick's, kick_share_and_next_drift's), in
+// the world's scratch, reset.
 std::vector<KinematicsCheck>& kick_check_slots(World& w, int threads);
 KinematicsCheck finish_next_drift(World& w, const NextDriftTest& test, const std::vector<KinematicsCheck>& slots);
 
