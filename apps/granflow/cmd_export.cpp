@@ -72,7 +72,8 @@ Command add_export_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("export", "Write a checkpoint in another code's format (LAMMPS)");
   sub->add_option("--lammps", args->checkpoint, "Checkpoint (.gfc) to write as LAMMPS data.lammps + in.lammps")
       ->required();
-  sub->add_option("-o,--output", args->output_dir, "Directory for data.lammps, in.lammps and (a chute state) granflow.toml")->capture_default_str();
+  sub->add_option("-o,--output", args->output_dir, "Directory for data.lammps, in.lammps and (a chute state) granflow.toml")
+      ->capture_default_str();
   return [args]() {
     const World w = read_checkpoint(args->checkpoint).world;
     std::string script;

@@ -321,7 +321,8 @@ void read_walls(ByteReader& in, World& w) {
         !is_finite(wall.velocity) || !is_finite(w.wall_force[q]))
       in.fail(fmt::format("wall '{}' has a non-finite or non-unit normal, or a non-finite offset, velocity or force",
                           wall.name));
-    if (!std::isfinite(wall.mu) || wall.mu < 0.0) in.fail(fmt::format("wall '{}' has mu = {}, expected finite and >= 0", wall.name, wall.mu));
+    if (!std::isfinite(wall.mu) || wall.mu < 0.0)
+      in.fail(fmt::format("wall '{}' has mu = {}, expected finite and >= 0", wall.name, wall.mu));
   }
 }
 

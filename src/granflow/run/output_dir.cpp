@@ -64,7 +64,8 @@ void clear_earlier_outputs(const fs::path& dir, bool fresh) {
   if (!fs::is_directory(dir / "snapshots", ec)) return;
   for (const fs::directory_entry& e : fs::directory_iterator(dir / "snapshots", ec)) {
     const std::string name = e.path().filename().string();
-    const bool ours = name.rfind("grains_", 0) == 0 && (e.path().extension() == ".vtu" || e.path().extension() == ".lammpstrj");
+    const bool ours =
+        name.rfind("grains_", 0) == 0 && (e.path().extension() == ".vtu" || e.path().extension() == ".lammpstrj");
     if (ours) remove(fs::path("snapshots") / name);
   }
 }

@@ -19,8 +19,9 @@ void make_output_dir(const std::filesystem::path& dir);
 // run's end; and, for a fresh run, the snapshots (snapshots/grains_*.vtu and .lammpstrj,
 // grains.pvd), checkpoint.gfc, blowup_last_good.gfc, solver.csv (a soft-sphere run writes
 // none) and the logs' .orphan copies. A restart keeps those: its record lists the
-// snapshots it continues. Other files, in snapshots/ too, are left alone. Without it, a run that averaged nothing would sit beside an earlier run's
-// profiles, and analyze would read them as its own.
+// snapshots it continues. Other files, in snapshots/ too, are left alone. Without it, a
+// run that averaged nothing would sit beside an earlier run's profiles, and analyze would
+// read them as its own.
 void clear_earlier_outputs(const std::filesystem::path& dir, bool fresh);
 
 }  // namespace granflow

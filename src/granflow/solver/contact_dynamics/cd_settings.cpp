@@ -56,8 +56,10 @@ void validate(const ContactDynamicsSettings& s) {
   require(std::isfinite(s.theta) && s.theta > 0.0 && s.theta <= 1.0, prefix, "theta", "must be in (0, 1]", s.theta);
   require(std::isfinite(s.dt) && s.dt > 0.0, prefix, "dt", "must be a positive time step", s.dt);
   validate_loop(s, prefix);
-  require(std::isfinite(s.alert_distance) && s.alert_distance >= 0.0, prefix, "alert_distance", "must be >= 0", s.alert_distance);
-  require(std::isfinite(s.max_penetration) && s.max_penetration > 0.0, prefix, "max_penetration", "must be positive", s.max_penetration);
+  require(std::isfinite(s.alert_distance) && s.alert_distance >= 0.0, prefix, "alert_distance", "must be >= 0",
+          s.alert_distance);
+  require(std::isfinite(s.max_penetration) && s.max_penetration > 0.0, prefix, "max_penetration", "must be positive",
+          s.max_penetration);
   require(s.threads >= 0, prefix, "threads", "must be >= 0 (0: all OpenMP threads)", s.threads);
   validate_loop(s.shadow, prefix + "shadow.");  // enabled or not: its keys may be written
 }
