@@ -6,7 +6,8 @@
 // - the choice and the focus sweeps follow the contact order, not the storage order of the
 //   lanes (which depends on the packing width);
 // - a focus sweep is solve_contact on the chosen contacts in contact order, M times over:
-//   the same bits as that loop written out on a contact copy of each lane;
+//   the same bits as that loop written out on a contact copy of each lane, at every vector
+//   level and both packing widths, and again on a second focus sweep of the same choice;
 // - on a settled heap they cut the sweeps of a step (the reason they exist), and whole runs
 //   with them agree bit for bit at every level (and so at both packing widths) and on 1 and
 //   2 threads.
@@ -19,10 +20,13 @@
 #include <cstring>
 #include <cstdint>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include "../support/same_motion.hpp"
 #include "cd_scenes.hpp"
 #include "granflow/core/rng.hpp"
+#include "granflow/core/simd_level.hpp"
 #include "granflow/solver/contact_dynamics/focus_sweeps.hpp"
 #include "granflow/solver/contact_dynamics/local_solve.hpp"
 
@@ -119,43 +123,80 @@ TEST(CdFocusSweeps, ChoiceIsTheLargestResidualsByExponentClass) {
   EXPECT_LT(most, lanes.slot.size()) << "zeros and padding lanes are never chosen";
 }
 
+// Every third contact of `lanes` in contact order, with a stale impulse in each copy (a
+// focus sweep starts from the lanes' impulses).
+FocusSet every_third(const ContactLanes& lanes) {
+  FocusSet focus;
+  for (std::size_t k = 0; k < lanes.slot.size(); k += 3) {
+    const std::uint32_t code = lanes.slot[k];
+    focus.lanes.push_back(code);
+    focus.contacts.push_back(lane_contact(lanes.batch[code / kLanes], static_cast<int>(code % kLanes)));
+    focus.contacts.back().rn = 1e3;
+  }
+  return focus;
+}
+
+// The reference: solve_contact on each chosen lane in contact order, `sweeps` times over,
+// on a contact copy of the lane.
+void solve_in_order(ContactLanes& lanes, SolverVelocities& vel, const std::vector<std::uint32_t>& chosen, int sweeps,
+                    double relax) {
+  CheckSums unused;
+  for (int m = 0; m < sweeps; ++m)
+    for (const std::uint32_t code : chosen) {
+      CdLanes& b = lanes.batch[code / kLanes];
+      const int l = static_cast<int>(code % kLanes);
+      CdContact c = lane_contact(b, l);
+      solve_contact<false>(c, vel, relax, unused);
+      store_impulse(b, l, c);
+    }
+}
+
 TEST(CdFocusSweeps, AFocusSweepIsSolveContactOnTheChosenContactsInOrder) {
   const ContactDynamicsState st = settled_heap(CdOrder::Slabs);
   ASSERT_GT(st.lanes.batch.size(), 20u);
-  // every third contact, in contact order
-  FocusSet focus;
-  for (std::size_t k = 0; k < st.lanes.slot.size(); k += 3) {
-    const std::uint32_t code = st.lanes.slot[k];
-    focus.lanes.push_back(code);
-    focus.contacts.push_back(lane_contact(st.lanes.batch[code / kLanes], static_cast<int>(code % kLanes)));
-    focus.contacts.back().rn = 1e3;  // stale: a focus sweep starts from the lanes' impulses
-  }
-  ContactLanes lanes = st.lanes;
-  SolverVelocities vel = st.velocities;
-  sweep_focus(focus, lanes, vel, 3, 1.8);
+  for (const SimdLevel level : {SimdLevel::scalar, SimdLevel::avx2, SimdLevel::avx512}) {
+    if (!cpu_runs(level)) continue;
+    for (const int width : {kLanes, kLanes / 2}) {
+      SCOPED_TRACE(std::string(simd_name(level)) + " width " + std::to_string(width));
+      ContactLanes lanes;
+      pack_lanes(st.contacts, st.velocities, lanes, width);
+      FocusSet focus = every_third(lanes);
+      const ContactLanes before = lanes;
+      SolverVelocities vel = st.velocities;
+      sweep_focus(level, focus, lanes, vel, 3, 1.8);
+      // some chosen contacts share a mobile grain, so their order matters
+      std::vector<int> seen(vel.g.size(), 0);
+      int shared = 0;
+      for (const CdContact& c : focus.contacts) {
+        shared += seen[c.i]++ > 0 ? 1 : 0;
+        if (st.velocities.g[c.j].im > 0.0) shared += seen[c.j]++ > 0 ? 1 : 0;
+      }
+      ASSERT_GT(shared, 10);
 
-  ContactLanes ref_lanes = st.lanes;
-  SolverVelocities ref_vel = st.velocities;
-  CheckSums unused;
-  for (int m = 0; m < 3; ++m)
-    for (const std::uint32_t code : focus.lanes) {
-      CdLanes& b = ref_lanes.batch[code / kLanes];
-      const int l = static_cast<int>(code % kLanes);
-      CdContact c = lane_contact(b, l);
-      solve_contact<false>(c, ref_vel, 1.8, unused);
-      b.rn[l] = c.rn;
-      b.rtx[l] = c.rt.x;
-      b.rty[l] = c.rt.y;
-      b.rtz[l] = c.rt.z;
+      ContactLanes ref_lanes = before;
+      SolverVelocities ref_vel = st.velocities;
+      solve_in_order(ref_lanes, ref_vel, focus.lanes, 3, 1.8);
+      bool moved = false;
+      for (std::size_t g = 0; g < vel.g.size(); ++g) {
+        ASSERT_EQ(std::memcmp(&vel.g[g], &ref_vel.g[g], sizeof(SolverGrain)), 0) << "grain " << g;
+        moved = moved || std::memcmp(&vel.g[g], &st.velocities.g[g], sizeof(SolverGrain)) != 0;
+      }
+      for (std::size_t b = 0; b < lanes.batch.size(); ++b)
+        ASSERT_EQ(std::memcmp(&lanes.batch[b], &ref_lanes.batch[b], sizeof(CdLanes)), 0) << "batch " << b;
+      EXPECT_TRUE(moved) << "the sweep had work to do";
+
+      // a second focus sweep on the same choice reuses the packing and starts from the
+      // lanes' impulses as they are now
+      lanes.batch[focus.lanes[0] / kLanes].rn[focus.lanes[0] % kLanes] = 0.0;
+      SolverVelocities again = vel;
+      sweep_focus(level, focus, lanes, again, 1, 1.0);
+      CdLanes& b0 = ref_lanes.batch[focus.lanes[0] / kLanes];
+      b0.rn[focus.lanes[0] % kLanes] = 0.0;
+      solve_in_order(ref_lanes, ref_vel, focus.lanes, 1, 1.0);
+      for (std::size_t g = 0; g < again.g.size(); ++g)
+        ASSERT_EQ(std::memcmp(&again.g[g], &ref_vel.g[g], sizeof(SolverGrain)), 0) << "second sweep, grain " << g;
     }
-  bool moved = false;
-  for (std::size_t g = 0; g < vel.g.size(); ++g) {
-    ASSERT_EQ(std::memcmp(&vel.g[g], &ref_vel.g[g], sizeof(SolverGrain)), 0) << "grain " << g;
-    moved = moved || std::memcmp(&vel.g[g], &st.velocities.g[g], sizeof(SolverGrain)) != 0;
   }
-  for (std::size_t b = 0; b < lanes.batch.size(); ++b)
-    ASSERT_EQ(std::memcmp(&lanes.batch[b], &ref_lanes.batch[b], sizeof(CdLanes)), 0) << "batch " << b;
-  EXPECT_TRUE(moved) << "the sweep had work to do";
 }
 
 // A periodic heap run with slabs at ω = 1.8 and the given focus fraction.

@@ -4,7 +4,7 @@
 #include <bit>
 #include <cstdint>
 
-#include "granflow/solver/contact_dynamics/local_solve.hpp"
+#include "granflow/solver/contact_dynamics/lane_solve.hpp"
 
 namespace granflow {
 
@@ -20,6 +20,7 @@ int exponent_class(double r) {
 }  // namespace
 
 void choose_focus(const ContactLanes& lanes, std::size_t k, FocusSet& out) {
+  out.is_packed = false;
   out.lanes.clear();
   out.contacts.clear();
   std::fill(out.per_exponent.begin(), out.per_exponent.end(), 0u);
@@ -49,18 +50,29 @@ void choose_focus(const ContactLanes& lanes, std::size_t k, FocusSet& out) {
   }
 }
 
-void sweep_focus(FocusSet& focus, ContactLanes& lanes, SolverVelocities& vel, int sweeps, double relax) {
+void sweep_focus(SimdLevel level, FocusSet& focus, ContactLanes& lanes, SolverVelocities& vel, int sweeps,
+                 double relax) {
   const std::size_t n = focus.lanes.size();
-  for (std::size_t q = 0; q < n; ++q) {
-    const std::uint32_t code = focus.lanes[q];
-    load_impulse(lanes.batch[code / kLanes], static_cast<int>(code % kLanes), focus.contacts[q]);
+  if (!focus.is_packed) {
+    focus.packed_set.hot = focus.contacts;
+    focus.packed_set.block_start.assign({0u, static_cast<std::uint32_t>(n)});
+    pack_lanes(focus.packed_set, vel, focus.packed, lanes.width);
+    focus.is_packed = true;
   }
-  CheckSums unused;
-  for (int s = 0; s < sweeps; ++s)
-    for (CdContact& c : focus.contacts) solve_contact<false>(c, vel, relax, unused);
+  const auto copy_impulse = [](const CdLanes& from, std::uint32_t a, CdLanes& to, std::uint32_t b) {
+    to.rn[b] = from.rn[a];
+    to.rtx[b] = from.rtx[a];
+    to.rty[b] = from.rty[a];
+    to.rtz[b] = from.rtz[a];
+  };
   for (std::size_t q = 0; q < n; ++q) {
-    const std::uint32_t code = focus.lanes[q];
-    store_impulse(lanes.batch[code / kLanes], static_cast<int>(code % kLanes), focus.contacts[q]);
+    const std::uint32_t code = focus.lanes[q], mine = focus.packed.slot[q];
+    copy_impulse(lanes.batch[code / kLanes], code % kLanes, focus.packed.batch[mine / kLanes], mine % kLanes);
+  }
+  for (int s = 0; s < sweeps; ++s) sweep_lanes(level, focus.packed, 0, vel, relax, false);
+  for (std::size_t q = 0; q < n; ++q) {
+    const std::uint32_t code = focus.lanes[q], mine = focus.packed.slot[q];
+    copy_impulse(focus.packed.batch[mine / kLanes], mine % kLanes, lanes.batch[code / kLanes], code % kLanes);
   }
 }
 

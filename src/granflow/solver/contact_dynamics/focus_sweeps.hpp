@@ -21,8 +21,14 @@
 // sweeps, and the loop stops only after one (converged or at the cap), so the verdict and
 // the result are those of a nonlinear Gauss–Seidel loop.
 //
-// The chosen contacts are copied into a compact list, so that a focus solve reads two
-// contiguous records rather than the fourteen cache lines of its batch.
+// The chosen contacts are packed into batches of their own by the schedule of
+// contact_lanes.hpp (a contact goes to the first group after every group holding an
+// earlier chosen contact of its grains), at the first focus sweep after a choice. So a
+// focus sweep is the vectorised sweep of lane_solve.hpp over those batches, and gives bit
+// for bit the contact-by-contact sweep in contact order. Solved one contact at a time
+// instead (until 2026-12-24), a focus solve cost about three vectorised ones, and focus
+// sweeps at 8 % made a step 6–14 % slower in time while saving 14–20 % of its sweeps
+// (docs/performance.md, "Focus sweeps vectorised").
 //
 // Determinism: the choice depends on the check's values and the contact order only, and
 // the focus sweeps run on one thread, so the iterates are the same on any thread count, at
@@ -31,6 +37,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "granflow/core/simd_level.hpp"
 #include "granflow/solver/contact_dynamics/contact_lanes.hpp"
 #include "granflow/solver/contact_dynamics/contact_set.hpp"
 
@@ -38,15 +45,22 @@ namespace granflow {
 
 struct FocusSet {
   std::vector<std::uint32_t> lanes;  // chosen lanes as batch * 8 + lane, in contact order
-  std::vector<CdContact> contacts;   // their contacts (impulses loaded at each focus sweep)
+  std::vector<CdContact> contacts;   // their contacts, as they were at the choice
+  // the chosen contacts as one block (hot = contacts) and packed into batches; made again
+  // at the first focus sweep after each choice
+  ContactSet packed_set;
+  ContactLanes packed;
+  bool is_packed = false;
   // scratch of the choice: contacts per binary exponent of DVDVRR (2047: inf and NaN)
   std::vector<std::uint32_t> per_exponent = std::vector<std::uint32_t>(2048);
 };
 
 // Chooses at most k contacts of `lanes`' blocks with residual > 0 (or NaN) by exponent, as above.
 void choose_focus(const ContactLanes& lanes, std::size_t k, FocusSet& out);
-// Solves the chosen contacts `sweeps` times over, in order, with relaxation ω = relax, and
+// Solves the chosen contacts `sweeps` times over, in order, with relaxation ω = relax, at
+// vector level `level` and the width of `lanes`, starting from the impulses in `lanes`, and
 // writes their impulses back into their lanes.
-void sweep_focus(FocusSet& focus, ContactLanes& lanes, SolverVelocities& vel, int sweeps, double relax);
+void sweep_focus(SimdLevel level, FocusSet& focus, ContactLanes& lanes, SolverVelocities& vel, int sweeps,
+                 double relax);
 
 }  // namespace granflow

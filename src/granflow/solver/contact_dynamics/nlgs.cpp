@@ -95,6 +95,7 @@ NlgsResult run_nlgs(ContactSet& set, ContactLanes& lanes, SolverVelocities& vel,
   double relax = s.relaxation;
   double last_error = std::numeric_limits<double>::infinity();
   focus.lanes.clear();  // chosen at the first check
+  focus.is_packed = false;
   bool focus_on = false;  // shared: set in the checking single, read by every thread after its barrier
   const auto focus_k = static_cast<std::size_t>(std::ceil(s.focus_fraction * static_cast<double>(set.size())));
 #pragma omp parallel num_threads(threads)
@@ -145,7 +146,7 @@ NlgsResult run_nlgs(ContactSet& set, ContactLanes& lanes, SolverVelocities& vel,
       // never after the last sweep: a capped step also ends on a full sweep
       if (focus_on && sweep < s.max_iterations) {
 #pragma omp single
-        sweep_focus(focus, lanes, vel, s.focus_sweeps, s.focus_relaxation);
+        sweep_focus(level, focus, lanes, vel, s.focus_sweeps, s.focus_relaxation);
       }
     }
   }
