@@ -7,7 +7,8 @@
 //   lanes (which depends on the packing width);
 // - a focus sweep is solve_contact on the chosen contacts in contact order, M times over:
 //   the same bits as that loop written out on a contact copy of each lane, at every vector
-//   level and both packing widths, and again on a second focus sweep of the same choice;
+//   level and both packing widths, again on a second focus sweep of the same choice, and
+//   after a new choice;
 // - on a settled heap they cut the sweeps of a step (the reason they exist), and whole runs
 //   with them agree bit for bit at every level (and so at both packing widths) and on 1 and
 //   2 threads.
@@ -55,6 +56,8 @@ ContactLanes random_lanes(std::uint64_t seed, std::size_t batches) {
   }
   for (std::size_t k = lanes.slot.size(); k > 1; --k)
     std::swap(lanes.slot[k - 1], lanes.slot[static_cast<std::size_t>(rng.next_u64() % k)]);
+  for (std::uint32_t k = 0; k < lanes.slot.size(); ++k)  // each lane names its contact, as pack_lanes makes it
+    lanes.batch[lanes.slot[k] / kLanes].contact[lanes.slot[k] % kLanes] = k;
   const auto set = [&lanes](std::uint32_t k, double r) {
     lanes.terms[lanes.slot[k] / kLanes].dvdvrr[lanes.slot[k] % kLanes] = r;
   };
@@ -123,7 +126,7 @@ TEST(CdFocusSweeps, ChoiceIsTheLargestResidualsByExponentClass) {
   EXPECT_LT(most, lanes.slot.size()) << "zeros and padding lanes are never chosen";
 }
 
-// Every third contact of `lanes` in contact order, with a stale impulse in each copy (a
+// Every third contact of `lanes` in contact order, with stale impulses in each copy (a
 // focus sweep starts from the lanes' impulses).
 FocusSet every_third(const ContactLanes& lanes) {
   FocusSet focus;
@@ -132,6 +135,7 @@ FocusSet every_third(const ContactLanes& lanes) {
     focus.lanes.push_back(code);
     focus.contacts.push_back(lane_contact(lanes.batch[code / kLanes], static_cast<int>(code % kLanes)));
     focus.contacts.back().rn = 1e3;
+    focus.contacts.back().rt = {1e3, -1e3, 1e3};
   }
   return focus;
 }
@@ -151,50 +155,71 @@ void solve_in_order(ContactLanes& lanes, SolverVelocities& vel, const std::vecto
     }
 }
 
+// The grain records and the batches of a focus sweep's result against the reference's.
+void expect_same(const SolverVelocities& vel, const SolverVelocities& ref_vel, const ContactLanes& lanes,
+                 const ContactLanes& ref_lanes) {
+  for (std::size_t g = 0; g < vel.g.size(); ++g)
+    ASSERT_EQ(std::memcmp(&vel.g[g], &ref_vel.g[g], sizeof(SolverGrain)), 0) << "grain " << g;
+  for (std::size_t b = 0; b < lanes.batch.size(); ++b)
+    ASSERT_EQ(std::memcmp(&lanes.batch[b], &ref_lanes.batch[b], sizeof(CdLanes)), 0) << "batch " << b;
+}
+
+// How many of the chosen contacts share a mobile grain with an earlier one.
+int shared_grains(const FocusSet& focus, const SolverVelocities& vel) {
+  std::vector<int> seen(vel.g.size(), 0);
+  int shared = 0;
+  for (const CdContact& c : focus.contacts) {
+    shared += seen[c.i]++ > 0 ? 1 : 0;
+    if (vel.g[c.j].im > 0.0) shared += seen[c.j]++ > 0 ? 1 : 0;
+  }
+  return shared;
+}
+
 TEST(CdFocusSweeps, AFocusSweepIsSolveContactOnTheChosenContactsInOrder) {
   const ContactDynamicsState st = settled_heap(CdOrder::Slabs);
   ASSERT_GT(st.lanes.batch.size(), 20u);
   for (const SimdLevel level : {SimdLevel::scalar, SimdLevel::avx2, SimdLevel::avx512}) {
-    if (!cpu_runs(level)) continue;
+    if (!cpu_runs(level)) {
+      std::printf("this CPU does not run the %s level: not compared\n", simd_name(level));
+      continue;
+    }
     for (const int width : {kLanes, kLanes / 2}) {
       SCOPED_TRACE(std::string(simd_name(level)) + " width " + std::to_string(width));
       ContactLanes lanes;
       pack_lanes(st.contacts, st.velocities, lanes, width);
       FocusSet focus = every_third(lanes);
-      const ContactLanes before = lanes;
-      SolverVelocities vel = st.velocities;
+      ASSERT_GT(shared_grains(focus, st.velocities), 10) << "the order of the chosen contacts matters";
+      ContactLanes ref_lanes = lanes;
+      SolverVelocities vel = st.velocities, ref_vel = st.velocities;
       sweep_focus(level, focus, lanes, vel, 3, 1.8);
-      // some chosen contacts share a mobile grain, so their order matters
-      std::vector<int> seen(vel.g.size(), 0);
-      int shared = 0;
-      for (const CdContact& c : focus.contacts) {
-        shared += seen[c.i]++ > 0 ? 1 : 0;
-        if (st.velocities.g[c.j].im > 0.0) shared += seen[c.j]++ > 0 ? 1 : 0;
-      }
-      ASSERT_GT(shared, 10);
-
-      ContactLanes ref_lanes = before;
-      SolverVelocities ref_vel = st.velocities;
       solve_in_order(ref_lanes, ref_vel, focus.lanes, 3, 1.8);
+      expect_same(vel, ref_vel, lanes, ref_lanes);
       bool moved = false;
-      for (std::size_t g = 0; g < vel.g.size(); ++g) {
-        ASSERT_EQ(std::memcmp(&vel.g[g], &ref_vel.g[g], sizeof(SolverGrain)), 0) << "grain " << g;
+      for (std::size_t g = 0; g < vel.g.size(); ++g)
         moved = moved || std::memcmp(&vel.g[g], &st.velocities.g[g], sizeof(SolverGrain)) != 0;
-      }
-      for (std::size_t b = 0; b < lanes.batch.size(); ++b)
-        ASSERT_EQ(std::memcmp(&lanes.batch[b], &ref_lanes.batch[b], sizeof(CdLanes)), 0) << "batch " << b;
       EXPECT_TRUE(moved) << "the sweep had work to do";
 
-      // a second focus sweep on the same choice reuses the packing and starts from the
-      // lanes' impulses as they are now
-      lanes.batch[focus.lanes[0] / kLanes].rn[focus.lanes[0] % kLanes] = 0.0;
-      SolverVelocities again = vel;
-      sweep_focus(level, focus, lanes, again, 1, 1.0);
-      CdLanes& b0 = ref_lanes.batch[focus.lanes[0] / kLanes];
-      b0.rn[focus.lanes[0] % kLanes] = 0.0;
+      // A second focus sweep of the same choice reuses the packing and starts from the
+      // lanes' impulses as they are now: one closed contact's impulse is zeroed first.
+      const auto closed = std::find_if(focus.lanes.begin(), focus.lanes.end(), [&](std::uint32_t code) {
+        return lanes.batch[code / kLanes].rn[code % kLanes] > 0.0;
+      });
+      ASSERT_NE(closed, focus.lanes.end());
+      for (ContactLanes* l : {&lanes, &ref_lanes})
+        store_impulse(l->batch[*closed / kLanes], static_cast<int>(*closed % kLanes), CdContact{});
+      sweep_focus(level, focus, lanes, vel, 1, 1.0);
       solve_in_order(ref_lanes, ref_vel, focus.lanes, 1, 1.0);
-      for (std::size_t g = 0; g < again.g.size(); ++g)
-        ASSERT_EQ(std::memcmp(&again.g[g], &ref_vel.g[g], sizeof(SolverGrain)), 0) << "second sweep, grain " << g;
+      expect_same(vel, ref_vel, lanes, ref_lanes);
+
+      // A new choice (every third contact from the second) is packed again.
+      for (std::uint32_t k = 0; k < lanes.slot.size(); ++k)
+        lanes.terms[lanes.slot[k] / kLanes].dvdvrr[lanes.slot[k] % kLanes] = k % 3 == 1 ? 1.0 : 0.0;
+      choose_focus(lanes, lanes.slot.size(), focus);
+      ASSERT_EQ(focus.lanes.size(), (lanes.slot.size() + 1) / 3);
+      EXPECT_EQ(focus.lanes.front(), lanes.slot[1]);
+      sweep_focus(level, focus, lanes, vel, 2, 1.8);
+      solve_in_order(ref_lanes, ref_vel, focus.lanes, 2, 1.8);
+      expect_same(vel, ref_vel, lanes, ref_lanes);
     }
   }
 }

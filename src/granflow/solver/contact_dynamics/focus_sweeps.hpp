@@ -26,9 +26,10 @@
 // earlier chosen contact of its grains), at the first focus sweep after a choice. So a
 // focus sweep is the vectorised sweep of lane_solve.hpp over those batches, and gives bit
 // for bit the contact-by-contact sweep in contact order. Solved one contact at a time
-// instead (until 2026-12-24), a focus solve cost about three vectorised ones, and focus
-// sweeps at 8 % made a step 6–14 % slower in time while saving 14–20 % of its sweeps
-// (docs/performance.md, "Focus sweeps vectorised").
+// (until 2026-12-24), focus sweeps at 8 % made the reference case's run 8.7–10.5 % slower
+// while saving 14 % of its sweeps; vectorised, and with the branch-free choice of
+// focus_sweeps.cpp, the run takes the time of plain sweeps (docs/performance.md, "Focus
+// sweeps vectorised, and their choice without branches").
 //
 // Determinism: the choice depends on the check's values and the contact order only, and
 // the focus sweeps run on one thread, so the iterates are the same on any thread count, at
@@ -43,6 +44,8 @@
 
 namespace granflow {
 
+constexpr unsigned kClasses = 2049;  // of the focus choice: a zero residual, then 2 048 exponents
+
 struct FocusSet {
   std::vector<std::uint32_t> lanes;  // chosen lanes as batch * 8 + lane, in contact order
   std::vector<CdContact> contacts;   // their contacts, as they were at the choice
@@ -51,11 +54,14 @@ struct FocusSet {
   ContactSet packed_set;
   ContactLanes packed;
   bool is_packed = false;
-  // scratch of the choice: contacts per binary exponent of DVDVRR (2047: inf and NaN)
-  std::vector<std::uint32_t> per_exponent = std::vector<std::uint32_t>(2048);
+  // scratch of the choice: contacts per class of DVDVRR, 1 + its biased binary exponent
+  // (2048: inf and NaN; 0: a zero residual or a lane without a contact)
+  std::vector<std::uint32_t> per_class = std::vector<std::uint32_t>(kClasses);
+  std::vector<std::uint64_t> marked;  // scratch of the choice: bit c for contact c of a chosen class
 };
 
 // Chooses at most k contacts of `lanes`' blocks with residual > 0 (or NaN) by exponent, as above.
+// Each active lane's `contact` is its contact's index, and `slot` the inverse (pack_lanes).
 void choose_focus(const ContactLanes& lanes, std::size_t k, FocusSet& out);
 // Solves the chosen contacts `sweeps` times over, in order, with relaxation ω = relax, at
 // vector level `level` and the width of `lanes`, starting from the impulses in `lanes`, and
