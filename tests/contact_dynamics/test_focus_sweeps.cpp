@@ -56,8 +56,12 @@ ContactLanes random_lanes(std::uint64_t seed, std::size_t batches) {
   }
   for (std::size_t k = lanes.slot.size(); k > 1; --k)
     std::swap(lanes.slot[k - 1], lanes.slot[static_cast<std::size_t>(rng.next_u64() % k)]);
-  for (std::uint32_t k = 0; k < lanes.slot.size(); ++k)  // each lane names its contact, as pack_lanes makes it
+  // each lane names its contact and a padding lane lane 0's, as pack_lanes makes them
+  for (std::uint32_t k = 0; k < lanes.slot.size(); ++k)
     lanes.batch[lanes.slot[k] / kLanes].contact[lanes.slot[k] % kLanes] = k;
+  for (CdLanes& b : lanes.batch)
+    for (int l = 1; l < kLanes; ++l)
+      if (((b.active >> l) & 1u) == 0) b.contact[l] = b.contact[0];
   const auto set = [&lanes](std::uint32_t k, double r) {
     lanes.terms[lanes.slot[k] / kLanes].dvdvrr[lanes.slot[k] % kLanes] = r;
   };

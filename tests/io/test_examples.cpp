@@ -41,6 +41,10 @@ TEST(Examples, TheContactDynamicsReferenceCaseIsIssue5s) {
   EXPECT_EQ(s.contact_dynamics.dt, 1e-3);
   EXPECT_EQ(s.contact_dynamics.tolerance, 1.666e-4);
   EXPECT_EQ(s.contact_dynamics.norm, CdNorm::Quad);
+  // the fastest loop measured on it (docs/performance.md, "Focus sweeps vectorised, ...")
+  EXPECT_EQ(s.contact_dynamics.order, CdOrder::Slabs);
+  EXPECT_EQ(s.contact_dynamics.relaxation, 1.8);
+  EXPECT_EQ(s.contact_dynamics.focus_fraction, 0.08);
 }
 
 }  // namespace

@@ -12,12 +12,15 @@
 // with the largest DVDVRR of that checking sweep are chosen, by binary exponent: every
 // contact whose DVDVRR has an exponent of at least e*, the smallest e* for which they are
 // no more than K (if the top exponent alone has more than K, its first K in contact order).
-// Whole exponent classes keep the choice a counting pass and a selecting pass in contact
-// order, with no sort; the class that would overflow K is left out whole, so fewer than K
-// may be chosen (as few as the top class). After each following full sweep, except the
-// last one a step may take, the chosen contacts are solved M more times in contact order
-// by the projected step of local_solve.hpp at their own relaxation ω_f, on the same
-// velocities, so the fixed points are those of the plain sweep. The check is still on full
+// Whole exponent classes keep the choice a counting pass and a marking pass over the lanes,
+// then the marks taken in contact order, with no sort; the class that would overflow K is
+// left out whole, so fewer than K may be chosen (as few as the top class). Right after
+// that check (so once every check_every sweeps), unless it is the last sweep a step may
+// take, the chosen contacts are solved M more times in contact order by the projected step
+// of local_solve.hpp at their own relaxation ω_f, on the same velocities, so the fixed
+// points are those of the plain sweep. (After every full sweep instead, with the choice of
+// the last check, was tried on 2026-12-24 and lengthens the tail: docs/performance.md,
+// "Focus sweeps vectorised, and their choice without branches".) The check is still on full
 // sweeps, and the loop stops only after one (converged or at the cap), so the verdict and
 // the result are those of a nonlinear Gauss–Seidel loop.
 //

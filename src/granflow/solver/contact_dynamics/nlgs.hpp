@@ -37,7 +37,7 @@ void apply_impulses(const ContactSet& set, SolverVelocities& vel);
 // vector level `level`: any level gives the same bits), the serial group contact by contact
 // in `set`; lanes, set's serial group and vel hold the impulses and velocities v^{n+1} after.
 // The blocks' impulses in set.hot stay those before the sweeps until unpack_impulses.
-// With s.focus_fraction > 0, the focus sweeps (focus_sweeps.hpp) follow each full sweep
+// With s.focus_fraction > 0, the focus sweeps (focus_sweeps.hpp) follow each checking sweep
 // from the first check on; `focus` is their scratch.
 NlgsResult run_nlgs(ContactSet& set, ContactLanes& lanes, SolverVelocities& vel, const ContactDynamicsSettings& s,
                     std::uint64_t step_seed, SimdLevel level, FocusSet& focus);
