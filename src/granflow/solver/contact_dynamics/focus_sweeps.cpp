@@ -47,7 +47,7 @@ void choose_focus(const ContactLanes& lanes, std::size_t k, FocusSet& out) {
   out.contacts.clear();
   std::fill(out.per_class.begin(), out.per_class.end(), 0u);
   for_each_class(lanes, [&out](unsigned c, std::uint32_t) { ++out.per_class[c]; });
-  // the smallest class whose contacts and those above are no more than k (0: none chosen)
+  // the smallest class whose contacts and those above are no more than k (kClasses: none)
   unsigned lowest = kClasses;
   std::size_t taken = 0;
   for (unsigned c = kClasses - 1; c >= 1; --c) {
