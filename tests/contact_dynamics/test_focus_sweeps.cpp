@@ -112,11 +112,11 @@ TEST(CdFocusSweeps, ChoiceIsTheLargestResidualsByExponentClass) {
     choose_focus(lanes, k, focus);
     EXPECT_EQ(focus.lanes, brute_force_choice(lanes, k));
     EXPECT_LE(focus.lanes.size(), k);
-    ASSERT_EQ(focus.contacts.size(), focus.lanes.size());
+    ASSERT_EQ(focus.chosen.hot.size(), focus.lanes.size());
     for (std::size_t q = 0; q < focus.lanes.size(); ++q) {
       const CdLanes& b = lanes.batch[focus.lanes[q] / kLanes];
-      EXPECT_EQ(focus.contacts[q].rn, b.rn[focus.lanes[q] % kLanes]);
-      EXPECT_EQ(focus.contacts[q].rn, static_cast<double>(focus.lanes[q])) << "the lane's own contact";
+      EXPECT_EQ(focus.chosen.hot[q].rn, b.rn[focus.lanes[q] % kLanes]);
+      EXPECT_EQ(focus.chosen.hot[q].rn, static_cast<double>(focus.lanes[q])) << "the lane's own contact";
     }
     most = std::max(most, focus.lanes.size());
   }
@@ -137,9 +137,9 @@ FocusSet every_third(const ContactLanes& lanes) {
   for (std::size_t k = 0; k < lanes.slot.size(); k += 3) {
     const std::uint32_t code = lanes.slot[k];
     focus.lanes.push_back(code);
-    focus.contacts.push_back(lane_contact(lanes.batch[code / kLanes], static_cast<int>(code % kLanes)));
-    focus.contacts.back().rn = 1e3;
-    focus.contacts.back().rt = {1e3, -1e3, 1e3};
+    focus.chosen.hot.push_back(lane_contact(lanes.batch[code / kLanes], static_cast<int>(code % kLanes)));
+    focus.chosen.hot.back().rn = 1e3;
+    focus.chosen.hot.back().rt = {1e3, -1e3, 1e3};
   }
   return focus;
 }
@@ -172,7 +172,7 @@ void expect_same(const SolverVelocities& vel, const SolverVelocities& ref_vel, c
 int shared_grains(const FocusSet& focus, const SolverVelocities& vel) {
   std::vector<int> seen(vel.g.size(), 0);
   int shared = 0;
-  for (const CdContact& c : focus.contacts) {
+  for (const CdContact& c : focus.chosen.hot) {
     shared += seen[c.i]++ > 0 ? 1 : 0;
     if (vel.g[c.j].im > 0.0) shared += seen[c.j]++ > 0 ? 1 : 0;
   }

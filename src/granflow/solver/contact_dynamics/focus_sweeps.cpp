@@ -44,7 +44,7 @@ void for_each_class(const ContactLanes& lanes, F f) {
 void choose_focus(const ContactLanes& lanes, std::size_t k, FocusSet& out) {
   out.is_packed = false;
   out.lanes.clear();
-  out.contacts.clear();
+  out.chosen.hot.clear();
   std::fill(out.per_class.begin(), out.per_class.end(), 0u);
   for_each_class(lanes, [&out](unsigned c, std::uint32_t) { ++out.per_class[c]; });
   // the smallest class whose contacts and those above are no more than k (kClasses: none)
@@ -68,7 +68,7 @@ void choose_focus(const ContactLanes& lanes, std::size_t k, FocusSet& out) {
     for (std::uint64_t bits = out.marked[w]; bits != 0 && out.lanes.size() < k; bits &= bits - 1) {
       const std::uint32_t code = lanes.slot[64 * w + static_cast<std::size_t>(std::countr_zero(bits))];
       out.lanes.push_back(code);
-      out.contacts.push_back(lane_contact(lanes.batch[code / kLanes], static_cast<int>(code % kLanes)));
+      out.chosen.hot.push_back(lane_contact(lanes.batch[code / kLanes], static_cast<int>(code % kLanes)));
     }
 }
 
@@ -76,9 +76,8 @@ void sweep_focus(SimdLevel level, FocusSet& focus, ContactLanes& lanes, SolverVe
                  double relax) {
   const std::size_t n = focus.lanes.size();
   if (!focus.is_packed) {
-    focus.packed_set.hot = focus.contacts;
-    focus.packed_set.block_start.assign({0u, static_cast<std::uint32_t>(n)});
-    pack_lanes(focus.packed_set, vel, focus.packed, lanes.width);
+    focus.chosen.block_start.assign({0u, static_cast<std::uint32_t>(n)});
+    pack_lanes(focus.chosen, vel, focus.packed, lanes.width);
     focus.is_packed = true;
   }
   assert(focus.packed.slot.size() == n && focus.packed.width == lanes.width);

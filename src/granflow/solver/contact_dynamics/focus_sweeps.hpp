@@ -51,10 +51,10 @@ constexpr unsigned kClasses = 2049;  // of the focus choice: a zero residual, th
 
 struct FocusSet {
   std::vector<std::uint32_t> lanes;  // chosen lanes as batch * 8 + lane, in contact order
-  std::vector<CdContact> contacts;   // their contacts, as they were at the choice
-  // the chosen contacts as one block (hot = contacts) and packed into batches; made again
-  // at the first focus sweep after each choice
-  ContactSet packed_set;
+  // their contacts as they were at the choice, in contact order (chosen.hot), one block of
+  // its own for pack_lanes; and that block packed into batches, at the first focus sweep
+  // after each choice
+  ContactSet chosen;
   ContactLanes packed;
   bool is_packed = false;
   // scratch of the choice: contacts per class of DVDVRR, 1 + its biased binary exponent

@@ -95,7 +95,6 @@ NlgsResult run_nlgs(ContactSet& set, ContactLanes& lanes, SolverVelocities& vel,
   double relax = s.relaxation;
   double last_error = std::numeric_limits<double>::infinity();
   focus.lanes.clear();  // chosen at the first check
-  focus.is_packed = false;
   bool focus_on = false;  // shared: set in the checking single, read by every thread after its barrier
   const auto focus_k = static_cast<std::size_t>(std::ceil(s.focus_fraction * static_cast<double>(set.size())));
 #pragma omp parallel num_threads(threads)
