@@ -6,7 +6,7 @@ Usage: plot_results.py [-o OUT_DIR] RESULT_DIR [RESULT_DIR ...]
 Each RESULT_DIR holds profiles/{measure.json, profile_z.csv, profile_yz.csv, wall_z.csv}
 and, after `granflow analyze`, summary.json, profiles/kappa_z.csv and profiles/psi_z.csv.
 Several directories go on one figure, one curve each, labelled from measure.json (theta,
-mu_pw, M~). Zones are shaded and the fits drawn for the first directory. Error bars come
+mu_pw, M~; and L_x, W or N where only those tell two runs apart). Zones are shaded and the fits drawn for the first directory. Error bars come
 from the *_err columns. Missing optional files just leave their figure out.
 """
 import argparse
@@ -85,6 +85,31 @@ def run_label(m, root):
     if m.get("unsteady"):
         parts.append("unsteady")
     return ", ".join(parts) if parts else os.path.basename(os.path.normpath(root))
+
+
+# measure.json keys that tell apart runs of the same theta, mu_pw and M~ (a quick run and
+# the same case at the paper's size, say), with how they are shown.
+TELLING_KEYS = (("lx", r"$L_x=%g$"), ("width", r"$W=%g$"), ("n_grains", r"$N=%g$"))
+
+
+def tell_apart(runs):
+    """Adds to labels that coincide the measure.json values that differ among those runs, or
+    the directory's path when none does, so that no two curves share a legend entry."""
+    groups = {}
+    for r in runs:
+        groups.setdefault(r.label, []).append(r)
+    for same in groups.values():
+        if len(same) < 2:
+            continue
+        extra = [[] for _ in same]
+        for key, shown in TELLING_KEYS:
+            values = [r.measure.get(key) for r in same]
+            if len(set(map(repr, values))) > 1:
+                for e, v in zip(extra, values):
+                    if v is not None:
+                        e.append(shown % v)
+        for r, e in zip(same, extra):
+            r.label += ", " + (", ".join(e) if e else os.path.normpath(r.root))
 
 
 def value(q):
@@ -286,6 +311,7 @@ def main(argv):
     p.add_argument("-o", "--out", default=None)
     a = p.parse_args(argv)
     runs = [Run(d) for d in a.dirs]
+    tell_apart(runs)
     if all(r.z is None for r in runs):
         print("plot: no profiles/profile_z.csv in %s" % ", ".join(a.dirs), file=sys.stderr)
         return 2

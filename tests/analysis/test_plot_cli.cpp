@@ -39,6 +39,32 @@ TEST(PlotCli, WritesTheFigures) {
   EXPECT_FALSE(test::fs::exists(out.string() + ".partial"));
 }
 
+// Two runs of the same θ and μ_pw (a quick run and the same chute at the paper's size) get
+// legend labels that tell them apart, by the measure.json value that differs: matplotlib
+// writes each text of an SVG as a comment beside its glyphs.
+TEST(PlotCli, RunsOfTheSameCaseGetDistinctLabels) {
+  if (!have_matplotlib()) GTEST_SKIP() << "python3-matplotlib is not installed";
+  const auto a = test::fixture_copy("analysis_chute", "plot_same_a");
+  const auto b = test::fixture_copy("analysis_chute", "plot_same_b");
+  const auto measure = b / "profiles" / "measure.json";
+  std::ifstream in(measure);
+  std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.close();
+  const std::string from = "\"lx\": 20.0";
+  const auto at = json.find(from);
+  ASSERT_NE(at, std::string::npos);
+  json.replace(at, from.size(), "\"lx\": 50.0");
+  std::ofstream(measure) << json;
+  const auto out = a.parent_path() / "figures";
+  test::fs::remove_all(out);
+  const auto r = test::run_granflow("plot " + a.string() + " " + b.string() + " -o " + out.string(), a / "plot.txt");
+  ASSERT_EQ(r.code, 0) << r.output;
+  std::ifstream svg(out / "vx_z.svg");
+  const std::string text((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("$L_x=20$ -->"), std::string::npos);
+  EXPECT_NE(text.find("$L_x=50$ -->"), std::string::npos);
+}
+
 // A damaged profile is named by its file and line before anything is drawn, and the
 // figures already there stay as they were (no script runs: matplotlib is not needed).
 TEST(PlotCli, DamagedProfileIsRejectedAndLeavesTheFigures) {
