@@ -6,8 +6,9 @@ Usage: plot_results.py [-o OUT_DIR] RESULT_DIR [RESULT_DIR ...]
 Each RESULT_DIR holds profiles/{measure.json, profile_z.csv, profile_yz.csv, wall_z.csv}
 and, after `granflow analyze`, summary.json, profiles/kappa_z.csv and profiles/psi_z.csv.
 Several directories go on one figure, one curve each, labelled from measure.json (theta,
-mu_pw, M~; and L_x, W or N where only those tell two runs apart). Zones are shaded and the fits drawn for the first directory. Error bars come
-from the *_err columns. Missing optional files just leave their figure out.
+mu_pw, M~; and L_x, W or N where only those tell two runs apart). Zones are shaded and the
+fits drawn for the first directory. Error bars come from the *_err columns. Missing
+optional files just leave their figure out.
 """
 import argparse
 import json

@@ -6,6 +6,8 @@
 #include <sstream>
 #include <string>
 
+#include <gtest/gtest.h>
+
 namespace granflow::test {
 
 namespace fs = std::filesystem;
@@ -19,6 +21,23 @@ inline fs::path fixture_copy(const std::string& fixture, const std::string& tag)
   return dst;
 }
 
+// The whole of a text file ("" when it cannot be read).
+inline std::string read_text(const fs::path& file) {
+  std::ifstream in(file);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Replaces the first occurrence of `from` in `file` by `to` (a fixture's value changed).
+inline void replace_in(const fs::path& file, const std::string& from, const std::string& to) {
+  std::string text = read_text(file);
+  const std::size_t at = text.find(from);
+  ASSERT_NE(at, std::string::npos) << from << " not in " << file;
+  text.replace(at, from.size(), to);
+  std::ofstream(file) << text;
+}
+
 struct Result {
   int code = -1;
   std::string output;  // stdout and stderr
@@ -27,10 +46,7 @@ struct Result {
 inline Result run_granflow(const std::string& args, const fs::path& log) {
   const std::string cmd = std::string(GRANFLOW_BINARY) + " " + args + " > '" + log.string() + "' 2>&1";
   const int status = std::system(cmd.c_str());
-  std::ifstream in(log);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_text(log)};
 }
 
 }  // namespace granflow::test

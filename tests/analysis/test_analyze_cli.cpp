@@ -17,6 +17,7 @@ namespace {
 
 using nlohmann::json;
 using test::fixture_copy;
+using test::replace_in;
 using test::run_granflow;
 
 json summary_of(const test::fs::path& dir) { return json::parse(std::ifstream(dir / "summary.json")); }
@@ -94,16 +95,6 @@ TEST(AnalyzeCli, BadGeometryInMeasureJson) {
   const auto r = run_granflow("analyze " + dir.string(), dir / "log.txt");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("measure.json: geometry"), std::string::npos) << r.output;
-}
-
-// Replaces the first occurrence of `from` in `file` by `to`.
-void replace_in(const test::fs::path& file, const std::string& from, const std::string& to) {
-  std::ifstream in(file);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::size_t at = text.find(from);
-  ASSERT_NE(at, std::string::npos) << from << " not in " << file;
-  text.replace(at, from.size(), to);
-  std::ofstream(file) << text;
 }
 
 TEST(AnalyzeCli, NonFiniteProfileCellIsRejectedNamingTheLine) {

@@ -4,7 +4,6 @@
 
 #include <cstdlib>
 #include <fstream>
-#include <iterator>
 #include <string>
 
 #include "cli_support.hpp"
@@ -46,21 +45,12 @@ TEST(PlotCli, RunsOfTheSameCaseGetDistinctLabels) {
   if (!have_matplotlib()) GTEST_SKIP() << "python3-matplotlib is not installed";
   const auto a = test::fixture_copy("analysis_chute", "plot_same_a");
   const auto b = test::fixture_copy("analysis_chute", "plot_same_b");
-  const auto measure = b / "profiles" / "measure.json";
-  std::ifstream in(measure);
-  std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  in.close();
-  const std::string from = "\"lx\": 20.0";
-  const auto at = json.find(from);
-  ASSERT_NE(at, std::string::npos);
-  json.replace(at, from.size(), "\"lx\": 50.0");
-  std::ofstream(measure) << json;
+  test::replace_in(b / "profiles" / "measure.json", "\"lx\": 20.0", "\"lx\": 50.0");
   const auto out = a.parent_path() / "figures";
   test::fs::remove_all(out);
   const auto r = test::run_granflow("plot " + a.string() + " " + b.string() + " -o " + out.string(), a / "plot.txt");
   ASSERT_EQ(r.code, 0) << r.output;
-  std::ifstream svg(out / "vx_z.svg");
-  const std::string text((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());
+  const std::string text = test::read_text(out / "vx_z.svg");
   EXPECT_NE(text.find("$L_x=20$ -->"), std::string::npos);
   EXPECT_NE(text.find("$L_x=50$ -->"), std::string::npos);
 }
@@ -76,9 +66,7 @@ TEST(PlotCli, DamagedProfileIsRejectedAndLeavesTheFigures) {
   const auto r = test::run_granflow("plot " + a.string() + " -o " + out.string(), a / "plot.txt");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("profile_z.csv:9: column 'vx': '0.1x3' is not a number"), std::string::npos) << r.output;
-  std::ifstream in(out / "vx_z.png");
-  const std::string kept((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_EQ(kept, "an earlier figure");
+  EXPECT_EQ(test::read_text(out / "vx_z.png"), "an earlier figure");
   EXPECT_EQ(std::distance(test::fs::directory_iterator(out), test::fs::directory_iterator()), 1);
 }
 
