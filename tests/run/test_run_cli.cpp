@@ -3,11 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <chrono>
+#include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include <fmt/format.h>
 
@@ -236,6 +239,37 @@ TEST(RunCli, FreshRunRemovesAnEarlierRunsProducts) {
   EXPECT_EQ(slurp(out / "notes.txt"), "the user's");
   EXPECT_EQ(slurp(out / "snapshots" / "camera.pvsm"), "the user's");
   EXPECT_TRUE(fs::exists(out / "checkpoint.gfc"));
+}
+
+// Starts `granflow run` on `toml` in the background, its output into `log`, and waits up to
+// a minute for `text` to appear there; then stops it. True if the text appeared.
+bool appears_while_running(const fs::path& toml, const fs::path& log, const std::string& text) {
+  const fs::path pid_file = log.parent_path() / "pid.txt";
+  const std::string cmd = fmt::format("{} run {} > {} 2>&1 & echo $! > {}", GRANFLOW_BINARY, toml.string(),
+                                      log.string(), pid_file.string());
+  if (std::system(cmd.c_str()) != 0) return false;
+  bool seen = false;
+  for (int k = 0; k < 600 && !seen; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    seen = slurp(log).find(text) != std::string::npos;
+  }
+  const std::string pid = slurp(pid_file);
+  std::system(fmt::format("kill -9 {} 2>/dev/null", pid.substr(0, pid.find('\n'))).c_str());
+  return seen;
+}
+
+// A run's messages reach a log file as they are printed, not when the run ends (the first
+// paper chute's log stayed empty for hours), and lines come every progress_interval
+// seconds even far from a tenth of the run.
+TEST(RunCli, LogFileShowsTheRunWhileItGoes) {
+  const fs::path dir = scratch("live_log");
+  write(dir / "quiet.toml", config(dir / "quiet", 1.0e4));  // progress = "none"
+  EXPECT_TRUE(appears_while_running(dir / "quiet.toml", dir / "quiet.log", "collision time t_c"))
+      << slurp(dir / "quiet.log");
+  std::string lines = config(dir / "lines", 1.0e4);
+  lines.replace(lines.find("progress = \"none\""), 17, "progress = \"lines\"\nprogress_interval = 0.2");
+  write(dir / "lines.toml", lines);
+  EXPECT_TRUE(appears_while_running(dir / "lines.toml", dir / "lines.log", "  0%  step ")) << slurp(dir / "lines.log");
 }
 
 }  // namespace

@@ -388,6 +388,8 @@ const std::vector<Section>& schema() {
               [](auto& s) -> auto& { return s.output.checkpoint_interval; }),
         field("progress", "\"auto\", \"bar\", \"lines\" or \"none\"",
               [](auto& s) -> auto& { return s.output.progress; }),
+        field("progress_interval", "progress lines at least this often, wall-clock seconds (0: at tenths only)",
+              [](auto& s) -> auto& { return s.output.progress_interval; }),
         field("dump_format", "snapshots: \"vtu\", \"lammps\" (text dump) or \"both\"",
               [](auto& s) -> auto& { return s.output.dump_format; }),
         field("dump_columns", "LAMMPS dump columns: \"state\" or \"forces\" (state + forces, torques)",

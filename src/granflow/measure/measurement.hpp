@@ -53,6 +53,8 @@ class Measurement {
   // Averaging has begun: at the SFD time, or unsteady at unsteady_averaging_start.
   bool averaging() const { return sfd_reached() || unsteady_; }
   bool unsteady() const { return unsteady_; }
+  // The step the averaging ends at (the run's last); meaningful once averaging() is true.
+  std::uint64_t end_step() const { return end_step_; }
   // Averaging has begun and taken at least one sample: there are profiles to write.
   bool has_profiles() const { return averaging() && samples() > 0; }
   double averaging_start() const { return sfd_reached() ? sfd_time() : unsteady_start_time_; }

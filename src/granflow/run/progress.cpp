@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <string>
+#include <utility>
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -15,14 +16,22 @@ std::string format_duration(double seconds) {
   return fmt::format("{}s", s);
 }
 
-Progress::Progress(ProgressMode mode, std::uint64_t first_step, std::uint64_t last_step, std::ostream& lines_out)
-    : mode_(mode), first_(first_step), last_(last_step), out_(lines_out) {
+Progress::Progress(ProgressMode mode, std::uint64_t first_step, std::uint64_t last_step, std::ostream& lines_out,
+                   double line_interval, Clock::time_point start)
+    : mode_(mode), first_(first_step), last_(last_step), out_(lines_out), line_interval_(line_interval), start_(start) {
   if (mode_ == ProgressMode::automatic) mode_ = ::isatty(fileno(stderr)) ? ProgressMode::bar : ProgressMode::lines;
 }
 
-void Progress::update(std::uint64_t step, double time) {
+void Progress::set_end(std::uint64_t last_step) { last_ = last_step; }
+
+void Progress::set_stage(std::string stage) { stage_ = std::move(stage); }
+
+double Progress::fraction(std::uint64_t step) const {
+  return static_cast<double>(step - first_) / static_cast<double>(last_ - first_);
+}
+
+void Progress::update(std::uint64_t step, double time, Clock::time_point now) {
   if (mode_ == ProgressMode::none || last_ <= first_) return;
-  const auto now = Clock::now();
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   if (mode_ == ProgressMode::bar) {
     if (now - last_draw_ < std::chrono::milliseconds(250)) return;
@@ -30,11 +39,12 @@ void Progress::update(std::uint64_t step, double time) {
     draw_bar(step, time, elapsed);
     return;
   }
-  const double fraction = static_cast<double>(step - first_) / static_cast<double>(last_ - first_);
-  if (fraction * 10.0 >= next_tenth_) {
-    next_tenth_ = static_cast<int>(fraction * 10.0) + 1;
-    print_line(step, time, elapsed);
-  }
+  const bool tenth = fraction(step) * 10.0 >= next_tenth_;
+  const bool due = line_interval_ > 0.0 && std::chrono::duration<double>(now - last_line_).count() >= line_interval_;
+  if (!tenth && !due) return;
+  next_tenth_ = static_cast<int>(fraction(step) * 10.0) + 1;
+  last_line_ = now;
+  print_line(step, time, elapsed);
 }
 
 void Progress::finish(std::uint64_t step, double time) {
@@ -47,23 +57,23 @@ void Progress::finish(std::uint64_t step, double time) {
 }
 
 void Progress::draw_bar(std::uint64_t step, double time, double elapsed) {
-  const double fraction = static_cast<double>(step - first_) / static_cast<double>(last_ - first_);
+  const double f = fraction(step);
   const int width = 30;
-  const int filled = static_cast<int>(fraction * width);
-  const double eta = fraction > 0.0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
+  const int filled = static_cast<int>(f * width);
+  const double eta = f > 0.0 ? elapsed * (1.0 - f) / f : 0.0;
   const std::string bar = std::string(static_cast<std::size_t>(filled), '#') +
                           std::string(static_cast<std::size_t>(width - filled), '.');
-  std::fprintf(stderr, "\r[%s] %5.1f%%  step %llu/%llu  t = %.4g  ETA %s   ", bar.c_str(), 100.0 * fraction,
+  std::fprintf(stderr, "\r[%s] %5.1f%%  step %llu/%llu  t = %.4g  ETA %s  %s   ", bar.c_str(), 100.0 * f,
                static_cast<unsigned long long>(step), static_cast<unsigned long long>(last_), time,
-               format_duration(eta).c_str());
+               format_duration(eta).c_str(), stage_.c_str());
   std::fflush(stderr);
 }
 
 void Progress::print_line(std::uint64_t step, double time, double elapsed) {
-  const double fraction = static_cast<double>(step - first_) / static_cast<double>(last_ - first_);
-  const double eta = fraction > 0.0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
-  out_ << fmt::format("  {:3.0f}%  step {}/{}  t = {:.4g}  elapsed {}  ETA {}\n", 100.0 * fraction, step, last_,
-                      time, format_duration(elapsed), format_duration(eta))
+  const double f = fraction(step);
+  const double eta = f > 0.0 ? elapsed * (1.0 - f) / f : 0.0;
+  out_ << fmt::format("  {:3.0f}%  step {}/{}  t = {:.4g}  elapsed {}  ETA {}{}{}\n", 100.0 * f, step, last_, time,
+                      format_duration(elapsed), format_duration(eta), stage_.empty() ? "" : "  ", stage_)
        << std::flush;
 }
 

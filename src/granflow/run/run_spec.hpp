@@ -34,6 +34,7 @@ struct OutputSpec {
   double snapshot_interval = 1.0;    // VTU snapshot every this much time (0: none)
   double checkpoint_interval = 5.0;  // checkpoint every this much time (0: only at the end)
   ProgressMode progress = ProgressMode::automatic;  // bar on a terminal, lines otherwise
+  double progress_interval = 300.0;  // lines: one at least this often, wall-clock seconds (0: at tenths only)
   DumpFormat dump_format = DumpFormat::vtu;         // format of the snapshots
   DumpColumns dump_columns = DumpColumns::state;    // columns of a LAMMPS-style dump
 };

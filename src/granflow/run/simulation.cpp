@@ -130,6 +130,17 @@ class RunOutputs {
     stepper_.save(full);
     return full;
   }
+  // What the run waits for, for the progress report: its last step (the averaging's end,
+  // once it has begun, else `planned`) and the measurement's stage ("" without one).
+  std::uint64_t planned_end(std::uint64_t planned) const {
+    return measure_ && measure_->averaging() ? std::min(planned, measure_->end_step()) : planned;
+  }
+  std::string measurement_stage() const {
+    if (!measure_) return "";
+    if (!measure_->averaging()) return "no steady state yet";
+    return fmt::format("{} since t = {:.6g}", measure_->unsteady() ? "averaging (unsteady)" : "averaging",
+                       measure_->averaging_start());
+  }
   // [measure]: the run ends once the averaging (after the SFD time, or unsteady) is complete.
   bool measurement_finished(std::uint64_t step) const { return measure_ && measure_->finished(step); }
   void write_measurement() const {
@@ -303,7 +314,10 @@ RunOutcome run_simulation(const SimulationSpec& spec, const std::optional<fs::pa
 
   RunOutcome outcome;
   outcome.grains = w.particles.n_real;
-  Progress progress(spec.output.progress, w.step, end_step, log);
+  Progress progress(spec.output.progress, w.step, end_step, log, spec.output.progress_interval);
+  progress.set_end(out.planned_end(end_step));
+  progress.set_stage(out.measurement_stage());
+  log.flush();  // what the run is, in a log file too before its first step
   const auto t0 = std::chrono::steady_clock::now();
   const std::uint64_t first_step = w.step;
   while (w.step < end_step && !out.measurement_finished(w.step)) {
@@ -328,7 +342,10 @@ RunOutcome run_simulation(const SimulationSpec& spec, const std::optional<fs::pa
       last_good = w;
       last_good_record = out.full_record();
     }
+    progress.set_end(out.planned_end(end_step));
+    progress.set_stage(out.measurement_stage());
     progress.update(w.step, w.time);
+    log.flush();  // a message of this stretch (the SFD time) reaches a log file now, not at the end
   }
   outcome.steps_taken = w.step - first_step;
   outcome.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

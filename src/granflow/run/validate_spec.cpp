@@ -147,6 +147,8 @@ void check_output(const OutputSpec& o) {
              ">= 0 (time, sqrt(<d>/g); 0: no snapshots)");
   check_real("output.checkpoint_interval", o.checkpoint_interval, o.checkpoint_interval >= 0,
              ">= 0 (time, sqrt(<d>/g); 0: only at the end)");
+  check_real("output.progress_interval", o.progress_interval, o.progress_interval >= 0,
+             ">= 0 (wall-clock seconds; 0: lines at tenths of the run only)");
   switch (o.progress) {
     case ProgressMode::automatic:
     case ProgressMode::bar:
