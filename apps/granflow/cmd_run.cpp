@@ -1,5 +1,5 @@
-// `granflow run [CONFIG.toml] [--restart FILE]`: run a simulation from a config file,
-// or the embedded default example when no file is given.
+// `granflow run [CONFIG.toml] [--restart FILE [--measure-afresh]]`: run a simulation from a
+// config file, or the embedded default example when no file is given.
 #include <iostream>
 #include <optional>
 
@@ -18,6 +18,7 @@ struct RunArgs {
   std::string restart;
   std::string output_dir;
   int threads = 0;
+  bool measure_afresh = false;
 };
 }  // namespace
 
@@ -25,7 +26,10 @@ Command add_run_command(CLI::App& app) {
   auto args = std::make_shared<RunArgs>();
   CLI::App* sub = app.add_subcommand("run", "Run a simulation (the default chute example without CONFIG)");
   sub->add_option("config", args->config, "TOML configuration file (docs/config.md)");
-  sub->add_option("--restart", args->restart, "Continue from this checkpoint (.gfc)");
+  CLI::Option* restart_opt = sub->add_option("--restart", args->restart, "Continue from this checkpoint (.gfc)");
+  sub->add_flag("--measure-afresh", args->measure_afresh,
+                "With --restart: drop the checkpoint's measurement and start [measure] anew (its keys may differ)")
+      ->needs(restart_opt);
   sub->add_option("-o,--output", args->output_dir, "Override output.dir");
   sub->add_option("--threads", args->threads, "OpenMP threads (default: OMP_NUM_THREADS, else all cores)")
       ->check(CLI::NonNegativeNumber);
@@ -36,7 +40,7 @@ Command add_run_command(CLI::App& app) {
     if (!args->output_dir.empty()) spec.output.dir = args->output_dir;
     std::optional<std::filesystem::path> restart;
     if (!args->restart.empty()) restart = args->restart;
-    const RunOutcome r = run_simulation(spec, restart, std::cout);
+    const RunOutcome r = run_simulation(spec, restart, std::cout, args->measure_afresh);
     if (r.blew_up) {
       std::cerr << "error: simulation blew up: " << r.message << "\n";
       return 3;

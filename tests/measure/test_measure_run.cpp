@@ -89,6 +89,30 @@ TEST(MeasureRun, StopsAfterAveragingAndRestartsBitIdentically) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.where(), "measure");
   }
+  // ... unless it starts the measurement afresh: detection from the restart on, then the
+  // averaging, with the new bin width
+  std::ostringstream().swap(log);
+  changed.output.dir = (root / "afresh").string();
+  const RunOutcome afresh = run_simulation(changed, root / "split" / "checkpoint.gfc", log, true);
+  ASSERT_FALSE(afresh.blew_up) << afresh.message;
+  const std::size_t from = log.str().find("(t = ");  // "restarting from ... (t = ...)": the split run's end
+  ASSERT_NE(from, std::string::npos) << log.str();
+  const double t_restart = std::stod(log.str().substr(from + 5));
+  EXPECT_NEAR(t_restart, t_sfd + 1.0, 0.001);
+  EXPECT_NE(log.str().find("started afresh at t = "), std::string::npos) << log.str();
+  const std::size_t again = log.str().find("reached at t = ");
+  ASSERT_NE(again, std::string::npos) << log.str();
+  const double t_sfd_again = std::stod(log.str().substr(again + 15));
+  EXPECT_GE(t_sfd_again, t_restart + 1.0 - 1e-3);  // a whole window after the restart
+  EXPECT_NEAR(static_cast<double>(afresh.steps_taken) * 0.000319796, t_sfd_again + 1.0 - t_restart, 0.001);
+  const std::string afresh_json = slurp(root / "afresh" / "profiles" / "measure.json");
+  EXPECT_NE(afresh_json.find("\"bin_width\":0.5"), std::string::npos) << afresh_json;
+  try {
+    run_simulation(rest, std::nullopt, log, true);
+    FAIL() << "measured afresh without a restart";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "--measure-afresh");
+  }
   fs::remove_all(root);
 }
 

@@ -193,7 +193,8 @@ class RunOutputs {
       measure_->load(record_.measure_state, restart ? restart->string() : std::string("being continued"));
       record_.measure_state.clear();
     } else if (w.step != 0) {
-      log_ << "measurement: the checkpoint has no measurement state; SFD detection and averaging start afresh\n";
+      log_ << "measurement: no measurement state taken from the checkpoint; SFD detection and averaging start "
+              "afresh\n";
     }
   }
 };
@@ -287,10 +288,22 @@ std::uint64_t last_step(const SimulationSpec& spec, double dt) {
 
 }  // namespace
 
-RunOutcome run_simulation(const SimulationSpec& spec, const std::optional<fs::path>& restart, std::ostream& log) {
+RunOutcome run_simulation(const SimulationSpec& spec, const std::optional<fs::path>& restart, std::ostream& log,
+                          bool measure_afresh) {
+  if (measure_afresh && !restart)
+    throw InputError("--measure-afresh", "needs --restart: a fresh run measures afresh anyway");
   check_output_dir(spec.output.dir);
   Stepper stepper(spec);
   Start s = start_world(spec, restart, stepper, log);
+  if (measure_afresh) {
+    if (!spec.measure.enabled)
+      throw InputError("--measure-afresh", "needs [measure] enabled = true: there is no measurement to start");
+    if (!s.record.measure_state.empty())
+      log << fmt::format("measurement: started afresh at t = {:.6g} (--measure-afresh): the checkpoint's SFD "
+                         "detection and averages are dropped\n",
+                         s.world.time);
+    s.record.measure_state.clear();  // start_measurement then says the detection starts afresh
+  }
   World& w = s.world;
   const std::uint64_t end_step = last_step(spec, w.dt);
   describe(w, end_step, stepper, log);

@@ -22,7 +22,11 @@ struct RunOutcome {
   std::size_t grains = 0;        // real grains, glued included
 };
 
+// measure_afresh (with a restart only): the checkpoint's measurement (SFD detection and
+// accumulators) is dropped and the config's [measure] starts anew at the restart, so a run
+// whose averaging is done, or was unsteady, can be continued and measured again, with other
+// [measure] keys if need be. Without it a restart continues the measurement, bit for bit.
 RunOutcome run_simulation(const SimulationSpec& spec, const std::optional<std::filesystem::path>& restart,
-                          std::ostream& log);
+                          std::ostream& log, bool measure_afresh = false);
 
 }  // namespace granflow
