@@ -241,6 +241,32 @@ TEST(RunCli, FreshRunRemovesAnEarlierRunsProducts) {
   EXPECT_TRUE(fs::exists(out / "checkpoint.gfc"));
 }
 
+// A restart that would record another run in config.toml (another grain count), or that
+// ends before its checkpoint, and a run shorter than a step, are refused, naming the key.
+TEST(RunCli, RestartsAndRunsThatWouldDoNothingOrMisrecordAreRefused) {
+  const fs::path dir = scratch("misrecord");
+  write(dir / "a.toml", config(dir / "out", 0.2));
+  ASSERT_EQ(granflow("run " + (dir / "a.toml").string(), dir).code, 0);
+  const std::string restart = fmt::format("--restart {}", (dir / "out" / "checkpoint.gfc").string());
+  std::string more = config(dir / "more", 0.4);
+  more.replace(more.find("n_grains = 120"), 14, "n_grains = 130");
+  write(dir / "more.toml", more);
+  Result r = granflow(fmt::format("run {} {}", (dir / "more.toml").string(), restart), dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("chute.n_grains: is 130 in the config but checkpoint"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("holds 120 flowing grains"), std::string::npos) << r.output;
+  write(dir / "short.toml", config(dir / "short", 0.1));
+  r = granflow(fmt::format("run {} {}", (dir / "short.toml").string(), restart), dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("run.duration: 0.1 ends at step"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "short"));
+  write(dir / "none.toml", config(dir / "none", 1e-9));
+  r = granflow("run " + (dir / "none.toml").string(), dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("run.duration: 1e-09 is under half a step"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "none"));
+}
+
 // Starts `granflow run` on `toml` in the background, its output into `log`, and waits up to
 // a minute for `text` to appear there; then stops it. True if the text appeared.
 bool appears_while_running(const fs::path& toml, const fs::path& log, const std::string& text) {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <set>
 
+#include "granflow/core/error.hpp"
 #include "granflow/core/rng.hpp"
 #include "granflow/scene/bumpy_base.hpp"
 #include "granflow/scene/chute.hpp"
@@ -27,10 +28,35 @@ SimulationSpec small_chute() {
   return s;
 }
 
+// The key a bad pour is reported under (where() of the InputError), "" if it builds.
+std::string pour_error(const ChuteSpec& chute, const ContactSpec& contact) {
+  Rng rng(7);
+  try {
+    make_bumpy_base(chute, contact, 50, rng, "chute.base");
+  } catch (const InputError& e) {
+    return e.where();
+  }
+  return "";
+}
+
+// A pour of more steps than a counter holds used to run none (the step count overflowed)
+// and leave the chute without a base; one that blows up was reported as the run's blow-up.
+TEST(BumpyBase, BadPoursAreInputErrorsNamingTheirKeys) {
+  SimulationSpec s = small_chute();
+  s.chute.base.pour_time = 1e300;
+  EXPECT_EQ(pour_error(s.chute, s.contact), "chute.base.pour_time");
+  s = small_chute();
+  s.chute.base.pour_kn = 1e300;  // dt ~ 1e-152: pour_time / dt overflows too
+  EXPECT_EQ(pour_error(s.chute, s.contact), "chute.base.pour_time");
+  s = small_chute();
+  s.chute.base.pour_kn = 1e-2;  // grains sink into each other: the guard's overlap limit
+  EXPECT_EQ(pour_error(s.chute, s.contact), "chute.base");
+}
+
 TEST(BumpyBase, GluedGrainsTouchThePlaneAndCoverIt) {
   const SimulationSpec s = small_chute();
   Rng rng(7);
-  const Particles base = make_bumpy_base(s.chute, s.contact, s.run.dt_divisor, rng);
+  const Particles base = make_bumpy_base(s.chute, s.contact, s.run.dt_divisor, rng, "chute.base");
   ASSERT_GT(base.n_real, 0u);
   double covered = 0.0;  // projected area of the glued grains, <d>^2
   for (std::size_t i = 0; i < base.n_real; ++i) {

@@ -39,6 +39,18 @@ void check_scene(const SimulationSpec& spec, const World& w, const std::string& 
                                               "continues the same scene",
                                               shear ? "shear_cell" : "chute", name,
                                               w.bodies.empty() ? "chute" : "shear cell"));
+  // A run from a LAMMPS data file takes its grains from the file, not chute.n_grains. The
+  // count is the config's record of the run (config.toml), so it must be the checkpoint's.
+  if (shear || spec.input.lammps_data.empty()) {
+    std::size_t flowing = 0;
+    for (std::size_t i = 0; i < w.particles.n_real; ++i) flowing += w.particles.glued[i] == kFreeGrain ? 1 : 0;
+    const std::size_t configured = shear ? spec.shear_cell.n_grains : spec.chute.n_grains;
+    if (flowing != configured)
+      throw InputError(shear ? "shear_cell.n_grains" : "chute.n_grains",
+                       fmt::format("is {} in the config but checkpoint {} holds {} flowing grains; a restart "
+                                   "continues the same grains",
+                                   configured, name, flowing));
+  }
   const double lx = shear ? spec.shear_cell.lx : spec.chute.lx;
   const double width = shear ? spec.shear_cell.width : spec.chute.width;
   // A run from a LAMMPS data file takes L_x from the file's box, not from chute.lx.

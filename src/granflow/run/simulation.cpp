@@ -283,7 +283,19 @@ std::uint64_t last_step(const SimulationSpec& spec, double dt) {
     throw InputError("run.duration", fmt::format("{} is {:.6g} steps of dt = {:.6g}: more than 2^53, the most a run "
                                                  "can count exactly",
                                                  spec.run.duration, steps, dt));
+  if (!(steps >= 1))
+    throw InputError("run.duration", fmt::format("{} is under half a step of dt = {:.6g}: the run would take no step",
+                                                 spec.run.duration, dt));
   return static_cast<std::uint64_t>(steps);
+}
+
+// A restart must not end before its checkpoint (it would take no step and rewrite the
+// checkpoint as if it had run); ending at it is a finished run continued, which does nothing.
+void check_end_after_start(const SimulationSpec& spec, const World& w, std::uint64_t end_step) {
+  if (end_step < w.step)
+    throw InputError("run.duration", fmt::format("{} ends at step {}, before the checkpoint's step {} (t = {:.6g}): "
+                                                 "nothing to continue",
+                                                 spec.run.duration, end_step, w.step, w.time));
 }
 
 }  // namespace
@@ -306,6 +318,7 @@ RunOutcome run_simulation(const SimulationSpec& spec, const std::optional<fs::pa
   }
   World& w = s.world;
   const std::uint64_t end_step = last_step(spec, w.dt);
+  check_end_after_start(spec, w, end_step);
   describe(w, end_step, stepper, log);
 
   // Everything the run continues is checked before the directory is touched: a refused

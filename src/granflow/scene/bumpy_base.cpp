@@ -2,6 +2,9 @@
 
 #include <cmath>
 
+#include <fmt/format.h>
+
+#include "granflow/core/error.hpp"
 #include "granflow/scene/chute_walls.hpp"
 #include "granflow/scene/lattice_insertion.hpp"
 #include "granflow/solver/soft_sphere/step.hpp"
@@ -10,6 +13,9 @@
 namespace granflow {
 
 namespace {
+
+// The most steps a pour counts exactly (2^53, as a run's duration: run/simulation.cpp).
+constexpr double kMaxPourSteps = 9007199254740992.0;
 
 World make_pour_world(const ChuteSpec& chute, const ContactSpec& contact, Rng& rng) {
   World w;
@@ -25,12 +31,25 @@ World make_pour_world(const ChuteSpec& chute, const ContactSpec& contact, Rng& r
 
 }  // namespace
 
-Particles make_bumpy_base(const ChuteSpec& chute, const ContactSpec& contact, int dt_divisor, Rng& rng) {
+Particles make_bumpy_base(const ChuteSpec& chute, const ContactSpec& contact, int dt_divisor, Rng& rng,
+                          const std::string& table) {
   World w = make_pour_world(chute, contact, rng);
   w.dt = shortest_collision_time(w) / dt_divisor;
-  prepare(w);
-  const auto steps = static_cast<std::uint64_t>(std::ceil(chute.base.pour_time / w.dt));
-  for (std::uint64_t s = 0; s < steps; ++s) step(w, SafetyLimits{});
+  const double pour_steps = std::ceil(chute.base.pour_time / w.dt);
+  if (!(pour_steps <= kMaxPourSteps))
+    throw InputError(table + ".pour_time",
+                     fmt::format("{} is {:.6g} steps of the pour's dt = {:.6g} (from {}.pour_kn = {}): more than 2^53, "
+                                 "the most a run can count exactly",
+                                 chute.base.pour_time, pour_steps, w.dt, table, chute.base.pour_kn));
+  try {
+    prepare(w);
+    const auto steps = static_cast<std::uint64_t>(pour_steps);
+    for (std::uint64_t s = 0; s < steps; ++s) step(w, SafetyLimits{});
+  } catch (const BlowUpError& e) {
+    throw InputError(table, fmt::format("the pour of the bumpy wall blew up ({}); its grains need a stiffer "
+                                        "{}.pour_kn (now {}) for their size",
+                                        e.what(), table, chute.base.pour_kn));
+  }
 
   Particles& p = w.particles;
   p.clear_ghosts();

@@ -4,6 +4,7 @@
 // remove the others. Gravity points along -z during the pour (normal to the base), so
 // the poured layer settles evenly rather than flowing down the incline.
 #include <cstdint>
+#include <string>
 
 #include "granflow/core/rng.hpp"
 #include "granflow/scene/chute_spec.hpp"
@@ -12,7 +13,11 @@
 namespace granflow {
 
 // Returns the glued grains (ids 0, 1, …), at rest, flagged glued. `dt_divisor` sets the
-// pour's time step as for any run (dt = t_c / dt_divisor).
-Particles make_bumpy_base(const ChuteSpec& chute, const ContactSpec& contact, int dt_divisor, Rng& rng);
+// pour's time step as for any run (dt = t_c / dt_divisor). `table` names the pour's keys
+// in errors ("chute.base", "shear_cell.walls"): a pour of more steps than a counter holds
+// (pour_time / dt beyond 2^53), or one that blows up (too soft a pour_kn for its grains),
+// is an InputError there, not a base silently left empty or a run's blow-up.
+Particles make_bumpy_base(const ChuteSpec& chute, const ContactSpec& contact, int dt_divisor, Rng& rng,
+                          const std::string& table);
 
 }  // namespace granflow

@@ -27,7 +27,7 @@ World build_chute(const SimulationSpec& spec) {
   w.contact = ContactModel::make(spec.contact.kn, spec.contact.en, spec.contact.kt_over_kn, spec.contact.mu_pp);
   apply_neighbor_settings(w, spec.neighbor);
 
-  w.particles = make_bumpy_base(chute, spec.contact, spec.run.dt_divisor, rng);
+  w.particles = make_bumpy_base(chute, spec.contact, spec.run.dt_divisor, rng, "chute.base");
   double base_top = 0.0;
   for (std::size_t i = 0; i < w.particles.n_real; ++i)
     base_top = std::max(base_top, w.particles.pos[i].z + w.particles.radius[i]);

@@ -87,8 +87,8 @@ World build_shear_cell(const SimulationSpec& spec) {
   apply_neighbor_settings(w, spec.neighbor);
 
   const ChuteSpec box = pour_box(cell);
-  const Particles bottom = make_bumpy_base(box, spec.contact, spec.run.dt_divisor, rng);
-  const Particles top = make_bumpy_base(box, spec.contact, spec.run.dt_divisor, rng);
+  const Particles bottom = make_bumpy_base(box, spec.contact, spec.run.dt_divisor, rng, "shear_cell.walls");
+  const Particles top = make_bumpy_base(box, spec.contact, spec.run.dt_divisor, rng, "shear_cell.walls");
   add_bottom(w, bottom, cell);
   const LatticeRegion region{cell.lx, cell.width, highest_surface(bottom), cell.d_min, cell.d_max};
   const double lattice_top = insert_on_lattice(w.particles, cell.n_grains, region, cell.initial_speed,
