@@ -467,6 +467,9 @@ const BadCase bad_cases[] = {
     {"ZeroDmin", "[chute]\nd_min = 0\n", "chute.d_min", "(0, "},
     {"WidthNotAboveDmax", "[chute]\nwidth = 1.2\n", "chute.width", "sidewalls"},
     {"LxSeesOwnImage", "[chute]\nlx = 4.0\n", "chute.lx", "periodic"},
+    {"LxBeyondDoublePositions", "[chute]\nlx = 1e300\n", "chute.lx", "<= 1e+08"},
+    {"WidthBeyondDoublePositions", "[chute]\nwidth = 2e8\n", "chute.width", "<= 1e+08"},
+    {"ShearCellLxBeyondDoublePositions", "[shear_cell]\nlx = 1e9\n", "shear_cell.lx", "<= 1e+08"},
     {"LxDefaultTooShortForBigGrains", "[chute]\nd_max = 9.0\nwidth = 20.0\n", "chute.lx", "the default"},
     {"NegativeInitialSpeed", "[chute]\ninitial_speed = -0.5\n", "chute.initial_speed", ">= 0"},
     // [chute.base].

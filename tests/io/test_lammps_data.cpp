@@ -201,6 +201,8 @@ TEST(LammpsData, MalformedFilesNameTheirLine) {
        "a data row after the section that ended at line 13"},
       {"a second atoms count", "title\n\n3 atoms\n2 atom types\n5 atoms\n0 10 xlo xhi\n\n" + atoms, 5,
        "a second 'N atoms' line (the first is line 3)"},
+      {"a second box line", "title\n\n3 atoms\n2 atom types\n0 10 xlo xhi\n0 12 xlo xhi\n\n" + atoms, 6,
+       "a second 'xlo xhi' line (the first is line 5)"},
   };
   ASSERT_GE(cases.size(), 8u);
   for (const Malformed& c : cases) {

@@ -130,6 +130,7 @@ class Parser {
     std::optional<std::size_t> atoms, types;
     std::size_t atoms_line = 0, types_line = 0;
     bool have_x = false;
+    std::size_t box_line[3] = {0, 0, 0};  // the line of each axis's bounds, 0 before it
     data_.lo = {-0.5, -0.5, -0.5};  // LAMMPS's default box
     data_.hi = {0.5, 0.5, 0.5};
     std::size_t k = 1;  // line 1 is the title
@@ -152,6 +153,10 @@ class Parser {
         const double hi = number<double>(l, 1, "box high bound");
         if (!(hi > lo)) fail(l.number, fmt::format("box {} bounds must have hi > lo, got {} {}", t[2][0], lo, hi));
         const char axis = t[2][0];
+        std::size_t& seen = box_line[axis - 'x'];
+        if (seen != 0)
+          fail(l.number, fmt::format("a second '{}lo {}hi' line (the first is line {})", axis, axis, seen));
+        seen = l.number;
         (axis == 'x' ? data_.lo.x : axis == 'y' ? data_.lo.y : data_.lo.z) = lo;
         (axis == 'x' ? data_.hi.x : axis == 'y' ? data_.hi.y : data_.hi.z) = hi;
         have_x = have_x || axis == 'x';

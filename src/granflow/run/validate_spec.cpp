@@ -67,6 +67,17 @@ void check_bumpy_walls(const BumpyBaseSpec& b, const char* table) {
   check_real(key("glue_gap").c_str(), b.glue_gap, b.glue_gap > 0, "> 0 (length, <d>)");
 }
 
+// The longest cell side: positions near 10^8 <d> still resolve 10^-8 <d> in double
+// precision, far below any overlap; the insertion lattice counts its sites in size_t.
+constexpr double kMaxCellSide = 1e8;
+
+void check_cell_sides(const char* lx_key, double lx, const char* width_key, double width) {
+  const std::string allowed = fmt::format("<= {:g} (length, <d>: double-precision positions then resolve 1e-8 <d>)",
+                                          kMaxCellSide);
+  check_real(lx_key, lx, lx <= kMaxCellSide, allowed);
+  check_real(width_key, width, width <= kMaxCellSide, allowed);
+}
+
 void check_chute(const ChuteSpec& c, const NeighborSpec& n) {
   check_integer("chute.n_grains", c.n_grains, c.n_grains >= 1 && c.n_grains <= 50'000'000, "in [1, 50000000]");
   check_real("chute.theta_deg", c.theta_deg, c.theta_deg >= 0 && c.theta_deg < 90, "in [0, 90) (degrees)");
@@ -83,6 +94,7 @@ void check_chute(const ChuteSpec& c, const NeighborSpec& n) {
              fmt::format("> 3 * (chute.d_max + the largest neighbor.skin) = {} so that no grain sees its own periodic "
                          "image (length, <d>)",
                          min_lx));
+  check_cell_sides("chute.lx", c.lx, "chute.width", c.width);
   check_real("chute.initial_speed", c.initial_speed, c.initial_speed >= 0, ">= 0 (velocity, sqrt(g<d>))");
 
   check_bumpy_walls(c.base, "chute.base");
@@ -100,6 +112,7 @@ void check_shear_cell(const ShearCellSpec& c, const NeighborSpec& n) {
              fmt::format("> 3 * (shear_cell.d_max + the largest neighbor.skin) = {} so that no grain sees its own periodic "
                          "image (length, <d>)",
                          min_lx));
+  check_cell_sides("shear_cell.lx", c.lx, "shear_cell.width", c.width);
   check_real("shear_cell.en", c.en, c.en > 0 && c.en <= 1, "in (0, 1]");
   check_real("shear_cell.wall_velocity", c.wall_velocity, true, "finite (velocity, sqrt(g<d>))");
   check_real("shear_cell.top_mass", c.top_mass, c.top_mass > 0, "> 0 (M / (N m))");

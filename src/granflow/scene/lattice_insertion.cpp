@@ -10,9 +10,14 @@ double insert_on_lattice(Particles& p, std::size_t count, const LatticeRegion& r
   // Lattice spacing a little above the largest diameter; along x an integer number of
   // sites per period so the periodic images are spaced alike.
   const double a = 1.05 * region.d_max;
-  const auto nx = static_cast<std::size_t>(std::floor(region.lx / a));
-  const auto ny = static_cast<std::size_t>(std::floor(region.width / a));
-  if (nx == 0 || ny == 0) throw std::invalid_argument("lattice insertion: the cell is narrower than one grain");
+  const double sites_x = std::floor(region.lx / a);
+  const double sites_y = std::floor(region.width / a);
+  if (!(sites_x >= 1 && sites_y >= 1)) throw std::invalid_argument("lattice insertion: the cell is narrower than one grain");
+  // under 2^32 sites a side, so that their product and the site counts below fit size_t
+  if (!(sites_x < 4294967296.0 && sites_y < 4294967296.0))
+    throw std::invalid_argument("lattice insertion: the cell is 2^32 grains long or wide or more");
+  const auto nx = static_cast<std::size_t>(sites_x);
+  const auto ny = static_cast<std::size_t>(sites_y);
   const double ax = region.lx / static_cast<double>(nx);
   const double y0 = -0.5 * static_cast<double>(ny) * a;
   const double sigma = rms_speed / std::sqrt(3.0);  // per component
