@@ -33,10 +33,15 @@ struct PlotArgs {
 
 namespace fs = std::filesystem;
 
-// Reads each profile file of a result directory that exists, as analyze and the sweep do.
+// Reads each profile file of a result directory that exists, as analyze and the sweep do,
+// and the JSON files the script labels and annotates with.
 void check_profiles(const fs::path& dir) {
   const fs::path p = dir / "profiles";
-  if (fs::exists(p / "profile_z.csv")) read_profile_z(p / "profile_z.csv");
+  for (const fs::path& json : {p / "measure.json", dir / "measure.json", dir / "summary.json"})
+    if (fs::exists(json)) read_measure_json(json);
+  if (fs::exists(p / "measure.json")) run_info(read_measure_json(p / "measure.json"), p / "measure.json");
+  if (fs::exists(p / "profile_z.csv") && read_profile_z(p / "profile_z.csv").z.empty())
+    throw InputError((p / "profile_z.csv").string(), "no data rows (a run writes its profiles with one bin or more)");
   if (fs::exists(p / "wall_z.csv")) read_wall_z(p / "wall_z.csv");
   if (fs::exists(p / "profile_yz.csv")) read_profile_yz(p / "profile_yz.csv");
   for (const char* name : {"kappa_z.csv", "psi_z.csv"})  // analysis outputs: nan where a fit has too few points
@@ -65,6 +70,7 @@ Command add_plot_command(CLI::App& app) {
     if (!std::filesystem::exists(args->script)) throw InputError(args->script, "plotting script not found");
     for (const auto& d : args->dirs) check_profiles(d);
     const fs::path out = args->out.empty() ? fs::path(args->dirs.front()) / "figures" : fs::path(args->out);
+    if (fs::exists(out) && !fs::is_directory(out)) throw InputError(out.string(), "exists and is not a directory");
     fs::path partial = out;
     partial += ".partial";
     fs::remove_all(partial);
@@ -77,7 +83,12 @@ Command add_plot_command(CLI::App& app) {
                 << " left as it was\n";
       return 1;
     }
-    publish(partial, out);
+    try {
+      publish(partial, out);
+    } catch (...) {
+      fs::remove_all(partial);  // nothing half-published left beside OUT_DIR
+      throw;
+    }
     return 0;
   };
 }

@@ -70,5 +70,34 @@ TEST(PlotCli, DamagedProfileIsRejectedAndLeavesTheFigures) {
   EXPECT_EQ(std::distance(test::fs::directory_iterator(out), test::fs::directory_iterator()), 1);
 }
 
+// A truncated measure.json and a profile with only its header were tracebacks of the
+// script; an output path that is a file left OUT.partial behind.
+TEST(PlotCli, DamagedJsonEmptyProfileAndFileOutputAreInputErrors) {
+  const auto a = test::fixture_copy("analysis_chute", "plot_json");
+  const std::string json = test::read_text(a / "profiles" / "measure.json");
+  std::ofstream(a / "profiles" / "measure.json") << json.substr(0, 100);
+  auto r = test::run_granflow("plot " + a.string() + " -o " + (a / "figs").string(), a / "plot.txt");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("profiles/measure.json: "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("parse error at line 7"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("Traceback"), std::string::npos) << r.output;
+
+  const auto b = test::fixture_copy("analysis_chute", "plot_empty");
+  const std::string csv = test::read_text(b / "profiles" / "profile_z.csv");
+  const std::size_t header_end = csv.find('\n', csv.find("\nz,") + 1);  // the comments and the header only
+  std::ofstream(b / "profiles" / "profile_z.csv") << csv.substr(0, header_end + 1);
+  r = test::run_granflow("plot " + b.string() + " -o " + (b / "figs").string(), b / "plot.txt");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("profile_z.csv: no data rows"), std::string::npos) << r.output;
+
+  const auto c = test::fixture_copy("analysis_chute", "plot_file_out");
+  std::ofstream(c / "figs") << "a file";
+  r = test::run_granflow("plot " + c.string() + " -o " + (c / "figs").string(), c / "plot.txt");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("figs: exists and is not a directory"), std::string::npos) << r.output;
+  EXPECT_FALSE(test::fs::exists(c / "figs.partial"));
+  EXPECT_EQ(test::read_text(c / "figs"), "a file");
+}
+
 }  // namespace
 }  // namespace granflow
