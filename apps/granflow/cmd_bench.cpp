@@ -73,7 +73,9 @@ Command add_bench_command(CLI::App& app) {
   auto args = std::make_shared<BenchArgs>();
   CLI::App* sub = app.add_subcommand("bench", "Measure grain-steps/s on a dense flowing chute");
   sub->add_option("--grains", args->recipe.n_grains, "Flowing grains")->capture_default_str();
-  sub->add_option("--lx", args->recipe.lx, "Period of the chute that is prepared, <d>")->capture_default_str();
+  sub->add_option("--lx", args->recipe.lx, "Period of the chute that is prepared, <d>")
+      ->check(finite_number())
+      ->capture_default_str();
   sub->add_option("--tile", args->tile, "Copies of the prepared state side by side along x (same flow, K times the grains)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -82,20 +84,25 @@ Command add_bench_command(CLI::App& app) {
   sub->add_option("--save-end", args->save_end_file,
                   "Write the state after the measured steps as a checkpoint (two builds, or thread counts, "
                   "compared byte for byte)");
-  sub->add_option("--kn", args->recipe.kn, "Normal stiffness of the measured state")->capture_default_str();
+  sub->add_option("--kn", args->recipe.kn, "Normal stiffness of the measured state")
+      ->check(finite_number())
+      ->capture_default_str();
   sub->add_option("--steps", args->steps, "Steps timed")->capture_default_str();
   sub->add_option("--state", args->state_file, "Prepared state (made once, then reused)")->capture_default_str();
   sub->add_option("--threads", args->threads, "OpenMP threads (default: OMP_NUM_THREADS, else all cores)")
       ->check(CLI::NonNegativeNumber);
-  sub->add_option("--skin", args->skin, "Verlet skin, <d> (default: the state's; the list is rebuilt with it)");
+  sub->add_option("--skin", args->skin, "Verlet skin, <d> (default: the state's; the list is rebuilt with it)")
+      ->check(finite_number());
   sub->add_option("--skin-max", args->skin_max,
                   "Let each new list's skin grow up to this, <d>, so that it lasts about --rebuild-steps steps "
-                  "(neighbor.skin_max)");
+                  "(neighbor.skin_max)")
+      ->check(finite_number());
   sub->add_option("--rebuild-steps", args->rebuild_steps, "Steps a list should last with --skin-max")
       ->capture_default_str();
   sub->add_option("--near-skin", args->near_skin,
                   "Near skin of the pair loop, <d> (neighbor/near_list.hpp; same results; 0: check the whole list; "
-                  "default: the built-in one)");
+                  "default: the built-in one)")
+      ->check(finite_number());
   sub->add_option("--simd", args->simd, "Level of the overlap check: auto, scalar, avx2 or avx512 (same results; the contact law always takes the CPU's best clone)")
       ->capture_default_str();
   return [args]() {

@@ -22,13 +22,16 @@ Command add_compare_command(CLI::App& app) {
   sub->add_option("result_a", o->a, "Result directory A, the reference (holding summary.json and profiles/)")->required();
   sub->add_option("result_b", o->b, "Result directory B, compared with A")->required();
   sub->add_option("--min-phi", o->rules.min_phi, "Compare only bins with a packing fraction above this in both runs")
+      ->check(finite_number())
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   sub->add_option("--min-vx", o->rules.min_vx, "Compare only v_x bins faster than this in both runs, sqrt(g<d>)")
+      ->check(finite_number())
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  sub->add_option("-o,--out", o->out, "Also write the comparison (Markdown) to this file");
-  return [o]() {
+  CLI::Option* out = sub->add_option("-o,--out", o->out, "Also write the comparison (Markdown) to this file");
+  return [o, out]() {
+    if (out->count() > 0) check_output_path("-o", o->out, false);
     const std::string text = format_comparison(compare_result_dirs(o->a, o->b, o->rules));
     std::cout << text;
     if (!o->out.empty()) write_file_atomic(o->out, text);

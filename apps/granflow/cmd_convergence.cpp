@@ -18,9 +18,10 @@ Command add_convergence_command(CLI::App& app) {
   auto o = std::make_shared<Options>();
   CLI::App* sub = app.add_subcommand("convergence", "Sweeps per step of a contact-dynamics run (solver.csv): histogram, tail");
   sub->add_option("result_dir", o->dir, "Result directory (holding solver.csv)")->required();
-  sub->add_option("--from", o->window.from, "First time counted, sqrt(<d>/g)");
-  sub->add_option("--to", o->window.to, "Last time counted, sqrt(<d>/g)");
+  sub->add_option("--from", o->window.from, "First time counted, sqrt(<d>/g)")->check(finite_number());
+  sub->add_option("--to", o->window.to, "Last time counted, sqrt(<d>/g)")->check(finite_number());
   sub->add_option("--budget", o->window.budget, "Count the steps above this many sweeps")
+      ->check(finite_number())
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   return [o]() {

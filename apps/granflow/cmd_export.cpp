@@ -75,6 +75,7 @@ Command add_export_command(CLI::App& app) {
   sub->add_option("-o,--output", args->output_dir, "Directory for data.lammps, in.lammps and (a chute state) granflow.toml")
       ->capture_default_str();
   return [args]() {
+    check_output_path("-o", args->output_dir, true);
     const World w = read_checkpoint(args->checkpoint).world;
     std::string script;
     try {

@@ -30,10 +30,11 @@ Command add_run_command(CLI::App& app) {
   sub->add_flag("--measure-afresh", args->measure_afresh,
                 "With --restart: drop the checkpoint's measurement and start [measure] anew (its keys may differ)")
       ->needs(restart_opt);
-  sub->add_option("-o,--output", args->output_dir, "Override output.dir");
+  CLI::Option* output = sub->add_option("-o,--output", args->output_dir, "Override output.dir");
   sub->add_option("--threads", args->threads, "OpenMP threads (default: OMP_NUM_THREADS, else all cores)")
       ->check(CLI::NonNegativeNumber);
-  return [args]() {
+  return [args, output]() {
+    if (output->count() > 0) check_output_path("-o", args->output_dir, true);
     if (args->threads > 0) omp_set_num_threads(args->threads);
     SimulationSpec spec = args->config.empty() ? parse_config(default_example_config(), "default example")
                                                : load_config(args->config);

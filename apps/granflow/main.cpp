@@ -20,7 +20,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help prints and exits 0; any other command-line error is bad input: exit 2, as a
+    // bad config's (CLI11's own codes, 105 and up, would tell them apart for no one).
+    return app.exit(e) == 0 ? 0 : 2;
   }
   try {
     for (const auto& [name, command] : commands)

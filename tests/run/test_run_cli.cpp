@@ -176,7 +176,7 @@ TEST(RunCli, NegativeThreadCountIsRejected) {
   const fs::path dir = scratch("threads");
   write(dir / "c.toml", config(dir / "out", 0.1));
   const Result r = granflow("run " + (dir / "c.toml").string() + " --threads -5", dir);
-  EXPECT_NE(r.code, 0);
+  EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("--threads"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir / "out"));
 }
@@ -239,6 +239,36 @@ TEST(RunCli, FreshRunRemovesAnEarlierRunsProducts) {
   EXPECT_EQ(slurp(out / "notes.txt"), "the user's");
   EXPECT_EQ(slurp(out / "snapshots" / "camera.pvsm"), "the user's");
   EXPECT_TRUE(fs::exists(out / "checkpoint.gfc"));
+}
+
+// Mistakes on the command line exit 2 with the option named, as a bad config does: NaN
+// passed CLI11's range checks, and an output path that is a file (or empty) was a
+// filesystem error (exit 1) or silently the config's own.
+TEST(RunCli, CommandLineMistakesAreInputErrors) {
+  const fs::path dir = scratch("command_line");
+  write(dir / "c.toml", config(dir / "out", 0.1));
+  write(dir / "a_file", "not a directory");
+  const std::string file = (dir / "a_file").string();
+  const struct {
+    std::string args, fragment;
+  } cases[] = {
+      {"run " + (dir / "c.toml").string() + " -o ''", "-o: must name a path"},
+      {"run " + (dir / "c.toml").string() + " -o " + file, "(-o) exists and is not a directory"},
+      {"export --lammps " + (dir / "none.gfc").string() + " -o " + file, "(-o) exists and is not a directory"},
+      {"compare " + dir.string() + " " + dir.string() + " -o " + dir.string(), "(-o) is a directory, not a file"},
+      {"convergence " + dir.string() + " --from nan", "--from: must be a finite number, got nan"},
+      {"compare " + dir.string() + " " + dir.string() + " --min-phi nan", "--min-phi: must be a finite number"},
+      {"bench --kn inf --steps 1", "--kn: must be a finite number, got inf"},
+      {"run --no-such-option", "--no-such-option"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.args);
+    const Result r = granflow(c.args, dir);
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find(c.fragment), std::string::npos) << r.output;
+  }
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  EXPECT_EQ(slurp(dir / "a_file"), "not a directory");
 }
 
 // A restart that would record another run in config.toml (another grain count), or that
