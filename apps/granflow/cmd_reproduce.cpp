@@ -66,11 +66,20 @@ std::vector<SweepJob> plan_jobs(const SweepSpec& sweep, const ReproduceArgs& a, 
   for (const SweepRun& r : sweep.runs) {
     if (!a.only.empty() && std::find(a.only.begin(), a.only.end(), r.name) == a.only.end()) continue;
     std::string text = read_text(r.config);
+    // The declared geometry picks the quick overlay: it must be the config's scene.
+    const SimulationSpec own = parse_config(text, r.config.string());
+    const char* scene = own.run.scene == SceneKind::shear_cell ? "shear_cell" : "chute";
+    if (r.geometry != scene)
+      throw InputError(a.sweep, fmt::format("run '{}' is declared geometry = \"{}\" but its config {} is a {} "
+                                            "(run.scene)",
+                                            r.name, r.geometry, r.config.string(), scene));
     if (a.quick) {
       const fs::path& overlay = r.geometry == "chute" ? sweep.quick_chute : sweep.quick_shear_cell;
-      text = overlay_toml(text, r.config.string(), read_text(overlay), overlay.string());
+      const std::string overlay_text = read_text(overlay);
+      check_overlaid_config(text, r.config.string(), overlay_text, overlay.string(),
+                            r.config.string() + " (with the quick overlay)");
+      text = overlay_toml(text, r.config.string(), overlay_text, overlay.string());
     }
-    parse_config(text, r.config.string() + (a.quick ? " (with the quick overlay)" : ""));
     jobs.push_back({r.name, out / "runs" / r.name, text});
   }
   if (jobs.empty()) throw InputError("--only", "names no run of the sweep");

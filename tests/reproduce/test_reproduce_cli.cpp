@@ -127,6 +127,27 @@ TEST(ReproduceCli, ABadSweepIsRejectedBeforeAnyRun) {
   EXPECT_FALSE(fs::exists(dir / "out" / "runs"));
 }
 
+// A bad value in the quick overlay is named at the overlay's line (the merged text's line
+// pointed into the run's own config), and a run whose config is not of its declared geometry
+// (which picks the overlay) is refused.
+TEST(ReproduceCli, OverlayErrorsNameTheOverlayAndGeometryMustMatch) {
+  fs::path dir = make_sweep("overlay_line");
+  std::ofstream(dir / "quick.toml") << "# the quick overlay\n\n[run]\nduration = -1.0\n";
+  auto r = run_granflow("reproduce --quick --dry-run --sweep " + (dir / "sweep.toml").string(), dir / "log.txt");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("run.duration: must be > 0"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("(at " + (dir / "quick.toml").string() + ":4:"), std::string::npos) << r.output;
+
+  dir = make_sweep("overlay_geometry");
+  std::string sweep = read(dir / "sweep.toml");
+  sweep.replace(sweep.find("geometry = \"chute\""), 18, "geometry = \"shear_cell\"");
+  std::ofstream(dir / "sweep.toml") << sweep;
+  r = run_granflow("reproduce --quick --dry-run --sweep " + (dir / "sweep.toml").string(), dir / "log.txt");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("run 'a' is declared geometry = \"shear_cell\" but its config"), std::string::npos)
+      << r.output;
+}
+
 TEST(ReproduceCli, QuickOrFullMustBeChosen) {
   const fs::path dir = make_sweep("mode");
   const auto r = run_granflow("reproduce --sweep " + (dir / "sweep.toml").string(), dir / "log.txt");

@@ -6,6 +6,7 @@
 #include <toml++/toml.h>
 
 #include "granflow/core/error.hpp"
+#include "granflow/io/config.hpp"
 
 namespace granflow {
 
@@ -33,6 +34,15 @@ void merge_into(toml::table& into, const toml::table& top) {
   }
 }
 
+// The key's position in `doc` as " (at file:line:col)", or "" when doc does not hold it.
+std::string position_in(const toml::table& doc, const std::string& key) {
+  const toml::node_view<const toml::node> node = doc.at_path(key);
+  if (!node || !node.node()->source().begin) return "";
+  const toml::source_region& src = node.node()->source();
+  return fmt::format(" (at {}:{}:{})", src.path ? *src.path : std::string("<input>"), src.begin.line,
+                     src.begin.column);
+}
+
 }  // namespace
 
 std::string overlay_toml(std::string_view base, const std::string& base_name, std::string_view overlay,
@@ -42,6 +52,25 @@ std::string overlay_toml(std::string_view base, const std::string& base_name, st
   std::ostringstream out;
   out << merged << "\n";
   return out.str();
+}
+
+void check_overlaid_config(std::string_view base, const std::string& base_name, std::string_view overlay,
+                           const std::string& overlay_name, const std::string& merged_name) {
+  const std::string merged = overlay_toml(base, base_name, overlay, overlay_name);
+  try {
+    parse_config(merged, merged_name);
+  } catch (const InputError& e) {
+    const std::string& key = e.where();
+    std::string message = e.what();
+    if (message.size() >= key.size() + 2) message.erase(0, key.size() + 2);  // InputError's "where: "
+    const std::string merged_at = " (at " + merged_name + ":";
+    const std::size_t at = message.rfind(merged_at);
+    if (at == std::string::npos) throw;  // no line of the merged text in it
+    std::string where = position_in(parse_named(overlay, overlay_name), key);
+    if (where.empty()) where = position_in(parse_named(base, base_name), key);
+    if (where.empty()) throw;
+    throw InputError(key, message.substr(0, at) + where);
+  }
 }
 
 }  // namespace granflow
