@@ -99,7 +99,7 @@ TEST(MeasureRun, StopsAfterAveragingAndRestartsBitIdentically) {
   ASSERT_NE(from, std::string::npos) << log.str();
   const double t_restart = std::stod(log.str().substr(from + 5));
   EXPECT_NEAR(t_restart, t_sfd + 1.0, 0.001);
-  EXPECT_NE(log.str().find("started afresh at t = "), std::string::npos) << log.str();
+  EXPECT_NE(log.str().find("SFD detection and averaging start afresh at t = "), std::string::npos) << log.str();
   const std::size_t again = log.str().find("reached at t = ");
   ASSERT_NE(again, std::string::npos) << log.str();
   const double t_sfd_again = std::stod(log.str().substr(again + 15));
@@ -107,6 +107,20 @@ TEST(MeasureRun, StopsAfterAveragingAndRestartsBitIdentically) {
   EXPECT_NEAR(static_cast<double>(afresh.steps_taken) * 0.000319796, t_sfd_again + 1.0 - t_restart, 0.001);
   const std::string afresh_json = slurp(root / "afresh" / "profiles" / "measure.json");
   EXPECT_NE(afresh_json.find("\"bin_width\":0.5"), std::string::npos) << afresh_json;
+  // afresh with nothing to measure, or with an unsteady fallback that would average at once
+  SimulationSpec at_end = changed;
+  at_end.run.duration = t_restart;
+  SimulationSpec early_fallback = changed;
+  early_fallback.measure.unsteady_averaging_start = t_restart + 0.5;  // before restart + sfd_window (1)
+  for (const auto& [spec, key] : {std::pair{at_end, "run.duration"},
+                                  std::pair{early_fallback, "measure.unsteady_averaging_start"}}) {
+    try {
+      run_simulation(spec, root / "split" / "checkpoint.gfc", log, true);
+      ADD_FAILURE() << "accepted, " << key;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.where(), key) << e.what();
+    }
+  }
   try {
     run_simulation(rest, std::nullopt, log, true);
     FAIL() << "measured afresh without a restart";

@@ -136,7 +136,14 @@ TEST(ReproduceCli, OverlayErrorsNameTheOverlayAndGeometryMustMatch) {
   auto r = run_granflow("reproduce --quick --dry-run --sweep " + (dir / "sweep.toml").string(), dir / "log.txt");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("run.duration: must be > 0"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("(at " + (dir / "quick.toml").string() + ":4:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("(at " + (dir / "quick.toml").string() + ":4:12)"), std::string::npos) << r.output;
+  std::ofstream(dir / "quick.toml") << "[chute]\nn_grain = 50\n";  // a key's error keeps its tail
+  r = run_granflow("reproduce --quick --dry-run --sweep " + (dir / "sweep.toml").string(), dir / "log.txt");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("unknown key 'n_grain' in [chute] (at " + (dir / "quick.toml").string() + ":2:1); valid keys"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("did you mean 'n_grains'?"), std::string::npos) << r.output;
 
   dir = make_sweep("overlay_geometry");
   std::string sweep = read(dir / "sweep.toml");

@@ -64,6 +64,22 @@ TEST(Progress, CountsToAnEarlierEndAndShowsTheStage) {
       << lines[0];
 }
 
+// A restart at its own end (a measured run whose averaging is done): first = last. The
+// bar divided 0 by 0 there, and the NaN's string length threw, after the run had removed
+// its earlier profiles.
+TEST(Progress, ARunWithNothingLeftDrawsNothingAndDoesNotThrow) {
+  std::ostringstream out;
+  const Clock::time_point t0{};
+  Progress bar(ProgressMode::bar, 300, 300, out, 0.0, t0);
+  EXPECT_NO_THROW(bar.update(300, 3.0, t0 + seconds(1)));
+  EXPECT_NO_THROW(bar.finish(300, 3.0));
+  Progress lines(ProgressMode::lines, 0, 1000, out, 1.0, t0);
+  lines.set_end(0);  // the averaging ended at the restart's step
+  EXPECT_NO_THROW(lines.update(0, 0.0, t0 + seconds(5)));
+  EXPECT_NO_THROW(lines.finish(0, 0.0));
+  EXPECT_TRUE(out.str().empty()) << out.str();
+}
+
 TEST(Progress, NoneWritesNothing) {
   std::ostringstream out;
   const Clock::time_point t0{};

@@ -301,8 +301,9 @@ TEST(RunCli, RestartsAndRunsThatWouldDoNothingOrMisrecordAreRefused) {
 // a minute for `text` to appear there; then stops it. True if the text appeared.
 bool appears_while_running(const fs::path& toml, const fs::path& log, const std::string& text) {
   const fs::path pid_file = log.parent_path() / "pid.txt";
-  const std::string cmd = fmt::format("{} run {} > {} 2>&1 & echo $! > {}", GRANFLOW_BINARY, toml.string(),
-                                      log.string(), pid_file.string());
+  // one thread, and a timeout in case this test dies before its kill
+  const std::string cmd = fmt::format("timeout 120 '{}' run '{}' --threads 1 > '{}' 2>&1 & echo $! > '{}'",
+                                      GRANFLOW_BINARY, toml.string(), log.string(), pid_file.string());
   if (std::system(cmd.c_str()) != 0) return false;
   bool seen = false;
   for (int k = 0; k < 600 && !seen; ++k) {
@@ -310,7 +311,7 @@ bool appears_while_running(const fs::path& toml, const fs::path& log, const std:
     seen = slurp(log).find(text) != std::string::npos;
   }
   const std::string pid = slurp(pid_file);
-  std::system(fmt::format("kill -9 {} 2>/dev/null", pid.substr(0, pid.find('\n'))).c_str());
+  std::system(fmt::format("kill {} 2>/dev/null", pid.substr(0, pid.find('\n'))).c_str());  // TERM: timeout passes it on
   return seen;
 }
 
@@ -319,10 +320,13 @@ bool appears_while_running(const fs::path& toml, const fs::path& log, const std:
 // seconds even far from a tenth of the run.
 TEST(RunCli, LogFileShowsTheRunWhileItGoes) {
   const fs::path dir = scratch("live_log");
-  write(dir / "quiet.toml", config(dir / "quiet", 1.0e4));  // progress = "none"
+  std::string quiet = config(dir / "quiet", 1.0e4);  // progress = "none"
+  quiet.replace(quiet.find("snapshot_interval = 0.25"), 24, "snapshot_interval = 0.0");
+  write(dir / "quiet.toml", quiet);
   EXPECT_TRUE(appears_while_running(dir / "quiet.toml", dir / "quiet.log", "collision time t_c"))
       << slurp(dir / "quiet.log");
   std::string lines = config(dir / "lines", 1.0e4);
+  lines.replace(lines.find("snapshot_interval = 0.25"), 24, "snapshot_interval = 0.0");
   lines.replace(lines.find("progress = \"none\""), 17, "progress = \"lines\"\nprogress_interval = 0.2");
   write(dir / "lines.toml", lines);
   EXPECT_TRUE(appears_while_running(dir / "lines.toml", dir / "lines.log", "  0%  step ")) << slurp(dir / "lines.log");

@@ -1,5 +1,8 @@
 #include "granflow/io/config_overlay.hpp"
 
+#include <cstdint>
+#include <cstdio>
+#include <optional>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -34,13 +37,43 @@ void merge_into(toml::table& into, const toml::table& top) {
   }
 }
 
-// The key's position in `doc` as " (at file:line:col)", or "" when doc does not hold it.
-std::string position_in(const toml::table& doc, const std::string& key) {
-  const toml::node_view<const toml::node> node = doc.at_path(key);
-  if (!node || !node.node()->source().begin) return "";
-  const toml::source_region& src = node.node()->source();
-  return fmt::format(" (at {}:{}:{})", src.path ? *src.path : std::string("<input>"), src.begin.line,
-                     src.begin.column);
+// What sits at a line and column of a document: the dotted path of a key, and whether the
+// position is the key's own or its value's.
+struct Spot {
+  std::string path;
+  bool is_key = false;
+};
+
+bool same_start(const toml::source_region& r, std::uint32_t line, std::uint32_t column) {
+  return r.begin.line == line && r.begin.column == column;
+}
+
+std::optional<Spot> find_spot(const toml::table& t, const std::string& prefix, std::uint32_t line,
+                              std::uint32_t column) {
+  for (const auto& [key, node] : t) {
+    const std::string path = prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
+    if (same_start(key.source(), line, column)) return Spot{path, true};
+    if (same_start(node.source(), line, column)) return Spot{path, false};
+    if (const toml::table* sub = node.as_table())
+      if (auto spot = find_spot(*sub, path, line, column)) return spot;
+  }
+  return std::nullopt;
+}
+
+// " (at file:line:col)" of that key (or its value) in `doc`, "" when doc does not hold it.
+std::string position_in(const toml::table& doc, const Spot& spot) {
+  const std::size_t dot = spot.path.rfind('.');
+  const toml::table* parent = dot == std::string::npos ? &doc : doc.at_path(spot.path.substr(0, dot)).as_table();
+  if (parent == nullptr) return "";
+  const std::string name = dot == std::string::npos ? spot.path : spot.path.substr(dot + 1);
+  for (const auto& [key, node] : *parent) {
+    if (key.str() != name) continue;
+    const toml::source_region& src = spot.is_key ? key.source() : node.source();
+    if (!src.begin) return "";
+    return fmt::format(" (at {}:{}:{})", src.path ? *src.path : std::string("<input>"), src.begin.line,
+                       src.begin.column);
+  }
+  return "";
 }
 
 }  // namespace
@@ -60,16 +93,24 @@ void check_overlaid_config(std::string_view base, const std::string& base_name, 
   try {
     parse_config(merged, merged_name);
   } catch (const InputError& e) {
-    const std::string& key = e.where();
-    std::string message = e.what();
-    if (message.size() >= key.size() + 2) message.erase(0, key.size() + 2);  // InputError's "where: "
+    // The message points at " (at MERGED:line:col)": find what sits there in the merged
+    // document, then where that key was written, in the overlay (which wins) or the base.
+    const std::string message = e.what();
     const std::string merged_at = " (at " + merged_name + ":";
     const std::size_t at = message.rfind(merged_at);
-    if (at == std::string::npos) throw;  // no line of the merged text in it
-    std::string where = position_in(parse_named(overlay, overlay_name), key);
-    if (where.empty()) where = position_in(parse_named(base, base_name), key);
+    const std::size_t close = at == std::string::npos ? at : message.find(')', at + merged_at.size());
+    if (close == std::string::npos) throw;
+    unsigned line = 0, column = 0;
+    if (std::sscanf(message.c_str() + at + merged_at.size(), "%u:%u", &line, &column) != 2) throw;
+    const std::optional<Spot> spot = find_spot(toml::parse(merged, merged_name), "", line, column);
+    if (!spot) throw;
+    std::string where = position_in(parse_named(overlay, overlay_name), *spot);
+    if (where.empty()) where = position_in(parse_named(base, base_name), *spot);
     if (where.empty()) throw;
-    throw InputError(key, message.substr(0, at) + where);
+    std::string fixed = message.substr(0, at) + where + message.substr(close + 1);
+    const std::string& key = e.where();
+    if (fixed.size() >= key.size() + 2) fixed.erase(0, key.size() + 2);  // InputError's "where: "
+    throw InputError(key, fixed);
   }
 }
 

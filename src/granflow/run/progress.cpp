@@ -26,8 +26,10 @@ void Progress::set_end(std::uint64_t last_step) { last_ = last_step; }
 
 void Progress::set_stage(std::string stage) { stage_ = std::move(stage); }
 
+// In [0, 1]; 1 for a run with nothing left (a restart at its end: first = last).
 double Progress::fraction(std::uint64_t step) const {
-  return static_cast<double>(step - first_) / static_cast<double>(last_ - first_);
+  if (last_ <= first_ || step >= last_) return 1.0;
+  return step <= first_ ? 0.0 : static_cast<double>(step - first_) / static_cast<double>(last_ - first_);
 }
 
 void Progress::update(std::uint64_t step, double time, Clock::time_point now) {
@@ -48,7 +50,7 @@ void Progress::update(std::uint64_t step, double time, Clock::time_point now) {
 }
 
 void Progress::finish(std::uint64_t step, double time) {
-  if (mode_ == ProgressMode::none) return;
+  if (mode_ == ProgressMode::none || last_ <= first_) return;
   const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
   if (mode_ == ProgressMode::bar) {
     draw_bar(step, time, elapsed);

@@ -193,8 +193,9 @@ class RunOutputs {
       measure_->load(record_.measure_state, restart ? restart->string() : std::string("being continued"));
       record_.measure_state.clear();
     } else if (w.step != 0) {
-      log_ << "measurement: no measurement state taken from the checkpoint; SFD detection and averaging start "
-              "afresh\n";
+      log_ << fmt::format("measurement: none taken from the checkpoint (--measure-afresh, or a run without "
+                          "[measure]); SFD detection and averaging start afresh at t = {:.6g}\n",
+                          w.time);
     }
   }
 };
@@ -298,6 +299,23 @@ void check_end_after_start(const SimulationSpec& spec, const World& w, std::uint
                                                  spec.run.duration, end_step, w.step, w.time));
 }
 
+// A measurement started afresh at a restart needs steps to measure, and an unsteady
+// fallback (an absolute time, as in a run measured from its start) after the restart's
+// time plus the SFD window, or it would average at once, labelled unsteady, before the SFD
+// test had a window of its own.
+void check_afresh_measurement(const SimulationSpec& spec, const World& w, std::uint64_t end_step) {
+  if (end_step <= w.step)
+    throw InputError("run.duration", fmt::format("{} ends at or before the checkpoint's t = {:.6g}: a measurement "
+                                                 "started afresh there would take no sample",
+                                                 spec.run.duration, w.time));
+  const double fallback = spec.measure.unsteady_averaging_start;
+  if (fallback > 0 && fallback < w.time + spec.measure.sfd_window)
+    throw InputError("measure.unsteady_averaging_start",
+                     fmt::format("{} comes before the restart's t = {:.6g} plus measure.sfd_window = {}: the afresh "
+                                 "measurement would average at once, labelled unsteady; set it past {:.6g}, or 0",
+                                 fallback, w.time, spec.measure.sfd_window, w.time + spec.measure.sfd_window));
+}
+
 }  // namespace
 
 RunOutcome run_simulation(const SimulationSpec& spec, const std::optional<fs::path>& restart, std::ostream& log,
@@ -310,15 +328,12 @@ RunOutcome run_simulation(const SimulationSpec& spec, const std::optional<fs::pa
   if (measure_afresh) {
     if (!spec.measure.enabled)
       throw InputError("--measure-afresh", "needs [measure] enabled = true: there is no measurement to start");
-    if (!s.record.measure_state.empty())
-      log << fmt::format("measurement: started afresh at t = {:.6g} (--measure-afresh): the checkpoint's SFD "
-                         "detection and averages are dropped\n",
-                         s.world.time);
     s.record.measure_state.clear();  // start_measurement then says the detection starts afresh
   }
   World& w = s.world;
   const std::uint64_t end_step = last_step(spec, w.dt);
   check_end_after_start(spec, w, end_step);
+  if (measure_afresh) check_afresh_measurement(spec, w, end_step);
   describe(w, end_step, stepper, log);
 
   // Everything the run continues is checked before the directory is touched: a refused

@@ -46,7 +46,8 @@ Particles make_bumpy_base(const ChuteSpec& chute, const ContactSpec& contact, in
     const auto steps = static_cast<std::uint64_t>(pour_steps);
     for (std::uint64_t s = 0; s < steps; ++s) step(w, SafetyLimits{});
   } catch (const BlowUpError& e) {
-    throw InputError(table, fmt::format("the pour of the bumpy wall blew up ({}); its grains need a stiffer "
+    throw InputError(table, fmt::format("the pour of the bumpy wall blew up under its own guard (the default "
+                                        "[safety] limits, whatever the config's): {}; its grains need a stiffer "
                                         "{}.pour_kn (now {}) for their size",
                                         e.what(), table, chute.base.pour_kn));
   }
