@@ -38,6 +38,8 @@ def read_csv(path):
         return None
     with open(path) as f:
         lines = [ln for ln in f if ln.strip() and not ln.lstrip().startswith("#")]
+    if len(lines) < 2:  # the header only: no rows
+        return np.zeros(0)
     data = np.genfromtxt(lines, delimiter=",", names=True, dtype=None, encoding="utf-8", autostrip=True)
     return np.atleast_1d(data)
 
@@ -47,6 +49,16 @@ def read_json(path):
         return None
     with open(path) as f:
         return json.load(f)
+
+
+def nonempty(table):
+    """The table, or None when it has no row (a file with its header only draws nothing)."""
+    return table if table is not None and len(table) > 0 else None
+
+
+def finite(*values):
+    """All given summary values are numbers (an undetermined one is null: None)."""
+    return all(v is not None and math.isfinite(v) for v in values)
 
 
 class Run:
@@ -59,13 +71,13 @@ class Run:
         self.summary = read_json(os.path.join(root, "summary.json")) or {}
         self.z = read_csv(os.path.join(prof, "profile_z.csv"))
         self.yz = read_csv(os.path.join(prof, "profile_yz.csv"))
-        wall = read_csv(os.path.join(prof, "wall_z.csv"))
+        wall = nonempty(read_csv(os.path.join(prof, "wall_z.csv")))
         if wall is not None:
             side = "both" if np.any(wall["side"] == "both") else "low"
             wall = wall[wall["side"] == side]
-        self.wall = wall
-        self.kappa = read_csv(os.path.join(prof, "kappa_z.csv"))
-        self.psi = read_csv(os.path.join(prof, "psi_z.csv"))
+        self.wall = nonempty(wall)
+        self.kappa = nonempty(read_csv(os.path.join(prof, "kappa_z.csv")))
+        self.psi = nonempty(read_csv(os.path.join(prof, "psi_z.csv")))
         self.geometry = self.measure.get("geometry", self.summary.get("geometry", "chute"))
         self.label = run_label(self.measure, root)
 
@@ -150,13 +162,13 @@ def fit_lines_vx(ax, run, semilog):
     """The flow-zone line and the exponentials of summary.json, v_x against z."""
     zones = run.summary.get("zones", {})
     b = zones.get("B", {}).get("fit")
-    if b:
+    if b and finite(value(zones["B"]["bottom"]), value(zones["B"]["top"])):
         lo, hi = value(zones["B"]["bottom"]), value(zones["B"]["top"])
         zz = np.linspace(lo + (0.05 * (hi - lo) if semilog else 0.0), hi, 50)
         ax.plot(b["intercept"] + b["slope"] * zz, zz, "k--", lw=1, label="linear fit (B)")
     for name in ("D", "E", "F"):
         fit = (zones.get(name) or {}).get("fit")
-        if not fit:
+        if not fit or not finite(value(zones[name]["bottom"]), value(zones[name]["top"])):
             continue
         lo, hi = value(zones[name]["bottom"]), value(zones[name]["top"])
         zz = np.linspace(lo, hi, 50)
@@ -229,16 +241,24 @@ def significant(table, col):
 
 def plot_t_gamma(runs, out):
     fig, ax = plt.subplots(figsize=(5, 4.5))
+    drawn = 0
     for r in runs:
         if r.z is None:
             continue
         g, t = np.abs(r.z["gamma_dot"]), r.z["T"]
         ok = significant(r.z, "gamma_dot") & significant(r.z, "T")
+        drawn += int(np.count_nonzero(ok & (g > 0) & (t > 0)))
         ax.errorbar(g[ok], t[ok], xerr=r.z["gamma_dot_err"][ok], yerr=r.z["T_err"][ok], fmt="o", ms=3, label=r.label)
+    if drawn == 0:  # nothing a log-log plot can show (a static pile, T = 0): an empty figure says so
+        ax.text(0.5, 0.5, r"no bin with $|\dot\gamma|$ and $T$ above $2\sigma$", ha="center", transform=ax.transAxes)
+        save(fig, out, "T_vs_gamma")
+        return
     for name, fit in runs[0].summary.get("kappa", {}).items():
-        if not isinstance(fit, dict) or "kappa" not in fit or runs[0].z is None:
+        if not isinstance(fit, dict) or fit.get("kappa") is None or runs[0].z is None:
             continue
         lo, hi = fit["z_range"]
+        if not finite(lo, hi):
+            continue
         sel = (runs[0].z["z"] >= lo) & (runs[0].z["z"] <= hi) & significant(runs[0].z, "gamma_dot")
         if not np.any(sel):
             continue
@@ -295,8 +315,9 @@ def plot_psi(runs, out):
     fig, ax = plt.subplots(figsize=(5.5, 4.5))
     for r in with_p:
         ok = r.psi["slip"] > 0
-        dagger = r.summary.get("wall", {}).get("mu_dagger", {})
-        extra = r"; $\mu^\dagger_{\tau,x}=%.3g\pm%.2g$" % (dagger["value"], dagger["err"]) if dagger else ""
+        dagger = r.summary.get("wall", {}).get("mu_dagger") or {}
+        determined = finite(dagger.get("value"), dagger.get("err"))
+        extra = r"; $\mu^\dagger_{\tau,x}=%.3g\pm%.2g$" % (dagger["value"], dagger["err"]) if determined else ""
         ax.errorbar(r.psi["slip"][ok], r.psi["psi"][ok], xerr=r.psi["slip_err"][ok], yerr=r.psi["psi_err"][ok],
                     fmt="o", ms=3, label=r.label + extra)
     ax.set_xscale("log")

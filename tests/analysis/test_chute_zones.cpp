@@ -2,6 +2,9 @@
 // within two bins and the creep length within 3 sigma, over many noise seeds.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <vector>
+
 #include "chute_synthetic.hpp"
 #include "granflow/analysis/chute_zones.hpp"
 
@@ -54,6 +57,53 @@ TEST(ChuteZones, WholeHeightFlowHasItsInterceptAtTheBase) {
   ASSERT_TRUE(z.flow_found);
   EXPECT_NEAR(z.b_bottom.value, -1.25, 3.0 * z.b_bottom.err);
   EXPECT_NEAR(z.a_bottom.value, 20.0, 1e-9);
+}
+
+// Degenerate but valid profiles (a fuzzing review, 2026-12-24): no zone is reported that the
+// data do not have, and a zone not found has no limits.
+ChuteZones zones_with(std::vector<double> phi, double (*vx)(double)) {
+  static test::ChuteSynthetic c;
+  c = test::chute_synthetic(5);
+  for (std::size_t i = 0; i < c.z.size(); ++i) {
+    if (!phi.empty()) c.phi[i] = phi[0];
+    if (vx != nullptr) c.vx[i] = vx(c.z[i]);
+    c.vx_err[i] = 0.01;
+  }
+  return zones_of(c);
+}
+
+TEST(ChuteZones, NowhereDenseHasNoZones) {
+  test::ChuteSynthetic c = test::chute_synthetic(5);
+  for (double& f : c.phi) f = 0.05;
+  c.phi[60] = 0.06;  // the densest bin, still gaseous: it counted every bin below it as dense
+  const ChuteZones z = zones_of(c);
+  EXPECT_FALSE(z.flow_found);
+  EXPECT_FALSE(z.creep_found);
+  EXPECT_TRUE(std::isnan(z.b_bottom.value));
+  EXPECT_TRUE(std::isnan(z.d_top.value));
+  EXPECT_NEAR(z.surface.value, 40.0, 1e-9);  // the grains are there, only none dense
+}
+
+TEST(ChuteZones, APlugHasNoCreepZoneAndNoCreepLimits) {
+  const ChuteZones z = zones_with({}, [](double) { return 1.0; });
+  EXPECT_FALSE(z.creep_found);
+  EXPECT_TRUE(std::isnan(z.d_bottom.value));
+  EXPECT_TRUE(std::isnan(z.d_top.value));
+  EXPECT_TRUE(std::isnan(z.c.value));
+}
+
+TEST(ChuteZones, ASlidingPlugHasNoFlowZone) {
+  const ChuteZones z = zones_with({}, [](double zz) { return 5.0 + 1e-4 * zz; });  // z0 = -50 000
+  EXPECT_FALSE(z.flow_found);
+  EXPECT_TRUE(std::isnan(z.b_bottom.value));
+  EXPECT_TRUE(std::isnan(z.a_bottom.value));
+}
+
+TEST(ChuteZones, NoGrainsNoSurface) {
+  const ChuteZones z = zones_with({0.0}, nullptr);
+  EXPECT_TRUE(std::isnan(z.surface.value));
+  EXPECT_FALSE(z.flow_found);
+  EXPECT_FALSE(z.creep_found);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include "granflow/analysis/linear_fit.hpp"
 #include "granflow/analysis/local_exponent.hpp"
 #include "granflow/analysis/power_law_fit.hpp"
+#include "granflow/analysis/zone_kappa.hpp"
 #include "synthetic.hpp"
 
 namespace granflow {
@@ -118,6 +119,27 @@ TEST(LocalExponent, FollowsAStepInKappa) {
   EXPECT_EQ(k.points[5], 5u);
   EXPECT_EQ(k.points[0], 3u);
   EXPECT_GT(k.kappa_err[5], 0.0);
+}
+
+// A zone's kappa needs two finite limits and three qualifying bins; an undetermined limit
+// (NaN) filtered no bin, so the whole profile was fitted as the zone.
+TEST(ZoneKappa, UndeterminedLimitsOrTooFewBinsGiveNoFit) {
+  ProfileZ p;
+  for (int i = 0; i < 10; ++i) {
+    const double z = 0.5 + i;
+    p.z.push_back(z);
+    p.gamma_dot.push_back(0.1 * z);
+    p.gamma_dot_err.push_back(1e-4);
+    p.t.push_back(0.01 * z * z);
+    p.t_err.push_back(1e-5);
+  }
+  const ZoneKappa whole = fit_zone_kappa(p, 0.0, 10.0);
+  ASSERT_TRUE(whole.fit.ok());
+  EXPECT_NEAR(whole.fit.exponent(), 2.0, 1e-6);
+  EXPECT_FALSE(fit_zone_kappa(p, std::nan(""), 10.0).fit.ok());
+  EXPECT_FALSE(fit_zone_kappa(p, 0.0, std::nan("")).fit.ok());
+  EXPECT_FALSE(fit_zone_kappa(p, 0.0, 2.0).fit.ok());  // two bins, z = 0.5 and 1.5
+  EXPECT_TRUE(fit_zone_kappa(p, 0.0, 3.0).fit.ok());   // three
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "granflow/analysis/wall_friction.hpp"
 #include "synthetic.hpp"
@@ -56,6 +57,24 @@ TEST(WallFriction, PsiFollowsTheMasterCurveWithUnitPulls) {
   const auto [m, s] = test::mean_std(pulls);
   EXPECT_NEAR(m, 0.0, 0.1);
   EXPECT_NEAR(s, 1.0, 0.2);
+}
+
+// mu_dagger from no usable bin (every error bar zero) is undetermined, not 0 +- 0, and Psi
+// is NaN in every bin then, as it is with frictionless walls (D = mu_pw - mu_dagger = 0).
+TEST(WallFriction, UndeterminedMuDaggerOrZeroDLeaveNoPsi) {
+  const std::vector<double> slip{0.01, 0.02, 0.05, 0.5}, mu{0.2, 0.21, 0.2, 0.4}, none(4, 0.0), err(4, 0.01);
+  const MuDagger lost = estimate_mu_dagger(slip, mu, none);
+  EXPECT_EQ(lost.bins, 0u);
+  EXPECT_FALSE(psi_determined(0.5, lost));
+  const PsiProfile p = rescaled_friction(mu, none, 0.5, lost);
+  ASSERT_EQ(p.psi.size(), 4u);
+  for (double v : p.psi) EXPECT_TRUE(std::isnan(v));
+  const std::vector<double> zero(4, 0.0);
+  const MuDagger flat = estimate_mu_dagger(slip, zero, err);  // frictionless walls: mu_tau_x = 0
+  ASSERT_EQ(flat.bins, 3u);
+  EXPECT_FALSE(psi_determined(0.0, flat));
+  for (double v : rescaled_friction(zero, err, 0.0, flat).psi_err) EXPECT_TRUE(std::isnan(v));
+  EXPECT_TRUE(psi_determined(0.5, flat));
 }
 
 }  // namespace

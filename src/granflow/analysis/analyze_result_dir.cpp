@@ -65,7 +65,10 @@ json analyze_wall(const fs::path& file, const WallProfile& w, double mu_pw) {
                    "slip = v_x,w / sqrt(T_xx,w); psi_err includes the (common) error of mu_dagger"},
                   {"z", "slip", "slip_err", "mu_tau_x", "mu_tau_x_err", "psi", "psi_err"},
                   {w.z, w.slip, w.slip_err, w.mu_tau_x, w.mu_tau_x_err, psi.psi, psi.psi_err});
-  return {{"mu_pw", mu_pw}, {"mu_dagger", to_json(dagger, rule)}, {"psi_file", "profiles/psi_z.csv"}};
+  return {{"mu_pw", mu_pw},
+          {"mu_dagger", to_json(dagger, rule)},
+          {"psi_file", "profiles/psi_z.csv"},
+          {"psi_determined", psi_determined(mu_pw, dagger)}};
 }
 
 // Bookkeeping copied from measure.json to the summary's top level.

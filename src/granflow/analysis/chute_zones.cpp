@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include "granflow/analysis/profile_grid.hpp"
@@ -11,9 +12,10 @@ namespace granflow {
 
 namespace {
 
-// Rule 2: one past the last dense bin.
+// Rule 2: one past the last dense bin; 0 when no bin is dense.
 std::size_t dense_end(std::span<const double> phi, double phi_gas) {
   const auto densest = std::max_element(phi.begin(), phi.end()) - phi.begin();
+  if (!(phi[static_cast<std::size_t>(densest)] >= phi_gas)) return 0;
   for (auto i = static_cast<std::size_t>(densest); i < phi.size(); ++i)
     if (!(phi[i] >= phi_gas)) return i;
   return phi.size();
@@ -43,12 +45,19 @@ void find_flow_zone(const ChuteProfileView& p, const ChuteZoneRules& r, std::siz
   const GrownRegion reg = grow_linear_region(p.z.first(end), p.vx.first(end), p.vx_err.first(end), tol, s,
                                              s + r.seed_bins - 1, g);
   if (!reg.fit.ok() || !(reg.fit.slope > 0.0)) return;
+  const ZoneLimit a_bottom{p.z[reg.hi] + 0.5 * h, 0.5 * h};
+  const ZoneLimit b_bottom{reg.fit.root(), reg.fit.root_err()};
+  // z0 must lie below the top of B, and no further below the base (the lowest bin's lower
+  // edge) than B reaches above it: a line that meets v_x = 0 far below the cell (a sliding
+  // plug: v_x = 5 + 10^-4 z gives z0 = -50 000) has no B/C limit in it.
+  const double base = p.z.front() - 0.5 * h;
+  if (!(b_bottom.value < a_bottom.value && b_bottom.value > base - (a_bottom.value - base))) return;
   out.flow_fit = reg.fit;
   out.flow_fit_zlo = p.z[reg.lo];
   out.flow_fit_zhi = p.z[reg.hi];
-  out.a_bottom = {p.z[reg.hi] + 0.5 * h, 0.5 * h};
-  out.b_bottom = {reg.fit.root(), reg.fit.root_err()};
-  out.flow_found = out.b_bottom.value < out.a_bottom.value;
+  out.a_bottom = a_bottom;
+  out.b_bottom = b_bottom;
+  out.flow_found = true;
 }
 
 void find_creep_zone(const ChuteProfileView& p, const ChuteZoneRules& r, std::size_t end, ChuteZones& out) {
@@ -65,11 +74,12 @@ void find_creep_zone(const ChuteProfileView& p, const ChuteZoneRules& r, std::si
   }
   const GrowthRule g{r.k_sigma, r.max_fail, true, true};
   const GrownRegion reg = grow_linear_region(z, lnv, sl, tol, 0, r.seed_bins - 1, g);
-  if (!reg.fit.ok()) return;
-  out.creep_fit = ExponentialFit{reg.fit};
+  const ExponentialFit fit{reg.fit};
+  if (!(fit.ok() && fit.length() > 0.0)) return;  // no creep zone: its limits stay undetermined
+  out.creep_fit = fit;
   out.d_bottom = {z[reg.lo] - 0.5 * h, 0.5 * h};
   out.d_top = {z[reg.hi] + 0.5 * h, 0.5 * h};
-  out.creep_found = out.creep_fit.ok() && out.creep_fit.length() > 0.0;
+  out.creep_found = true;
 }
 
 }  // namespace
@@ -80,10 +90,10 @@ ChuteZones detect_chute_zones(const ChuteProfileView& p, const ChuteZoneRules& r
   if (n < 2) return out;
   out.bin_width = median_spacing(p.z);
   const double h = out.bin_width;
-  std::size_t top = 0;
+  std::optional<std::size_t> top;  // rule 1; no bin with grains: no surface
   for (std::size_t i = 0; i < n; ++i)
     if (p.phi[i] >= rules.phi_empty) top = i;
-  out.surface = {p.z[top] + 0.5 * h, 0.5 * h};
+  if (top) out.surface = {p.z[*top] + 0.5 * h, 0.5 * h};
   const std::size_t end = dense_end(p.phi, rules.phi_gas);
   find_flow_zone(p, rules, end, out);
   find_creep_zone(p, rules, end, out);

@@ -21,6 +21,7 @@
 //     with tolerance ln_tol on ln v_x. D spans the accepted bins' outer edges; its
 //     characteristic length l (v_x = A exp(z / l)) and error come from the fit.
 //  7. C: from the top of D to z0 (thickness clamped at 0 when they overlap).
+#include <limits>
 #include <cstddef>
 #include <span>
 
@@ -46,7 +47,7 @@ struct ChuteProfileView {
 };
 
 struct ChuteZones {
-  double bin_width = 0.0;
+  double bin_width = std::numeric_limits<double>::quiet_NaN();  // NaN (null) with fewer than 2 bins
   bool flow_found = false;
   bool creep_found = false;
   ZoneLimit surface;   // top of A

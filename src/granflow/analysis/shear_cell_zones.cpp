@@ -84,10 +84,12 @@ ZoneLimit plug_velocity(const ShearCellProfileView& p, Run run) {
   const std::size_t quarter = (run.hi - run.lo + 1) / 4;
   double sw = 0.0, swv = 0.0;
   for (std::size_t i = run.lo + quarter; i + quarter <= run.hi; ++i) {
+    if (!(p.vx_err[i] > 0.0)) continue;  // a bin without an error bar carries no weight
     const double w = 1.0 / (p.vx_err[i] * p.vx_err[i]);
     sw += w;
     swv += w * p.vx[i];
   }
+  if (!(sw > 0.0 && std::isfinite(sw))) return {};  // undetermined (NaN, null in the summary)
   return {swv / sw, 1.0 / std::sqrt(sw)};
 }
 

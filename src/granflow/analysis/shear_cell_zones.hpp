@@ -22,6 +22,7 @@
 //     is above it. The plug speed is the weighted mean of v_x over the middle half of the
 //     plug (its edges lean towards the bands). The band's length is the exponential fit of
 //     v_plug - v_x (the deficit relative to the plug, growing towards the top wall).
+#include <limits>
 #include <cstddef>
 #include <span>
 #include <string>
@@ -49,8 +50,8 @@ struct ShearCellProfileView {
 
 struct ShearCellZones {
   ShearRegime regime = ShearRegime::undetermined;
-  double bin_width = 0.0;
-  double z_half = 0.0;  // where u = 1/2
+  double bin_width = std::numeric_limits<double>::quiet_NaN();  // NaN (null) when undetermined
+  double z_half = std::numeric_limits<double>::quiet_NaN();     // where u = 1/2
   ZoneLimit bottom, top;  // edges of the profile (outer edges of the end bins)
   // Bottom localisation.
   ZoneLimit ef_break;

@@ -22,7 +22,10 @@ json to_json(const ExponentialFit& f) {
 
 json to_json(const ZoneKappa& k) {
   json j = {{"z_range", {k.z_lo, k.z_hi}}, {"bins", k.fit.line.n}};
-  if (!k.fit.ok()) return j;
+  if (!k.fit.ok()) {
+    j["kappa"] = nullptr;  // undetermined: too few bins, or no zone
+    return j;
+  }
   j["kappa"] = {{"value", k.fit.exponent()}, {"err", k.fit.exponent_err()}};
   j["prefactor"] = {{"value", k.fit.prefactor()}, {"err", k.fit.prefactor_err()}};
   j["chi2_per_dof"] = k.fit.chi2_per_dof();
@@ -30,10 +33,14 @@ json to_json(const ZoneKappa& k) {
 }
 
 json to_json(const MuDagger& m, const MuDaggerRule& rule) {
+  if (m.bins == 0)  // no usable wall bin: undetermined
+    return {{"value", nullptr}, {"err", nullptr}, {"bins", 0}, {"threshold_reached", false},
+            {"slip_max", rule.slip_max}, {"slip_used_max", nullptr}, {"chi2_per_dof", nullptr},
+            {"estimator", "weighted mean of mu_tau_x over the bins with slip < slip_max"}};
   return {{"value", m.value},   {"err", m.err},
           {"bins", m.bins},     {"threshold_reached", m.threshold_reached},
           {"slip_max", rule.slip_max}, {"slip_used_max", m.slip_used_max},
-          {"chi2_per_dof", m.chi2_per_dof},
+          {"chi2_per_dof", m.bins > 1 ? json(m.chi2_per_dof) : json(nullptr)},
           {"estimator", "weighted mean of mu_tau_x over the bins with slip < slip_max"}};
 }
 

@@ -43,9 +43,20 @@ MuDagger estimate_mu_dagger(std::span<const double> slip, std::span<const double
   return out;
 }
 
+bool psi_determined(double mu_pw, const MuDagger& dagger) {
+  return dagger.bins > 0 && std::isfinite(dagger.value) && mu_pw - dagger.value != 0.0;
+}
+
 PsiProfile rescaled_friction(std::span<const double> mu_x, std::span<const double> mu_x_err, double mu_pw,
                              const MuDagger& dagger) {
   PsiProfile out;
+  // Without mu_dagger, or with mu_pw = mu_dagger (frictionless walls, D = 0), Psi is
+  // undetermined: NaN in every bin, which psi_z.csv writes as nan and the summary says.
+  if (!psi_determined(mu_pw, dagger)) {
+    out.psi.assign(mu_x.size(), std::nan(""));
+    out.psi_err.assign(mu_x.size(), std::nan(""));
+    return out;
+  }
   const double d = mu_pw - dagger.value;
   for (std::size_t i = 0; i < mu_x.size(); ++i) {
     out.psi.push_back((mu_x[i] - dagger.value) / d);

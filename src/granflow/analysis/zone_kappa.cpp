@@ -6,6 +6,8 @@
 namespace granflow {
 
 ZoneKappa fit_zone_kappa(const ProfileZ& p, double z_lo, double z_hi, double min_signal) {
+  // An undetermined limit (NaN) would filter no bin: the zone, and its fit, are undetermined.
+  if (!(std::isfinite(z_lo) && std::isfinite(z_hi) && z_lo < z_hi)) return {z_lo, z_hi, {}};
   std::vector<double> g, ge, t, te;
   for (std::size_t i = 0; i < p.z.size(); ++i) {
     if (p.z[i] < z_lo || p.z[i] > z_hi) continue;
@@ -15,6 +17,9 @@ ZoneKappa fit_zone_kappa(const ProfileZ& p, double z_lo, double z_hi, double min
     t.push_back(p.t[i]);
     te.push_back(p.t_err[i]);
   }
+  // Fewer than three bins leave no degree of freedom to judge the fit by (the local kappa
+  // of kappa_z.csv asks as much).
+  if (g.size() < kMinZoneKappaBins) return {z_lo, z_hi, {}};
   return {z_lo, z_hi, fit_power_law(g, ge, t, te)};
 }
 

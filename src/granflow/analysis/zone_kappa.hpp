@@ -2,6 +2,8 @@
 // T = c |gamma_dot|^kappa fitted over the bins of one zone [z_lo, z_hi] (power_law_fit.hpp),
 // keeping the bins where both logarithms are meaningful: T > min_signal sigma_T and
 // |gamma_dot| > min_signal sigma_gamma.
+#include <cstddef>
+
 #include "granflow/analysis/power_law_fit.hpp"
 #include "granflow/analysis/profiles.hpp"
 
@@ -12,6 +14,11 @@ struct ZoneKappa {
   PowerLawFit fit;
 };
 
+// The fewest bins a zone's kappa is fitted on.
+constexpr std::size_t kMinZoneKappaBins = 3;
+
+// Undetermined (no fit) when a limit is not a number, the zone is empty, or fewer than
+// kMinZoneKappaBins bins qualify.
 ZoneKappa fit_zone_kappa(const ProfileZ& p, double z_lo, double z_hi, double min_signal = 2.0);
 
 }  // namespace granflow
