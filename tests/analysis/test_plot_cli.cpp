@@ -2,9 +2,12 @@
 // PNG and SVG; a damaged profile is refused before anything is drawn.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "cli_support.hpp"
 
@@ -97,6 +100,43 @@ TEST(PlotCli, DamagedJsonEmptyProfileAndFileOutputAreInputErrors) {
   EXPECT_NE(r.output.find("figs: exists and is not a directory"), std::string::npos) << r.output;
   EXPECT_FALSE(test::fs::exists(c / "figs.partial"));
   EXPECT_EQ(test::read_text(c / "figs"), "a file");
+}
+
+// Sets columns `names` of every data row of a profile CSV to `value`.
+void set_columns(const test::fs::path& file, const std::vector<std::string>& names, const std::string& value) {
+  std::istringstream in(test::read_text(file));
+  std::string out, line;
+  std::vector<std::size_t> cols;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') {
+      out += line + "\n";
+      continue;
+    }
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    if (cols.empty()) {  // the header
+      for (const std::string& n : names)
+        cols.push_back(static_cast<std::size_t>(std::find(cells.begin(), cells.end(), n) - cells.begin()));
+    } else {
+      for (std::size_t c : cols) cells.at(c) = value;
+    }
+    for (std::size_t c = 0; c < cells.size(); ++c) out += (c ? "," : "") + cells[c];
+    out += "\n";
+  }
+  std::ofstream(file) << out;
+}
+
+// A static pile (v_x = 0, no shear) is valid data: analyze finds no zone, and plot draws
+// every figure (T against gamma_dot was a traceback: a log scale with no positive value).
+TEST(PlotCli, AStaticPileIsDrawn) {
+  const auto a = test::fixture_copy("analysis_chute", "plot_static");
+  set_columns(a / "profiles" / "profile_z.csv", {"vx", "gamma_dot"}, "0");
+  ASSERT_EQ(test::run_granflow("analyze " + a.string(), a / "log.txt").code, 0);
+  const auto r = test::run_granflow("plot " + a.string() + " -o " + (a / "figs").string(), a / "plot.txt");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_TRUE(test::fs::exists(a / "figs" / "T_vs_gamma.png")) << r.output;
+  EXPECT_TRUE(test::fs::exists(a / "figs" / "psi_vs_slip.png")) << r.output;
 }
 
 }  // namespace
