@@ -137,6 +137,21 @@ TEST(HeadOnCollision, CoarseRunTimeStepsKeepTheRestitutionNearItsValue) {
   }
 }
 
+// Near critical damping (e_n -> 0) t_c grows like |ln e_n| and so does dt = t_c / N: the
+// config allows e_n down to exp(-N/2), where the dashpot takes the whole approach speed in
+// one step. There the collision is still resolved (nearly no rebound), as a review measured
+// at N = 50 and e_n = 1e-10; beyond it (1e-20 at N = 50: the floor is 1.4e-11) the grains
+// rebounded at 1.5 times their approach speed. The bound's tests: tests/io/test_config.cpp.
+TEST(HeadOnCollision, NearCriticalDampingAtTheConfigsFloorIsResolved) {
+  for (const int n : {50, 20}) {
+    const double floor = std::exp(-0.5 * n);
+    const HeadOn h = head_on(1.01 * floor, 0.5, 0.5, n);
+    std::cout << "e_n " << 1.01 * floor << " at t_c/" << n << ": e measured " << h.restitution << "\n";
+    EXPECT_LT(std::abs(h.restitution), 0.01) << "t_c/" << n;
+  }
+  EXPECT_GT(std::abs(head_on(1e-20, 0.5, 0.5, 50).restitution), 0.5) << "below the floor the step fails";
+}
+
 // A grain moving at kApproachSpeed (no gravity) onto an immobile flat wall: the oscillator
 // has m_eff = m, so the same e_n and t_c = collision_time(m).
 TEST(WallCollision, RestitutionAndDurationUseTheGrainMass) {

@@ -217,6 +217,17 @@ TEST(Config, DefaultsRoundTripAndEveryTableIsWritten) {
   expect_same(parse_config(text, "defaults.toml"), SimulationSpec{});
 }
 
+// Contact dynamics has no dashpot and takes a loaded body's mass into its local solve: a
+// tiny e_n and a lid lighter than a grain are soft-sphere limits only.
+TEST(Config, ContactDynamicsAcceptsWhatTheSoftSphereStepCannotResolve) {
+  const SimulationSpec s = parse_config(
+      "[run]\nmethod = \"contact_dynamics\"\nscene = \"shear_cell\"\n[contact]\nen = 1e-20\n[shear_cell]\n"
+      "en = 1e-20\ntop_mass = 1e-6\n",
+      "cd.toml");
+  EXPECT_EQ(s.shear_cell.top_mass, 1e-6);
+  EXPECT_EQ(s.contact.en, 1e-20);
+}
+
 // [contact_dynamics.shadow] differs from [contact_dynamics] only where it says so: given, it
 // is on, and each loop setting it leaves out is the run's own, not the library default.
 TEST(Config, ShadowTakesTheRunsLoopSettingsItDoesNotSet) {
@@ -470,6 +481,15 @@ const BadCase bad_cases[] = {
     {"LxBeyondDoublePositions", "[chute]\nlx = 1e300\n", "chute.lx", "<= 1e+08"},
     {"WidthBeyondDoublePositions", "[chute]\nwidth = 2e8\n", "chute.width", "<= 1e+08"},
     {"ShearCellLxBeyondDoublePositions", "[shear_cell]\nlx = 1e9\n", "shear_cell.lx", "<= 1e+08"},
+    // The soft-sphere step's resolution (a physics review): a dashpot near critical, and a
+    // lid lighter than a grain, are not resolved by dt = t_c / dt_divisor.
+    {"EnTooSmallForTheStep", "[contact]\nen = 1e-20\n", "contact.en", "exp(-run.dt_divisor / 2) = 1.39e-11"},
+    {"EnTooSmallForACoarseStep", "[run]\ndt_divisor = 5\n[contact]\nen = 0.05\n", "contact.en", "= 0.0821"},
+    {"PourEnTooSmall", "[chute.base]\npour_en = 1e-30\n", "chute.base.pour_en", "collisions are not resolved"},
+    {"ShearCellEnTooSmall", "[run]\nscene = \"shear_cell\"\n[shear_cell]\nen = 1e-20\n", "shear_cell.en",
+     "exp(-run.dt_divisor / 2)"},
+    {"LidLighterThanAGrain", "[run]\nscene = \"shear_cell\"\n[shear_cell]\ntop_mass = 1e-6\n", "shear_cell.top_mass",
+     "lighter than the lightest grain"},
     {"LxDefaultTooShortForBigGrains", "[chute]\nd_max = 9.0\nwidth = 20.0\n", "chute.lx", "the default"},
     {"NegativeInitialSpeed", "[chute]\ninitial_speed = -0.5\n", "chute.initial_speed", ">= 0"},
     // [chute.base].

@@ -225,6 +225,38 @@ void check_measure(const MeasureSpec& m) {
              ">= 0 (time, sqrt(<d>/g); 0: never average an unsteady flow)");
 }
 
+// The explicit dashpot's damping per step is dt gamma_n / m_eff = 2 |ln e_n| / dt_divisor
+// (dt = t_c / dt_divisor, t_c the damped collision time, which grows without bound as
+// e_n -> 0). Above 1 the step no longer resolves a collision: a review measured rebounds of
+// 0.22 at e_n = 1e-13 and 1.53 (energy gained) at 1e-20, with dt_divisor 50.
+void check_damping_resolved(const char* key, double en, int dt_divisor) {
+  const double floor = std::exp(-0.5 * dt_divisor);
+  check_real(key, en, en >= floor,
+             fmt::format(">= exp(-run.dt_divisor / 2) = {:.3g}: below it the dashpot takes more than the whole "
+                         "approach speed in one step (2 |ln e_n| / dt_divisor > 1) and collisions are not "
+                         "resolved; raise run.dt_divisor, or use contact dynamics for e = 0",
+                         floor));
+}
+
+// What the soft-sphere step needs of the restitutions and the shear cell's lid. The pours
+// are soft-sphere whatever the method.
+void check_soft_sphere_resolution(const SimulationSpec& spec) {
+  const int n = spec.run.dt_divisor;
+  check_damping_resolved("chute.base.pour_en", spec.chute.base.pour_en, n);
+  check_damping_resolved("shear_cell.walls.pour_en", spec.shear_cell.walls.pour_en, n);
+  if (spec.run.method != Method::soft_sphere) return;
+  check_damping_resolved("contact.en", spec.contact.en, n);
+  check_damping_resolved("shear_cell.en", spec.shear_cell.en, n);
+  // dt comes from grain pairs; a lid lighter than the lightest grain would have a faster
+  // contact oscillation than any pair (a review launched a 1e-6 lid at 352 sqrt(g<d>)).
+  const ShearCellSpec& c = spec.shear_cell;
+  const double lightest = c.d_min * c.d_min * c.d_min;  // m, a grain of diameter <d> weighing 1
+  check_real("shear_cell.top_mass", c.top_mass, c.top_mass * static_cast<double>(c.n_grains) >= lightest,
+             fmt::format(">= shear_cell.d_min^3 / shear_cell.n_grains = {:.3g} with run.method = \"soft_sphere\": "
+                         "a lid lighter than the lightest grain is not resolved by dt, which grain pairs set",
+                         lightest / static_cast<double>(c.n_grains)));
+}
+
 }  // namespace
 
 void validate_spec(const SimulationSpec& spec) {
@@ -238,6 +270,7 @@ void validate_spec(const SimulationSpec& spec) {
   check_safety(spec.safety);
   check_lammps_keys(spec);
   check_measure(spec.measure);
+  check_soft_sphere_resolution(spec);
 }
 
 }  // namespace granflow

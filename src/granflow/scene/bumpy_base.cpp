@@ -48,7 +48,7 @@ Particles make_bumpy_base(const ChuteSpec& chute, const ContactSpec& contact, in
   } catch (const BlowUpError& e) {
     throw InputError(table, fmt::format("the pour of the bumpy wall blew up under its own guard (the default "
                                         "[safety] limits, whatever the config's): {}; its grains need a stiffer "
-                                        "{}.pour_kn (now {}) for their size",
+                                        "{}.pour_kn (now {}) for their size, or a shorter step (run.dt_divisor)",
                                         e.what(), table, chute.base.pour_kn));
   }
 
