@@ -8,6 +8,7 @@
 #include <numbers>
 #include <optional>
 #include <stdexcept>
+#include <string>
 
 #include <fmt/format.h>
 
@@ -18,6 +19,7 @@
 #include "granflow/io/config.hpp"
 #include "granflow/io/lammps_data.hpp"
 #include "granflow/io/lammps_input.hpp"
+#include "granflow/scene/chute.hpp"
 #include "granflow/scene/chute_walls.hpp"
 #include "granflow/solver/soft_sphere/time_step.hpp"
 
@@ -28,6 +30,19 @@ struct ExportArgs {
   std::string checkpoint;
   std::string output_dir = ".";
 };
+
+// The incline of a chute's gravity, degrees: the shortest decimal (of 1 to 17 digits) that
+// gives back the same gravity bit for bit, so that 30 is written as 30, not as the
+// 29.999999999999996 that atan2 returns.
+double theta_of(const Vec3& gravity) {
+  const double exact = std::atan2(gravity.x, -gravity.z) * 180.0 / std::numbers::pi;
+  for (int digits = 1; digits <= 17; ++digits) {
+    const double t = std::stod(fmt::format("{:.{}g}", exact, digits));
+    const Vec3 g = chute_gravity(t);
+    if (g.x == gravity.x && g.y == gravity.y && g.z == gravity.z) return t;
+  }
+  return exact;
+}
 
 // The config that rebuilds w's physics from its exported data file: chute walls, gravity,
 // contact law, lever arm, neighbour search and dt (as t_c / dt_divisor). nullopt with the
@@ -41,7 +56,7 @@ std::optional<SimulationSpec> config_for(const World& w, std::string& why_not) {
   SimulationSpec spec;
   spec.chute.width = -2.0 * w.walls[sidewall_low].offset;
   spec.chute.lx = w.domain.lx;
-  spec.chute.theta_deg = std::atan2(w.gravity.x, -w.gravity.z) * 180.0 / std::numbers::pi;
+  spec.chute.theta_deg = theta_of(w.gravity);
   spec.contact.kn = w.contact.normal.kn;
   spec.contact.en = w.contact.en;
   spec.contact.kt_over_kn = w.contact.tangential.kt / w.contact.normal.kn;

@@ -271,6 +271,22 @@ TEST(RunCli, CommandLineMistakesAreInputErrors) {
   EXPECT_EQ(slurp(dir / "a_file"), "not a directory");
 }
 
+// The exported granflow.toml writes the incline as the config gave it (30, not the
+// 29.999999999999996 that atan2 gives back), and it still rebuilds the same gravity.
+TEST(RunCli, ExportWritesTheInclineAsGiven) {
+  const fs::path dir = scratch("export_theta");
+  std::string c = config(dir / "out", 0.1);
+  c.replace(c.find("theta_deg = 35.0"), 16, "theta_deg = 30.0");
+  write(dir / "c.toml", c);
+  ASSERT_EQ(granflow("run " + (dir / "c.toml").string(), dir).code, 0);
+  const Result r = granflow(fmt::format("export --lammps {} -o {}", (dir / "out" / "checkpoint.gfc").string(),
+                                        (dir / "ex").string()),
+                            dir);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(slurp(dir / "ex" / "granflow.toml").find("theta_deg = 30.0 "), std::string::npos)
+      << slurp(dir / "ex" / "granflow.toml");
+}
+
 // A restart that would record another run in config.toml (another grain count), or that
 // ends before its checkpoint, and a run shorter than a step, are refused, naming the key.
 TEST(RunCli, RestartsAndRunsThatWouldDoNothingOrMisrecordAreRefused) {
