@@ -2,6 +2,7 @@
 // of examples/paper/sweep.toml (several runs at once, resumable after a kill), analyses
 // each run, draws every figure and writes report.md with the table of the paper's claims
 // (docs/reproduce.md).
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <filesystem>
@@ -13,7 +14,10 @@
 #include <thread>
 #include <vector>
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include "commands.hpp"
 #include "granflow/core/atomic_file.hpp"
@@ -59,6 +63,27 @@ std::string utc_now() {
   return buf;
 }
 
+// An exclusive lock on DIR/reproduce.lock for the sweep's lifetime: a second sweep into the
+// same directory would write the same runs and figures at once.
+class OutputLock {
+ public:
+  explicit OutputLock(const fs::path& dir) {
+    const fs::path file = dir / "reproduce.lock";
+    fd_ = ::open(file.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw InputError(file.string(), "cannot open the sweep's lock file");
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd_);
+      throw InputError(dir.string(), "(-o) another granflow reproduce is running into this directory");
+    }
+  }
+  OutputLock(const OutputLock&) = delete;
+  OutputLock& operator=(const OutputLock&) = delete;
+  ~OutputLock() { ::close(fd_); }
+
+ private:
+  int fd_ = -1;
+};
+
 // The config each run executes: its paper-parameter file, under --quick with the overlay of
 // its geometry set over it; parsed here so a bad config stops the sweep before any run.
 std::vector<SweepJob> plan_jobs(const SweepSpec& sweep, const ReproduceArgs& a, const fs::path& out) {
@@ -82,12 +107,17 @@ std::vector<SweepJob> plan_jobs(const SweepSpec& sweep, const ReproduceArgs& a, 
     }
     jobs.push_back({r.name, out / "runs" / r.name, text});
   }
+  for (const std::string& name : a.only)
+    if (std::none_of(sweep.runs.begin(), sweep.runs.end(), [&](const SweepRun& r) { return r.name == name; }))
+      throw InputError("--only", fmt::format("'{}' is no run of the sweep {}", name, a.sweep));
   if (jobs.empty()) throw InputError("--only", "names no run of the sweep");
   return jobs;
 }
 
-// One `granflow plot` per figure, over the figure's runs that have results.
-void draw_figures(const SweepSpec& sweep, const std::vector<RunResults>& results, const fs::path& out) {
+// One `granflow plot` per figure, over the figure's runs that have results; the number of
+// figures that failed.
+int draw_figures(const SweepSpec& sweep, const std::vector<RunResults>& results, const fs::path& out) {
+  int failed = 0;
   fs::create_directories(out / "figures");
   for (const SweepFigure& f : sweep.figures) {
     std::vector<std::string> argv{self_executable().string(), "plot", "-o", (out / "figures" / f.name).string()};
@@ -97,7 +127,9 @@ void draw_figures(const SweepSpec& sweep, const std::vector<RunResults>& results
     if (argv.size() == 4) continue;
     const int rc = wait_process(spawn_process(argv, out / "figures" / (f.name + ".log")));
     if (rc != 0) std::cerr << fmt::format("reproduce: figure {} failed (see figures/{}.log)\n", f.name, f.name);
+    failed += rc != 0 ? 1 : 0;
   }
+  return failed;
 }
 
 int reproduce(const ReproduceArgs& a) {
@@ -105,6 +137,7 @@ int reproduce(const ReproduceArgs& a) {
   const SweepSpec sweep = load_sweep_manifest(a.sweep);
   const std::string mode = a.quick ? "quick" : "full";
   const fs::path out = a.out.empty() ? fs::path("results") / ("paper-" + mode) : fs::path(a.out);
+  check_output_path("-o", out.string(), true);
   const std::vector<SweepJob> jobs = plan_jobs(sweep, a, out);
   const int parallel = a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::cout << fmt::format("reproduce: {} sweep, {} runs, {} at a time with {} thread(s) each, into {}\n", mode,
@@ -118,6 +151,7 @@ int reproduce(const ReproduceArgs& a) {
     return 0;
   }
   fs::create_directories(out);
+  const OutputLock lock(out);  // one sweep at a time into a directory
   const auto started = std::chrono::steady_clock::now();
   std::vector<JobResult> ran =
       a.report_only ? job_results_without_running(jobs) : run_sweep(jobs, parallel, a.threads, std::cout);
@@ -137,19 +171,23 @@ int reproduce(const ReproduceArgs& a) {
   }
   for (const SweepJob& j : jobs) {
     std::string why;
+    if (job_state(j) != JobState::finished) {  // not run, failed, or run with another config
+      in.missing.push_back(j.name + ": not finished with its current config");
+      continue;
+    }
     if (auto r = load_run_results(j.name, j.dir, why)) {
       in.results.push_back(std::move(*r));
     } else {
       in.missing.push_back(j.name + ": " + why);
     }
   }
-  if (!a.no_figures) draw_figures(sweep, in.results, out);
+  const int failed_figures = a.no_figures ? 0 : draw_figures(sweep, in.results, out);
   in.claims = evaluate_paper_claims(in.results);
   in.figure_files = {"vx_z.png",      "vx_z_semilog.png", "vx_transverse.png", "T_z.png",     "T_transverse.png",
                      "T_vs_gamma.png", "kappa_z.png",      "mu_tau_z.png",      "psi_vs_slip.png"};
   write_file_atomic(out / "report.md", render_report(in, out));
   std::cout << fmt::format("reproduce: report in {}\n", (out / "report.md").string());
-  int failed = 0;
+  int failed = failed_figures;
   for (const JobResult& r : ran) failed += r.status != 0;
   return failed == 0 ? 0 : 1;
 }

@@ -10,6 +10,10 @@
 #include <fstream>
 #include <sstream>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include "../analysis/cli_support.hpp"
 
 namespace granflow {
@@ -95,9 +99,10 @@ TEST(ReproduceCli, RunsReportsSkipsAndResumes) {
   done >> checksum >> seconds;
   EXPECT_EQ(checksum.size(), 16u);
   EXPECT_GT(seconds, 0.0) << "reproduce.done records the run's wall time";
-  EXPECT_NE(labelled.find("| b | chute θ = 38°, μ_pw = 0.3 | unfinished (a checkpoint; not run now) |"),
-            std::string::npos)
-      << labelled;
+  // an unfinished run's files are not its results (they may be of another config): its row
+  // has no case, and the claims leave it out
+  EXPECT_NE(labelled.find("| b | — | unfinished (a checkpoint; not run now) |"), std::string::npos) << labelled;
+  EXPECT_NE(labelled.find("b: not finished with its current config"), std::string::npos) << labelled;
   EXPECT_EQ(report_only.output.find("resumed"), std::string::npos) << report_only.output;
 
   const auto third = run_granflow(again, dir / "log3.txt");
@@ -152,6 +157,42 @@ TEST(ReproduceCli, OverlayErrorsNameTheOverlayAndGeometryMustMatch) {
   r = run_granflow("reproduce --quick --dry-run --sweep " + (dir / "sweep.toml").string(), dir / "log.txt");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("run 'a' is declared geometry = \"shear_cell\" but its config"), std::string::npos)
+      << r.output;
+}
+
+// A resume review's findings: a finished run whose results are gone is run again (it was
+// skipped, and left out of the report for good); an unknown --only name, an -o that is a
+// file, and a second sweep into a directory a sweep holds are input errors (exit 2).
+TEST(ReproduceCli, LostResultsAreRedoneAndMisuseIsRefused) {
+  const fs::path dir = make_sweep("resume_review");
+  const fs::path out = dir / "out";
+  const std::string cmd = "reproduce --quick --jobs 1 --no-figures --sweep " + (dir / "sweep.toml").string();
+  ASSERT_EQ(run_granflow(cmd + " -o " + out.string(), dir / "log1.txt").code, 0);
+  const std::string summary_a = read(out / "runs" / "a" / "summary.json");
+  fs::remove(out / "runs" / "a" / "summary.json");
+  auto r = run_granflow(cmd + " -o " + out.string(), dir / "log2.txt");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("a resumed from its checkpoint"), std::string::npos) << r.output;
+  EXPECT_EQ(read(out / "runs" / "a" / "summary.json"), summary_a);
+
+  r = run_granflow(cmd + " -o " + out.string() + " --only a zzz", dir / "log3.txt");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("--only: 'zzz' is no run of the sweep"), std::string::npos) << r.output;
+
+  std::ofstream(dir / "a_file") << "not a directory";
+  for (const std::string extra : {"", " --dry-run"}) {
+    r = run_granflow(cmd + " -o " + (dir / "a_file").string() + extra, dir / "log4.txt");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("(-o) exists and is not a directory"), std::string::npos) << r.output;
+  }
+
+  const int fd = ::open((out / "reproduce.lock").c_str(), O_CREAT | O_RDWR, 0644);  // a sweep holds out
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  r = run_granflow(cmd + " -o " + out.string(), dir / "log5.txt");
+  ::close(fd);
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("another granflow reproduce is running into this directory"), std::string::npos)
       << r.output;
 }
 

@@ -1,5 +1,7 @@
 #include "granflow/reproduce/sweep_runner.hpp"
 
+#include "granflow/reproduce/run_results.hpp"
+
 #include <chrono>
 #include <fstream>
 #include <map>
@@ -82,12 +84,18 @@ struct Running {
 namespace {
 // The job's state; `problem` says why a checkpoint of its config was not usable.
 JobState classify(const SweepJob& job, std::string& problem) {
-  if (read_text(job.dir / "reproduce.done").starts_with(config_checksum_line(job.config_text)))
-    return JobState::finished;
+  if (read_text(job.dir / "reproduce.done").starts_with(config_checksum_line(job.config_text))) {
+    // Finished only while its results can be read: a deleted or damaged summary or profile
+    // makes the run resume from its last checkpoint, which writes them again.
+    std::string why;
+    if (load_run_results(job.name, job.dir, why)) return JobState::finished;
+    problem = "finished, but its results cannot be read (" + why + ")";
+  }
   const fs::path checkpoint = job.dir / "checkpoint.gfc";
   if (read_text(job.dir / "input.toml") != job.config_text || !fs::exists(checkpoint)) return JobState::fresh;
-  problem = checkpoint_problem(checkpoint);
-  return problem.empty() ? JobState::resumable : JobState::fresh;
+  const std::string unusable = checkpoint_problem(checkpoint);
+  if (!unusable.empty()) problem = unusable;
+  return unusable.empty() ? JobState::resumable : JobState::fresh;
 }
 
 // The job as it stands before this invocation: its state, the wall time it recorded if it
