@@ -114,10 +114,11 @@ std::vector<SweepJob> plan_jobs(const SweepSpec& sweep, const ReproduceArgs& a, 
   return jobs;
 }
 
-// One `granflow plot` per figure, over the figure's runs that have results; the number of
-// figures that failed.
-int draw_figures(const SweepSpec& sweep, const std::vector<RunResults>& results, const fs::path& out) {
-  int failed = 0;
+// One `granflow plot` per figure, over the figure's runs that have results; the names of
+// the figures that failed.
+std::vector<std::string> draw_figures(const SweepSpec& sweep, const std::vector<RunResults>& results,
+                                      const fs::path& out) {
+  std::vector<std::string> failed;
   fs::create_directories(out / "figures");
   for (const SweepFigure& f : sweep.figures) {
     std::vector<std::string> argv{self_executable().string(), "plot", "-o", (out / "figures" / f.name).string()};
@@ -127,7 +128,7 @@ int draw_figures(const SweepSpec& sweep, const std::vector<RunResults>& results,
     if (argv.size() == 4) continue;
     const int rc = wait_process(spawn_process(argv, out / "figures" / (f.name + ".log")));
     if (rc != 0) std::cerr << fmt::format("reproduce: figure {} failed (see figures/{}.log)\n", f.name, f.name);
-    failed += rc != 0 ? 1 : 0;
+    if (rc != 0) failed.push_back(f.name);
   }
   return failed;
 }
@@ -181,13 +182,13 @@ int reproduce(const ReproduceArgs& a) {
       in.missing.push_back(j.name + ": " + why);
     }
   }
-  const int failed_figures = a.no_figures ? 0 : draw_figures(sweep, in.results, out);
+  if (!a.no_figures) in.failed_figures = draw_figures(sweep, in.results, out);
   in.claims = evaluate_paper_claims(in.results);
   in.figure_files = {"vx_z.png",      "vx_z_semilog.png", "vx_transverse.png", "T_z.png",     "T_transverse.png",
                      "T_vs_gamma.png", "kappa_z.png",      "mu_tau_z.png",      "psi_vs_slip.png"};
   write_file_atomic(out / "report.md", render_report(in, out));
   std::cout << fmt::format("reproduce: report in {}\n", (out / "report.md").string());
-  int failed = failed_figures;
+  auto failed = static_cast<int>(in.failed_figures.size());
   for (const JobResult& r : ran) failed += r.status != 0;
   return failed == 0 ? 0 : 1;
 }

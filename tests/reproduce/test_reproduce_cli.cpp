@@ -186,6 +186,16 @@ TEST(ReproduceCli, LostResultsAreRedoneAndMisuseIsRefused) {
     EXPECT_NE(r.output.find("(-o) exists and is not a directory"), std::string::npos) << r.output;
   }
 
+  // a figure whose plot fails (here its directory is a file) makes the sweep exit 1, and the
+  // report says why instead of "no results"
+  const std::string with_figures = "reproduce --quick --jobs 1 --sweep " + (dir / "sweep.toml").string();
+  fs::create_directories(out / "figures");
+  std::ofstream(out / "figures" / "both") << "not a directory";
+  r = run_granflow(with_figures + " -o " + out.string(), dir / "log6.txt");
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("figure both failed"), std::string::npos) << r.output;
+  EXPECT_NE(read(out / "report.md").find("(no figure: its plot failed, see figures/both.log)"), std::string::npos);
+
   const int fd = ::open((out / "reproduce.lock").c_str(), O_CREAT | O_RDWR, 0644);  // a sweep holds out
   ASSERT_GE(fd, 0);
   ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);

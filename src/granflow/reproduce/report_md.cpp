@@ -1,5 +1,7 @@
 #include "granflow/reproduce/report_md.hpp"
 
+#include <algorithm>
+
 #include <fmt/format.h>
 
 namespace granflow {
@@ -86,6 +88,11 @@ void figures(std::string& out, const ReportInput& in, const fs::path& report_dir
   out += "## Figures\n\n";
   for (const SweepFigure& f : in.sweep->figures) {
     out += fmt::format("### {}\n\n{} Runs: {}.\n\n", f.name, f.caption, fmt::join(f.runs, ", "));
+    if (std::find(in.failed_figures.begin(), in.failed_figures.end(), f.name) != in.failed_figures.end()) {
+      // an older drawing may still lie there: not linked, it would stand for runs it did not see
+      out += fmt::format("(no figure: its plot failed, see figures/{}.log)\n\n", f.name);
+      continue;
+    }
     const fs::path dir = report_dir / "figures" / f.name;
     bool any = false;
     for (const std::string& file : in.figure_files) {

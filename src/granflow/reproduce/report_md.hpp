@@ -25,6 +25,7 @@ struct ReportInput {
   std::vector<std::string> missing;  // "name: why" for runs without results
   std::vector<Claim> claims;
   std::vector<std::string> figure_files;  // file names each figure directory may hold (PNG)
+  std::vector<std::string> failed_figures;  // figures whose plot failed this time (their files are not linked)
 };
 
 // The report as Markdown; figure links are relative to `report_dir`.
