@@ -4,11 +4,9 @@
 #include <cmath>
 #include <cstdint>
 
-namespace granflow {
+#include "granflow/core/step_count.hpp"
 
-// The most steps a run may have: 2^53, the step counts a double holds exactly (a longer
-// run.duration is refused, simulation.cpp).
-inline constexpr double kMaxRunSteps = 9007199254740992.0;
+namespace granflow {
 
 // The steps in `time` (>= 0) at step `dt`, rounded, and at most kMaxRunSteps: a longer
 // time is "never" within a run, not an overflow.

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "granflow/core/error.hpp"
+#include "granflow/core/step_count.hpp"
 #include "granflow/scene/chute_walls.hpp"
 #include "granflow/scene/lattice_insertion.hpp"
 #include "granflow/solver/soft_sphere/step.hpp"
@@ -13,9 +14,6 @@
 namespace granflow {
 
 namespace {
-
-// The most steps a pour counts exactly (2^53, as a run's duration: run/simulation.cpp).
-constexpr double kMaxPourSteps = 9007199254740992.0;
 
 World make_pour_world(const ChuteSpec& chute, const ContactSpec& contact, Rng& rng) {
   World w;
@@ -36,7 +34,7 @@ Particles make_bumpy_base(const ChuteSpec& chute, const ContactSpec& contact, in
   World w = make_pour_world(chute, contact, rng);
   w.dt = shortest_collision_time(w) / dt_divisor;
   const double pour_steps = std::ceil(chute.base.pour_time / w.dt);
-  if (!(pour_steps <= kMaxPourSteps))
+  if (!(pour_steps <= kMaxRunSteps))
     throw InputError(table + ".pour_time",
                      fmt::format("{} is {:.6g} steps of the pour's dt = {:.6g} (from {}.pour_kn = {}): more than 2^53, "
                                  "the most a run can count exactly",
