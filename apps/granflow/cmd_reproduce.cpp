@@ -100,10 +100,8 @@ std::vector<SweepJob> plan_jobs(const SweepSpec& sweep, const ReproduceArgs& a, 
                                             r.name, r.geometry, r.config.string(), scene));
     if (a.quick) {
       const fs::path& overlay = r.geometry == "chute" ? sweep.quick_chute : sweep.quick_shear_cell;
-      const std::string overlay_text = read_text(overlay);
-      check_overlaid_config(text, r.config.string(), overlay_text, overlay.string(),
-                            r.config.string() + " (with the quick overlay)");
-      text = overlay_toml(text, r.config.string(), overlay_text, overlay.string());
+      text = checked_overlay_toml(text, r.config.string(), read_text(overlay), overlay.string(),
+                                  r.config.string() + " (with the quick overlay)");
     }
     jobs.push_back({r.name, out / "runs" / r.name, text});
   }

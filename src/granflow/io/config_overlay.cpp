@@ -87,11 +87,12 @@ std::string overlay_toml(std::string_view base, const std::string& base_name, st
   return out.str();
 }
 
-void check_overlaid_config(std::string_view base, const std::string& base_name, std::string_view overlay,
-                           const std::string& overlay_name, const std::string& merged_name) {
-  const std::string merged = overlay_toml(base, base_name, overlay, overlay_name);
+std::string checked_overlay_toml(std::string_view base, const std::string& base_name, std::string_view overlay,
+                                 const std::string& overlay_name, const std::string& merged_name) {
+  std::string merged = overlay_toml(base, base_name, overlay, overlay_name);
   try {
     parse_config(merged, merged_name);
+    return merged;
   } catch (const InputError& e) {
     // The message points at " (at MERGED:line:col)": find what sits there in the merged
     // document, then where that key was written, in the overlay (which wins) or the base.

@@ -15,10 +15,11 @@ namespace granflow {
 std::string overlay_toml(std::string_view base, const std::string& base_name, std::string_view overlay,
                          const std::string& overlay_name);
 
-// Parses the merged document as a config (parse_config) named `merged_name`. An InputError
-// about a key names the file and line the key was written at, the overlay's or the base's
-// (the merged text's own lines are no one's), or "the default" as parse_config does.
-void check_overlaid_config(std::string_view base, const std::string& base_name, std::string_view overlay,
-                           const std::string& overlay_name, const std::string& merged_name);
+// overlay_toml, parsed as a config (parse_config) named `merged_name`; returns the merged
+// text. An InputError about a key names the file and line the key was written at, the
+// overlay's or the base's (the merged text's own lines are no one's), or "the default" as
+// parse_config does.
+std::string checked_overlay_toml(std::string_view base, const std::string& base_name, std::string_view overlay,
+                                 const std::string& overlay_name, const std::string& merged_name);
 
 }  // namespace granflow
