@@ -125,8 +125,10 @@ std::vector<std::string> draw_figures(const SweepSpec& sweep, const std::vector<
         if (r.name == name) argv.push_back(r.dir.string());
     if (argv.size() == 4) continue;
     const int rc = wait_process(spawn_process(argv, out / "figures" / (f.name + ".log")));
-    if (rc != 0) std::cerr << fmt::format("reproduce: figure {} failed (see figures/{}.log)\n", f.name, f.name);
-    if (rc != 0) failed.push_back(f.name);
+    if (rc != 0) {
+      std::cerr << fmt::format("reproduce: figure {} failed (see figures/{}.log)\n", f.name, f.name);
+      failed.push_back(f.name);
+    }
   }
   return failed;
 }
@@ -170,7 +172,7 @@ int reproduce(const ReproduceArgs& a) {
   }
   for (const SweepJob& j : jobs) {
     std::string why;
-    if (job_state(j) != JobState::finished) {  // not run, failed, or run with another config
+    if (!finished_with_current_config(j)) {  // not run, failed, or run with another config
       in.missing.push_back(j.name + ": not finished with its current config");
       continue;
     }

@@ -1,7 +1,5 @@
 #include "granflow/reproduce/sweep_runner.hpp"
 
-#include "granflow/reproduce/run_results.hpp"
-
 #include <chrono>
 #include <fstream>
 #include <map>
@@ -15,6 +13,7 @@
 #include "granflow/io/cd_records_io.hpp"
 #include "granflow/io/checkpoint.hpp"
 #include "granflow/reproduce/child_process.hpp"
+#include "granflow/reproduce/run_results.hpp"
 #include "granflow/run/run_record.hpp"
 
 namespace granflow {
@@ -84,7 +83,7 @@ struct Running {
 namespace {
 // The job's state; `problem` says why a checkpoint of its config was not usable.
 JobState classify(const SweepJob& job, std::string& problem) {
-  if (read_text(job.dir / "reproduce.done").starts_with(config_checksum_line(job.config_text))) {
+  if (finished_with_current_config(job)) {
     // Finished only while its results can be read: a deleted or damaged summary or profile
     // makes the run resume from its last checkpoint, which writes them again.
     std::string why;
@@ -110,6 +109,10 @@ JobResult standing(const SweepJob& job) {
 }  // namespace
 
 JobState job_state(const SweepJob& job) { return standing(job).state_before; }
+
+bool finished_with_current_config(const SweepJob& job) {
+  return read_text(job.dir / "reproduce.done").starts_with(config_checksum_line(job.config_text));
+}
 
 std::vector<JobResult> job_results_without_running(const std::vector<SweepJob>& jobs) {
   std::vector<JobResult> out;

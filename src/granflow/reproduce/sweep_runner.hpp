@@ -26,6 +26,9 @@ enum class JobState { finished, resumable, fresh };
 
 // What would happen to this job now (see the header comment).
 JobState job_state(const SweepJob& job);
+// Its reproduce.done says it finished with its current config (its results not looked at:
+// job_state also asks that they can be read).
+bool finished_with_current_config(const SweepJob& job);
 
 struct JobResult {
   std::string name;
