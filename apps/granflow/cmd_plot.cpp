@@ -37,7 +37,7 @@ namespace fs = std::filesystem;
 // and the JSON files the script labels and annotates with.
 void check_profiles(const fs::path& dir) {
   const fs::path p = dir / "profiles";
-  for (const fs::path& json : {p / "measure.json", dir / "measure.json", dir / "summary.json"})
+  for (const fs::path& json : {dir / "measure.json", dir / "summary.json"})
     if (fs::exists(json)) read_measure_json(json);
   if (fs::exists(p / "measure.json")) run_info(read_measure_json(p / "measure.json"), p / "measure.json");
   if (fs::exists(p / "profile_z.csv") && read_profile_z(p / "profile_z.csv").z.empty())

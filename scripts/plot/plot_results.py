@@ -162,15 +162,17 @@ def fit_lines_vx(ax, run, semilog):
     """The flow-zone line and the exponentials of summary.json, v_x against z."""
     zones = run.summary.get("zones", {})
     b = zones.get("B", {}).get("fit")
-    if b and finite(value(zones["B"]["bottom"]), value(zones["B"]["top"])):
-        lo, hi = value(zones["B"]["bottom"]), value(zones["B"]["top"])
+    lo, hi = value(zones.get("B", {}).get("bottom")), value(zones.get("B", {}).get("top"))
+    if b and finite(lo, hi):
         zz = np.linspace(lo + (0.05 * (hi - lo) if semilog else 0.0), hi, 50)
         ax.plot(b["intercept"] + b["slope"] * zz, zz, "k--", lw=1, label="linear fit (B)")
     for name in ("D", "E", "F"):
         fit = (zones.get(name) or {}).get("fit")
-        if not fit or not finite(value(zones[name]["bottom"]), value(zones[name]["top"])):
+        if not fit:
             continue
         lo, hi = value(zones[name]["bottom"]), value(zones[name]["top"])
+        if not finite(lo, hi):
+            continue
         zz = np.linspace(lo, hi, 50)
         ell, amp = value(fit["length"]), value(fit["amplitude"])
         ax.plot(amp * np.exp(zz / ell), zz, ":", color="k", lw=1.2,

@@ -21,8 +21,8 @@
 //     with tolerance ln_tol on ln v_x. D spans the accepted bins' outer edges; its
 //     characteristic length l (v_x = A exp(z / l)) and error come from the fit.
 //  7. C: from the top of D to z0 (thickness clamped at 0 when they overlap).
-#include <limits>
 #include <cstddef>
+#include <limits>
 #include <span>
 
 #include "granflow/analysis/exponential_fit.hpp"

@@ -22,8 +22,8 @@
 //     is above it. The plug speed is the weighted mean of v_x over the middle half of the
 //     plug (its edges lean towards the bands). The band's length is the exponential fit of
 //     v_plug - v_x (the deficit relative to the plug, growing towards the top wall).
-#include <limits>
 #include <cstddef>
+#include <limits>
 #include <span>
 #include <string>
 
