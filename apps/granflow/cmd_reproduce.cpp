@@ -20,6 +20,7 @@
 #include <unistd.h>
 
 #include "commands.hpp"
+#include "stop_signals.hpp"
 #include "granflow/core/atomic_file.hpp"
 #include "granflow/core/error.hpp"
 #include "granflow/io/config.hpp"
@@ -115,10 +116,11 @@ std::vector<SweepJob> plan_jobs(const SweepSpec& sweep, const ReproduceArgs& a, 
 // One `granflow plot` per figure, over the figure's runs that have results; the names of
 // the figures that failed.
 std::vector<std::string> draw_figures(const SweepSpec& sweep, const std::vector<RunResults>& results,
-                                      const fs::path& out) {
+                                      const fs::path& out, const StopRequest& stop) {
   std::vector<std::string> failed;
   fs::create_directories(out / "figures");
   for (const SweepFigure& f : sweep.figures) {
+    if (stop_signal(&stop) != 0) break;
     std::vector<std::string> argv{self_executable().string(), "plot", "-o", (out / "figures" / f.name).string()};
     for (const std::string& name : f.runs)
       for (const RunResults& r : results)
@@ -131,6 +133,16 @@ std::vector<std::string> draw_figures(const SweepSpec& sweep, const std::vector<
     }
   }
   return failed;
+}
+
+// A sweep asked to stop (SIGINT, SIGTERM) writes no report: its runs stopped at their
+// checkpoints, and the same command resumes them.
+int stopped_sweep(const std::vector<JobResult>& ran, int signal) {
+  const auto stopped = std::count_if(ran.begin(), ran.end(), [](const JobResult& r) { return r.stopped; });
+  std::cout << fmt::format("reproduce: stopped by {}: {} run(s) stopped at their checkpoints, no report written; the "
+                           "same command resumes the sweep\n",
+                           signal_name(signal), stopped);
+  return 128 + signal;
 }
 
 int reproduce(const ReproduceArgs& a) {
@@ -154,8 +166,10 @@ int reproduce(const ReproduceArgs& a) {
   fs::create_directories(out);
   const OutputLock lock(out);  // one sweep at a time into a directory
   const auto started = std::chrono::steady_clock::now();
+  const StopRequest& stop = install_stop_signals();
   std::vector<JobResult> ran =
-      a.report_only ? job_results_without_running(jobs) : run_sweep(jobs, parallel, a.threads, std::cout);
+      a.report_only ? job_results_without_running(jobs) : run_sweep(jobs, parallel, a.threads, std::cout, &stop);
+  if (stop_signal(&stop) != 0) return stopped_sweep(ran, stop_signal(&stop));
   const double sweep_seconds =
       a.report_only ? 0.0 : std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 
@@ -182,7 +196,8 @@ int reproduce(const ReproduceArgs& a) {
       in.missing.push_back(j.name + ": " + why);
     }
   }
-  if (!a.no_figures) in.failed_figures = draw_figures(sweep, in.results, out);
+  if (!a.no_figures) in.failed_figures = draw_figures(sweep, in.results, out, stop);
+  if (stop_signal(&stop) != 0) return stopped_sweep(ran, stop_signal(&stop));
   in.claims = evaluate_paper_claims(in.results);
   in.figure_files = {"vx_z.png",      "vx_z_semilog.png", "vx_transverse.png", "T_z.png",     "T_transverse.png",
                      "T_vs_gamma.png", "kappa_z.png",      "mu_tau_z.png",      "psi_vs_slip.png"};

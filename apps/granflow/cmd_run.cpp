@@ -1,5 +1,6 @@
 // `granflow run [CONFIG.toml] [--restart FILE [--measure-afresh]]`: run a simulation from a
-// config file, or the embedded default example when no file is given.
+// config file, or the embedded default example when no file is given. SIGINT or SIGTERM
+// stops it at the next step with a checkpoint (exit status 128 + the signal's number).
 #include <iostream>
 #include <optional>
 
@@ -7,6 +8,7 @@
 #include <omp.h>
 
 #include "commands.hpp"
+#include "stop_signals.hpp"
 #include "granflow/io/config.hpp"
 #include "granflow/run/simulation.hpp"
 
@@ -41,7 +43,12 @@ Command add_run_command(CLI::App& app) {
     if (!args->output_dir.empty()) spec.output.dir = args->output_dir;
     std::optional<std::filesystem::path> restart;
     if (!args->restart.empty()) restart = args->restart;
-    const RunOutcome r = run_simulation(spec, restart, std::cout, args->measure_afresh);
+    const RunOutcome r = run_simulation(spec, restart, std::cout, args->measure_afresh, &install_stop_signals());
+    if (r.stopped_by != 0) {
+      std::cerr << fmt::format("granflow run: stopped by {}; its state is in {}\n", signal_name(r.stopped_by),
+                               r.checkpoint.string());
+      return 128 + r.stopped_by;  // as the shell reports a process killed by that signal
+    }
     if (r.blew_up) {
       std::cerr << "error: simulation blew up: " << r.message << "\n";
       return 3;

@@ -9,12 +9,14 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>
 
 #include "../analysis/cli_support.hpp"
+#include "../support/background_granflow.hpp"
 
 namespace granflow {
 namespace {
@@ -204,6 +206,41 @@ TEST(ReproduceCli, LostResultsAreRedoneAndMisuseIsRefused) {
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("another granflow reproduce is running into this directory"), std::string::npos)
       << r.output;
+}
+
+// Ctrl-C (or SIGTERM) to a sweep stops its running runs at their checkpoints, instead of
+// leaving them running without it (they were not told) or killing them without one; no
+// report is written, and the same command resumes them.
+TEST(ReproduceCli, AnInterruptStopsTheRunsAtTheirCheckpoints) {
+  const fs::path dir = make_sweep("interrupt");
+  std::ofstream(dir / "quick.toml") << "[run]\nduration = 1.0e4\n";  // runs that would go on for minutes
+  const fs::path out = dir / "out";
+  const std::vector<std::string> args{"reproduce", "--quick", "--jobs", "2", "--sweep", (dir / "sweep.toml").string(),
+                                      "-o", out.string()};
+  test::BackgroundGranflow sweep(args, dir / "sweep.log");
+  ASSERT_TRUE(sweep.started());
+  for (const char* run : {"a", "b"})
+    ASSERT_TRUE(test::wait_for_text(out / "runs" / run / "run.log", "collision time t_c", 120.0)) << sweep.log();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  sweep.signal(SIGINT);
+  EXPECT_EQ(sweep.exit_code(), 128 + SIGINT) << sweep.log();
+  const std::string log = sweep.log();
+  EXPECT_NE(log.find("SIGINT: asking the 2 running run(s) to stop at a checkpoint"), std::string::npos) << log;
+  EXPECT_NE(log.find("2 run(s) stopped at their checkpoints, no report written"), std::string::npos) << log;
+  for (const char* run : {"a", "b"}) {
+    EXPECT_NE(log.find(std::string(run) + " stopped at its checkpoint (resumable)"), std::string::npos) << log;
+    EXPECT_NE(read(out / "runs" / run / "run.log").find("stopped by SIGTERM at step"), std::string::npos) << run;
+    EXPECT_TRUE(fs::exists(out / "runs" / run / "checkpoint.gfc")) << run;
+    EXPECT_FALSE(fs::exists(out / "runs" / run / "reproduce.done")) << run;
+  }
+  EXPECT_EQ(test::processes_mentioning((out / "runs").string()), 0) << "a run outlived its sweep";
+  EXPECT_FALSE(fs::exists(out / "report.md"));
+  const auto plan = run_granflow("reproduce --quick --dry-run --sweep " + (dir / "sweep.toml").string() + " -o " +
+                                     out.string(),
+                                 dir / "plan.txt");
+  ASSERT_EQ(plan.code, 0) << plan.output;
+  EXPECT_NE(plan.output.find("a                                resumable"), std::string::npos) << plan.output;
+  EXPECT_NE(plan.output.find("b                                resumable"), std::string::npos) << plan.output;
 }
 
 TEST(ReproduceCli, QuickOrFullMustBeChosen) {

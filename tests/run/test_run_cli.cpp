@@ -15,6 +15,7 @@
 #include <fmt/format.h>
 
 #include "granflow/io/checkpoint.hpp"
+#include "../support/background_granflow.hpp"
 
 namespace granflow {
 namespace {
@@ -77,21 +78,11 @@ Result granflow(const std::string& args, const fs::path& dir) {
   return {WEXITSTATUS(status), slurp(log)};
 }
 
-TEST(RunCli, RestartIsBitIdentical) {
-  const fs::path dir = scratch("restart");
-  write(dir / "long.toml", config(dir / "long", 0.6));
-  write(dir / "half.toml", config(dir / "half", 0.3));
-  write(dir / "resumed.toml", config(dir / "resumed", 0.6));
-  ASSERT_EQ(granflow("run " + (dir / "long.toml").string(), dir).code, 0);
-  ASSERT_EQ(granflow("run " + (dir / "half.toml").string(), dir).code, 0);
-  const Result r = granflow(
-      fmt::format("run {} --restart {}", (dir / "resumed.toml").string(), (dir / "half" / "checkpoint.gfc").string()),
-      dir);
-  ASSERT_EQ(r.code, 0) << r.output;
-  // The grain states must agree bit for bit. (The checkpoint files themselves differ by
-  // the snapshot list: the interrupted run also wrote a snapshot at its end, t = T.)
-  const World a = read_checkpoint(dir / "long" / "checkpoint.gfc").world;
-  const World b = read_checkpoint(dir / "resumed" / "checkpoint.gfc").world;
+// The grain states of two runs' final checkpoints agree bit for bit, and so do their
+// thermo logs.
+void expect_same_state(const fs::path& dir_a, const fs::path& dir_b) {
+  const World a = read_checkpoint(dir_a / "checkpoint.gfc").world;
+  const World b = read_checkpoint(dir_b / "checkpoint.gfc").world;
   ASSERT_EQ(a.step, b.step);
   ASSERT_EQ(a.particles.n_real, b.particles.n_real);
   EXPECT_EQ(std::memcmp(&a.time, &b.time, sizeof(double)), 0);
@@ -105,7 +96,23 @@ TEST(RunCli, RestartIsBitIdentical) {
   EXPECT_TRUE(same(a.particles.force, b.particles.force, n));
   EXPECT_TRUE(same(a.list.shear, b.list.shear, a.list.shear.size()));
   EXPECT_EQ(a.particles.id, b.particles.id);
-  EXPECT_EQ(slurp(dir / "long" / "thermo.csv"), slurp(dir / "resumed" / "thermo.csv"));
+  EXPECT_EQ(slurp(dir_a / "thermo.csv"), slurp(dir_b / "thermo.csv"));
+}
+
+TEST(RunCli, RestartIsBitIdentical) {
+  const fs::path dir = scratch("restart");
+  write(dir / "long.toml", config(dir / "long", 0.6));
+  write(dir / "half.toml", config(dir / "half", 0.3));
+  write(dir / "resumed.toml", config(dir / "resumed", 0.6));
+  ASSERT_EQ(granflow("run " + (dir / "long.toml").string(), dir).code, 0);
+  ASSERT_EQ(granflow("run " + (dir / "half.toml").string(), dir).code, 0);
+  const Result r = granflow(
+      fmt::format("run {} --restart {}", (dir / "resumed.toml").string(), (dir / "half" / "checkpoint.gfc").string()),
+      dir);
+  ASSERT_EQ(r.code, 0) << r.output;
+  // (The checkpoint files themselves differ by the snapshot list: the interrupted run also
+  // wrote a snapshot at its end, t = T.)
+  expect_same_state(dir / "long", dir / "resumed");
   EXPECT_TRUE(fs::exists(dir / "long" / "grains.pvd"));
   EXPECT_FALSE(fs::exists(dir / "long" / "checkpoint.gfc.tmp"));
 }
@@ -346,6 +353,37 @@ TEST(RunCli, LogFileShowsTheRunWhileItGoes) {
   lines.replace(lines.find("progress = \"none\""), 17, "progress = \"lines\"\nprogress_interval = 0.2");
   write(dir / "lines.toml", lines);
   EXPECT_TRUE(appears_while_running(dir / "lines.toml", dir / "lines.log", "  0%  step ")) << slurp(dir / "lines.log");
+}
+
+// SIGTERM (from `kill`, a batch system's time limit or `timeout`) stops a run at the next
+// step with a checkpoint and exit status 143, and the restart from that checkpoint ends with
+// the same bits as a run never stopped. Without the handler the run dies with no checkpoint
+// (checkpoint_interval = 0 here).
+TEST(RunCli, ATermStopsTheRunAtACheckpointThatContinuesBitForBit) {
+  const fs::path dir = scratch("term");
+  write(dir / "long.toml", config(dir / "stopped", 1.0e4));
+  test::BackgroundGranflow run({"run", (dir / "long.toml").string(), "--threads", "1"}, dir / "stopped.log");
+  ASSERT_TRUE(run.started());
+  ASSERT_TRUE(run.wait_for("collision time t_c", 60.0)) << run.log();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  run.signal(SIGTERM);
+  EXPECT_EQ(run.exit_code(), 128 + SIGTERM) << run.log();
+  const LoadedCheckpoint ck = read_checkpoint(dir / "stopped" / "checkpoint.gfc");
+  EXPECT_GT(ck.world.step, 0u);
+  EXPECT_NE(run.log().find(fmt::format("stopped by SIGTERM at step {} ", ck.world.step)), std::string::npos)
+      << run.log();
+  EXPECT_FALSE(fs::exists(dir / "stopped" / "checkpoint.gfc.tmp"));
+
+  // Both end half a time unit after the stop: one straight through, one from the stop.
+  const double end = ck.world.time + 0.5;
+  write(dir / "straight.toml", config(dir / "straight", end));
+  write(dir / "resumed.toml", config(dir / "stopped", end));
+  ASSERT_EQ(granflow("run " + (dir / "straight.toml").string() + " --threads 1", dir).code, 0);
+  const Result r = granflow(fmt::format("run {} --threads 1 --restart {}", (dir / "resumed.toml").string(),
+                                        (dir / "stopped" / "checkpoint.gfc").string()),
+                            dir);
+  ASSERT_EQ(r.code, 0) << r.output;
+  expect_same_state(dir / "straight", dir / "stopped");
 }
 
 }  // namespace

@@ -10,15 +10,18 @@
 namespace granflow {
 
 // Starts argv[0] (searched on PATH) with the given arguments. With `log`, the child's
-// stdout and stderr go to that file (created or truncated). Throws std::runtime_error when
-// the program cannot be started.
-pid_t spawn_process(const std::vector<std::string>& argv, const std::optional<std::filesystem::path>& log = {});
+// stdout and stderr go to that file (created or truncated). With `own_process_group`, the
+// child leads a process group of its own, so that a Ctrl-C at the terminal reaches the
+// parent alone, which then decides what its children are told. Throws std::runtime_error
+// when the program cannot be started.
+pid_t spawn_process(const std::vector<std::string>& argv, const std::optional<std::filesystem::path>& log = {},
+                    bool own_process_group = false);
 
 // Waits for that child; returns its exit status (128 + signal number when killed).
 int wait_process(pid_t pid);
 
-// Waits for whichever child ends first; returns its pid and exit status.
-std::pair<pid_t, int> wait_any_process();
+// A child that has ended, with its exit status, if there is one; does not wait.
+std::optional<std::pair<pid_t, int>> ended_process();
 
 // The path of the running executable (/proc/self/exe), to start more of itself.
 std::filesystem::path self_executable();

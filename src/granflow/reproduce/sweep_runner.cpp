@@ -1,12 +1,15 @@
 #include "granflow/reproduce/sweep_runner.hpp"
 
 #include <chrono>
+#include <csignal>
 #include <fstream>
 #include <map>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include <fmt/format.h>
+#include <signal.h>
 
 #include "granflow/core/atomic_file.hpp"
 #include "granflow/core/checksum.hpp"
@@ -22,6 +25,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
+
+// How often the sweep looks for ended runs and a stop request while its runs go on.
+constexpr auto kPollInterval = std::chrono::milliseconds(100);
 
 std::string read_text(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
@@ -120,12 +126,13 @@ std::vector<JobResult> job_results_without_running(const std::vector<SweepJob>& 
   return out;
 }
 
-std::vector<JobResult> run_sweep(const std::vector<SweepJob>& jobs, int parallel, int threads, std::ostream& log) {
+std::vector<JobResult> run_sweep(const std::vector<SweepJob>& jobs, int parallel, int threads, std::ostream& log,
+                                 const StopRequest* stop) {
   std::vector<JobResult> results(jobs.size());
   std::map<pid_t, Running> running;
   std::size_t next = 0;
   const auto start_next = [&]() {
-    for (; next < jobs.size(); ++next) {
+    for (; next < jobs.size() && stop_signal(stop) == 0; ++next) {
       const SweepJob& job = jobs[next];
       JobResult& r = results[next];
       r = standing(job);
@@ -141,7 +148,7 @@ std::vector<JobResult> run_sweep(const std::vector<SweepJob>& jobs, int parallel
       if (r.state_before == JobState::fresh) write_file_atomic(job.dir / "input.toml", job.config_text);
       pid_t pid = 0;
       try {
-        pid = spawn_process(run_command(job, r.state_before, threads), job.dir / "run.log");
+        pid = spawn_process(run_command(job, r.state_before, threads), job.dir / "run.log", true);
       } catch (const std::runtime_error& e) {
         r.status = 127;
         log << fmt::format("reproduce: {} FAILED to start: {}\n", job.name, e.what());
@@ -155,21 +162,40 @@ std::vector<JobResult> run_sweep(const std::vector<SweepJob>& jobs, int parallel
     }
   };
   for (int k = 0; k < parallel; ++k) start_next();
+  bool told_to_stop = false;
   while (!running.empty()) {
-    const auto [pid, status] = wait_any_process();
+    // Checked after a start too: a request that came between start_next's look and its
+    // spawn reaches that run here.
+    if (!told_to_stop && stop_signal(stop) != 0) {
+      told_to_stop = true;
+      log << fmt::format("reproduce: {}: asking the {} running run(s) to stop at a checkpoint\n",
+                         signal_name(stop_signal(stop)), running.size());
+      log.flush();
+      for (const auto& [pid, job] : running) ::kill(pid, SIGTERM);
+    }
+    const auto ended = ended_process();
+    if (!ended) {
+      std::this_thread::sleep_for(kPollInterval);
+      continue;
+    }
+    const auto [pid, status] = *ended;
     const auto it = running.find(pid);
     if (it == running.end()) continue;
     const SweepJob& job = jobs[it->second.job];
     JobResult& r = results[it->second.job];
     r.status = status;
+    r.stopped = told_to_stop && status == 128 + SIGTERM;
     r.seconds = std::chrono::duration<double>(Clock::now() - it->second.start).count();
     running.erase(it);
     if (status == 0) write_file_atomic(job.dir / "reproduce.done", done_marker(job.config_text, r.seconds));
-    log << fmt::format("reproduce: {} {} after {:.0f} s\n", job.name,
-                       status == 0 ? "finished" : fmt::format("FAILED (exit status {}, see run.log)", status), r.seconds);
+    const std::string how = status == 0 ? "finished"
+                            : r.stopped ? "stopped at its checkpoint (resumable)"
+                                        : fmt::format("FAILED (exit status {}, see run.log)", status);
+    log << fmt::format("reproduce: {} {} after {:.0f} s\n", job.name, how, r.seconds);
     log.flush();
     start_next();
   }
+  for (; next < jobs.size(); ++next) results[next] = standing(jobs[next]);  // not started: stopped before
   return results;
 }
 

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "granflow/run/stop_request.hpp"
+
 namespace granflow {
 
 struct SweepJob {
@@ -35,6 +37,7 @@ struct JobResult {
   JobState state_before = JobState::fresh;
   bool invoked = false;   // this invocation started the child (false: skipped or not run)
   int status = 0;         // the child's exit status (0 for a skipped finished run)
+  bool stopped = false;   // stopped at a checkpoint when the sweep was asked to stop
   double seconds = 0;     // the run's wall time: of this invocation, or as recorded when it finished
   std::string unusable_checkpoint;  // why a checkpoint in its directory cannot be continued ("": none, or usable)
 };
@@ -45,6 +48,11 @@ std::vector<JobResult> job_results_without_running(const std::vector<SweepJob>& 
 
 // Runs every job not finished, at most `parallel` at once, each with `threads` OpenMP
 // threads; prints a line when a run starts and ends. Returns one result per job, in order.
-std::vector<JobResult> run_sweep(const std::vector<SweepJob>& jobs, int parallel, int threads, std::ostream& log);
+// The runs lead process groups of their own. Once `stop` holds a signal, no run is started
+// and each running one is sent SIGTERM, so that it stops at its next step with a
+// checkpoint (`granflow run` does); the sweep returns when they have, and the same sweep
+// invoked again resumes them.
+std::vector<JobResult> run_sweep(const std::vector<SweepJob>& jobs, int parallel, int threads, std::ostream& log,
+                                 const StopRequest* stop = nullptr);
 
 }  // namespace granflow

@@ -276,6 +276,23 @@ constexpr std::uint64_t kProgressSteps = 1000;
 
 namespace {
 
+// The steps of the next stretch when a stop request is watched: as many as the last
+// stretch's pace fits in kStopLatencySeconds, between 1 and kProgressSteps, growing at most
+// 4x a time (a first stretch may include a list build). Stretches do not change the
+// bits (Stepper::advance of n steps is n single steps).
+std::uint64_t stretch_within_latency(std::uint64_t previous, std::uint64_t steps_done,
+                                     std::chrono::steady_clock::time_point start) {
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (steps_done == 0) return previous;
+  const double fits = seconds > 0 ? kStopLatencySeconds * static_cast<double>(steps_done) / seconds : 1e300;
+  const double next = std::clamp(fits, 1.0, static_cast<double>(std::min<std::uint64_t>(kProgressSteps, 4 * previous)));
+  return static_cast<std::uint64_t>(next);
+}
+
+}  // namespace
+
+namespace {
+
 // The run's last step, duration / dt rounded; a duration of more steps than a step counter
 // can count exactly (kMaxRunSteps, 2^53) is refused rather than left to overflow.
 std::uint64_t last_step(const SimulationSpec& spec, double dt) {
@@ -319,7 +336,7 @@ void check_afresh_measurement(const SimulationSpec& spec, const World& w, std::u
 }  // namespace
 
 RunOutcome run_simulation(const SimulationSpec& spec, const std::optional<fs::path>& restart, std::ostream& log,
-                          bool measure_afresh) {
+                          bool measure_afresh, const StopRequest* stop) {
   if (measure_afresh && !restart)
     throw InputError("--measure-afresh", "needs --restart: a fresh run measures afresh anyway");
   check_output_dir(spec.output.dir);
@@ -361,12 +378,19 @@ RunOutcome run_simulation(const SimulationSpec& spec, const std::optional<fs::pa
   log.flush();  // what the run is, in a log file too before its first step
   const auto t0 = std::chrono::steady_clock::now();
   const std::uint64_t first_step = w.step;
+  std::uint64_t stretch = stop ? 1 : kProgressSteps;  // steps between two looks at the stop request
   while (w.step < end_step && !out.measurement_finished(w.step)) {
+    if (stop_signal(stop) != 0) {
+      outcome.stopped_by = stop_signal(stop);
+      break;
+    }
     // Up to the next step anything looks at the world (the guard's copy included), and at
     // most kProgressSteps at once, so that the progress line moves even in a run with
     // no outputs.
+    const std::uint64_t before = w.step;
     const std::uint64_t until =
-        std::min({end_step, out.next_event_after(w.step), guard.next_after(w.step), w.step + kProgressSteps});
+        std::min({end_step, out.next_event_after(w.step), guard.next_after(w.step), w.step + stretch});
+    const auto stretch_start = std::chrono::steady_clock::now();
     try {
       stepper.advance(w, until - w.step);
     } catch (const BlowUpError& e) {
@@ -378,6 +402,7 @@ RunOutcome run_simulation(const SimulationSpec& spec, const std::optional<fs::pa
       outcome.message += fmt::format("\nlast good state (step {}) written to {}", last_good.step, file.string());
       break;
     }
+    if (stop) stretch = stretch_within_latency(stretch, until - before, stretch_start);
     out.observe(w);
     if (guard(w.step)) {
       last_good = w;
@@ -390,6 +415,17 @@ RunOutcome run_simulation(const SimulationSpec& spec, const std::optional<fs::pa
   }
   outcome.steps_taken = w.step - first_step;
   outcome.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (outcome.stopped_by != 0) {
+    outcome.checkpoint = fs::path(spec.output.dir) / "checkpoint.gfc";
+    out.write_state(w, "checkpoint.gfc");
+    log << fmt::format("stopped by {} at step {} (t = {:.6g}): checkpoint written to {}; continue with "
+                       "--restart {} (no averages written)\n",
+                       signal_name(outcome.stopped_by), w.step, w.time, outcome.checkpoint.string(),
+                       outcome.checkpoint.string());
+    log << stepper.summary();
+    log.flush();
+    return outcome;
+  }
   if (!outcome.blew_up) {
     progress.finish(w.step, w.time);
     if (spec.output.snapshot_interval > 0.0) out.write_snapshot(w);
