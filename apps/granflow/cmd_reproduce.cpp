@@ -85,12 +85,13 @@ class OutputLock {
   int fd_ = -1;
 };
 
-// The config each run executes: its paper-parameter file, under --quick with the overlay of
-// its geometry set over it; parsed here so a bad config stops the sweep before any run.
+// The config each run of the sweep executes: its paper-parameter file, under --quick with
+// the overlay of its geometry set over it; parsed here so a bad config stops the sweep
+// before any run. Every run of the sweep is planned: --only picks those run now
+// (selected_jobs), the report still covers them all.
 std::vector<SweepJob> plan_jobs(const SweepSpec& sweep, const ReproduceArgs& a, const fs::path& out) {
   std::vector<SweepJob> jobs;
   for (const SweepRun& r : sweep.runs) {
-    if (!a.only.empty() && std::find(a.only.begin(), a.only.end(), r.name) == a.only.end()) continue;
     std::string text = read_text(r.config);
     // The declared geometry picks the quick overlay: it must be the config's scene.
     const SimulationSpec own = parse_config(text, r.config.string());
@@ -109,8 +110,25 @@ std::vector<SweepJob> plan_jobs(const SweepSpec& sweep, const ReproduceArgs& a, 
   for (const std::string& name : a.only)
     if (std::none_of(sweep.runs.begin(), sweep.runs.end(), [&](const SweepRun& r) { return r.name == name; }))
       throw InputError("--only", fmt::format("'{}' is no run of the sweep {}", name, a.sweep));
-  if (jobs.empty()) throw InputError("--only", "names no run of the sweep");
   return jobs;
+}
+
+// The jobs this invocation runs: those --only names, or all.
+std::vector<SweepJob> selected_jobs(const std::vector<SweepJob>& jobs, const ReproduceArgs& a) {
+  std::vector<SweepJob> selected;
+  for (const SweepJob& j : jobs)
+    if (a.only.empty() || std::find(a.only.begin(), a.only.end(), j.name) != a.only.end()) selected.push_back(j);
+  return selected;
+}
+
+// One result per job of the sweep, in its order: of this invocation's run for a selected job,
+// else as the job stands (a run of an earlier invocation, finished or not).
+std::vector<JobResult> every_job(const std::vector<SweepJob>& jobs, const std::vector<JobResult>& ran) {
+  std::vector<JobResult> out = job_results_without_running(jobs);
+  for (JobResult& r : out)
+    for (const JobResult& now : ran)
+      if (now.name == r.name) r = now;
+  return out;
 }
 
 // One `granflow plot` per figure, over the figure's runs that have results; the names of
@@ -152,11 +170,12 @@ int reproduce(const ReproduceArgs& a) {
   const fs::path out = a.out.empty() ? fs::path("results") / ("paper-" + mode) : fs::path(a.out);
   check_output_path("-o", out.string(), true);
   const std::vector<SweepJob> jobs = plan_jobs(sweep, a, out);
+  const std::vector<SweepJob> selected = selected_jobs(jobs, a);
   const int parallel = a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::cout << fmt::format("reproduce: {} sweep, {} runs, {} at a time with {} thread(s) each, into {}\n", mode,
-                           jobs.size(), parallel, a.threads, out.string());
+  std::cout << fmt::format("reproduce: {} sweep, {} of its {} runs, {} at a time with {} thread(s) each, into {}\n",
+                           mode, selected.size(), jobs.size(), parallel, a.threads, out.string());
   if (a.dry_run) {
-    for (const SweepJob& j : jobs) {
+    for (const SweepJob& j : selected) {
       const JobState s = job_state(j);
       std::cout << fmt::format("  {:32} {}\n", j.name,
                                s == JobState::finished ? "finished" : s == JobState::resumable ? "resumable" : "to run");
@@ -167,8 +186,8 @@ int reproduce(const ReproduceArgs& a) {
   const OutputLock lock(out);  // one sweep at a time into a directory
   const auto started = std::chrono::steady_clock::now();
   const StopRequest& stop = install_stop_signals();
-  std::vector<JobResult> ran =
-      a.report_only ? job_results_without_running(jobs) : run_sweep(jobs, parallel, a.threads, std::cout, &stop);
+  const std::vector<JobResult> ran =
+      a.report_only ? std::vector<JobResult>{} : run_sweep(selected, parallel, a.threads, std::cout, &stop);
   if (stop_signal(&stop) != 0) return stopped_sweep(ran, stop_signal(&stop));
   const double sweep_seconds =
       a.report_only ? 0.0 : std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -178,7 +197,7 @@ int reproduce(const ReproduceArgs& a) {
   in.command = a.command;
   in.date = utc_now();
   in.sweep = &sweep;
-  in.jobs = ran;
+  in.jobs = every_job(jobs, ran);  // the report covers the whole sweep, whatever --only ran now
   in.sweep_seconds = sweep_seconds;
   if (a.quick) {
     in.quick_chute_overlay = read_text(sweep.quick_chute);
@@ -221,7 +240,7 @@ Command add_reproduce_command(CLI::App& app) {
   sub->add_option("--threads", args->threads, "OpenMP threads per run")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  sub->add_option("--only", args->only, "Run only these runs of the sweep (names)");
+  sub->add_option("--only", args->only, "Run only these runs of the sweep (names); the report covers every finished run");
   sub->add_flag("--dry-run", args->dry_run, "Check every config and print the plan; run nothing");
   sub->add_flag("--report-only", args->report_only, "Redraw the figures and report from finished runs");
   sub->add_flag("--no-figures", args->no_figures, "Write the report without (re)drawing the figures");

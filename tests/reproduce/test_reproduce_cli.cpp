@@ -83,6 +83,17 @@ TEST(ReproduceCli, RunsReportsSkipsAndResumes) {
   EXPECT_NE(second.output.find("a already finished, skipped"), std::string::npos) << second.output;
   EXPECT_NE(second.output.find("b already finished, skipped"), std::string::npos) << second.output;
 
+  // --only picks what runs now; the report still covers every run of the sweep (it was
+  // rewritten with run a alone, and b's results dropped from the claims)
+  const auto only_a = run_granflow(again + " --only a", dir / "log_only.txt");
+  ASSERT_EQ(only_a.code, 0) << only_a.output;
+  EXPECT_NE(only_a.output.find("1 of its 2 runs"), std::string::npos) << only_a.output;
+  EXPECT_EQ(only_a.output.find("b already finished"), std::string::npos) << only_a.output;
+  const std::string only_report = read(out / "report.md");
+  EXPECT_NE(only_report.find("| b | chute θ = 38°, μ_pw = 0.3 | finished earlier (skipped) |"), std::string::npos)
+      << only_report;
+  EXPECT_EQ(only_report.find("b: not finished"), std::string::npos) << only_report;
+
   // A kill after the end-of-run checkpoint but before the marker: the run resumes from its
   // checkpoint (which is at its end) and gives the same summary.
   const std::string summary_b = read(out / "runs" / "b" / "summary.json");
