@@ -64,13 +64,15 @@ std::string utc_now() {
   return buf;
 }
 
-// An exclusive lock on DIR/reproduce.lock for the sweep's lifetime: a second sweep into the
-// same directory would write the same runs and figures at once.
+// An exclusive lock on DIR/reproduce.lock for the sweep's lifetime, and its runs': a second
+// sweep into the same directory would write the same runs and figures at once. The runs
+// inherit the descriptor (no O_CLOEXEC), so the lock holds until the last of them has
+// ended, even if the sweep was killed first.
 class OutputLock {
  public:
   explicit OutputLock(const fs::path& dir) {
     const fs::path file = dir / "reproduce.lock";
-    fd_ = ::open(file.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
+    fd_ = ::open(file.c_str(), O_CREAT | O_RDWR, 0644);
     if (fd_ < 0) throw InputError(file.string(), "cannot open the sweep's lock file");
     if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
       ::close(fd_);
@@ -157,13 +159,14 @@ std::vector<std::string> draw_figures(const SweepSpec& sweep, const std::vector<
 // checkpoints, and the same command resumes them.
 int stopped_sweep(const std::vector<JobResult>& ran, int signal) {
   const auto stopped = std::count_if(ran.begin(), ran.end(), [](const JobResult& r) { return r.stopped; });
-  std::cout << fmt::format("reproduce: stopped by {}: {} run(s) stopped at their checkpoints, no report written; the "
-                           "same command resumes the sweep\n",
+  std::cout << fmt::format("reproduce: stopped by {}: {} run(s) stopped, no report written; the same command "
+                           "resumes the sweep\n",
                            signal_name(signal), stopped);
   return 128 + signal;
 }
 
 int reproduce(const ReproduceArgs& a) {
+  const StopRequest& stop = install_stop_signals();  // first: a stop during the planning counts too
   if (a.quick == a.full) throw InputError("reproduce", "choose exactly one of --quick and --full");
   const SweepSpec sweep = load_sweep_manifest(a.sweep);
   const std::string mode = a.quick ? "quick" : "full";
@@ -185,7 +188,6 @@ int reproduce(const ReproduceArgs& a) {
   fs::create_directories(out);
   const OutputLock lock(out);  // one sweep at a time into a directory
   const auto started = std::chrono::steady_clock::now();
-  const StopRequest& stop = install_stop_signals();
   const std::vector<JobResult> ran =
       a.report_only ? std::vector<JobResult>{} : run_sweep(selected, parallel, a.threads, std::cout, &stop);
   if (stop_signal(&stop) != 0) return stopped_sweep(ran, stop_signal(&stop));

@@ -1,11 +1,14 @@
 // `granflow run [CONFIG.toml] [--restart FILE [--measure-afresh]]`: run a simulation from a
 // config file, or the embedded default example when no file is given. SIGINT or SIGTERM
 // stops it at the next step with a checkpoint (exit status 128 + the signal's number).
+#include <csignal>
 #include <iostream>
 #include <optional>
 
 #include <fmt/format.h>
 #include <omp.h>
+#include <sys/prctl.h>
+#include <unistd.h>
 
 #include "commands.hpp"
 #include "stop_signals.hpp"
@@ -21,7 +24,17 @@ struct RunArgs {
   std::string output_dir;
   int threads = 0;
   bool measure_afresh = false;
+  bool stop_with_parent = false;
 };
+
+// The run is asked to stop (SIGTERM) when the process that started it ends, whatever ended
+// it: a sweep killed outright leaves no run going on unwatched. The parent may have ended
+// before the request was made, which the parent's id then shows.
+void stop_with_parent() {
+  const pid_t parent = ::getppid();
+  ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (::getppid() != parent) ::raise(SIGTERM);
+}
 }  // namespace
 
 Command add_run_command(CLI::App& app) {
@@ -35,7 +48,11 @@ Command add_run_command(CLI::App& app) {
   CLI::Option* output = sub->add_option("-o,--output", args->output_dir, "Override output.dir");
   sub->add_option("--threads", args->threads, "OpenMP threads (default: OMP_NUM_THREADS, else all cores)")
       ->check(CLI::NonNegativeNumber);
+  sub->add_flag("--stop-with-parent", args->stop_with_parent,
+                "Stop (with a checkpoint) when the process that started the run ends (granflow reproduce's runs)");
   return [args, output]() {
+    const StopRequest& stop = install_stop_signals();  // first: a signal during the config's parse counts too
+    if (args->stop_with_parent) stop_with_parent();
     if (output->count() > 0) check_output_path("-o", args->output_dir, true);
     if (args->threads > 0) omp_set_num_threads(args->threads);
     SimulationSpec spec = args->config.empty() ? parse_config(default_example_config(), "default example")
@@ -43,10 +60,10 @@ Command add_run_command(CLI::App& app) {
     if (!args->output_dir.empty()) spec.output.dir = args->output_dir;
     std::optional<std::filesystem::path> restart;
     if (!args->restart.empty()) restart = args->restart;
-    const RunOutcome r = run_simulation(spec, restart, std::cout, args->measure_afresh, &install_stop_signals());
+    const RunOutcome r = run_simulation(spec, restart, std::cout, args->measure_afresh, &stop);
     if (r.stopped_by != 0) {
-      std::cerr << fmt::format("granflow run: stopped by {}; its state is in {}\n", signal_name(r.stopped_by),
-                               r.checkpoint.string());
+      std::cerr << fmt::format("granflow run: stopped by {}; {}\n", signal_name(r.stopped_by),
+                               r.checkpoint.empty() ? "nothing written" : "its state is in " + r.checkpoint.string());
       return 128 + r.stopped_by;  // as the shell reports a process killed by that signal
     }
     if (r.blew_up) {

@@ -222,9 +222,14 @@ TEST(ReproduceCli, LostResultsAreRedoneAndMisuseIsRefused) {
 // Ctrl-C (or SIGTERM) to a sweep stops its running runs at their checkpoints, instead of
 // leaving them running without it (they were not told) or killing them without one; no
 // report is written, and the same command resumes them.
+// Runs that would go on for minutes: the quick overlay of a sweep of make_sweep, made long.
+void make_runs_long(const fs::path& dir) {
+  std::ofstream(dir / "quick.toml") << "[run]\nduration = 1.0e4\n[measure]\naveraging_duration = 1.0e4\n";
+}
+
 TEST(ReproduceCli, AnInterruptStopsTheRunsAtTheirCheckpoints) {
-  const fs::path dir = make_sweep("interrupt");
-  std::ofstream(dir / "quick.toml") << "[run]\nduration = 1.0e4\n";  // runs that would go on for minutes
+  const fs::path dir = make_sweep("interrupt_" + std::to_string(::getpid()));
+  make_runs_long(dir);
   const fs::path out = dir / "out";
   const std::vector<std::string> args{"reproduce", "--quick", "--jobs", "2", "--sweep", (dir / "sweep.toml").string(),
                                       "-o", out.string()};
@@ -237,7 +242,7 @@ TEST(ReproduceCli, AnInterruptStopsTheRunsAtTheirCheckpoints) {
   EXPECT_EQ(sweep.exit_code(), 128 + SIGINT) << sweep.log();
   const std::string log = sweep.log();
   EXPECT_NE(log.find("SIGINT: asking the 2 running run(s) to stop at a checkpoint"), std::string::npos) << log;
-  EXPECT_NE(log.find("2 run(s) stopped at their checkpoints, no report written"), std::string::npos) << log;
+  EXPECT_NE(log.find("2 run(s) stopped, no report written"), std::string::npos) << log;
   for (const char* run : {"a", "b"}) {
     EXPECT_NE(log.find(std::string(run) + " stopped at its checkpoint (resumable)"), std::string::npos) << log;
     EXPECT_NE(read(out / "runs" / run / "run.log").find("stopped by SIGTERM at step"), std::string::npos) << run;
@@ -252,6 +257,31 @@ TEST(ReproduceCli, AnInterruptStopsTheRunsAtTheirCheckpoints) {
   ASSERT_EQ(plan.code, 0) << plan.output;
   EXPECT_NE(plan.output.find("a                                resumable"), std::string::npos) << plan.output;
   EXPECT_NE(plan.output.find("b                                resumable"), std::string::npos) << plan.output;
+}
+
+// A sweep killed outright (SIGKILL: no handler runs) does not leave its runs going on
+// unwatched: they stop at a checkpoint too (granflow run --stop-with-parent), and until
+// they have, a second sweep into the directory is refused (they hold its lock).
+TEST(ReproduceCli, ASweepKilledOutrightStopsItsRunsToo) {
+  const fs::path dir = make_sweep("killed_" + std::to_string(::getpid()));
+  make_runs_long(dir);
+  const fs::path out = dir / "out";
+  const std::string sweep_toml = (dir / "sweep.toml").string();
+  test::BackgroundGranflow sweep({"reproduce", "--quick", "--jobs", "2", "--sweep", sweep_toml, "-o", out.string()},
+                                 dir / "sweep.log");
+  ASSERT_TRUE(sweep.started());
+  for (const char* run : {"a", "b"})
+    ASSERT_TRUE(test::wait_for_text(out / "runs" / run / "run.log", "collision time t_c", 120.0)) << sweep.log();
+  sweep.signal(SIGKILL);
+  EXPECT_EQ(sweep.exit_code(), 128 + SIGKILL);
+  for (const char* run : {"a", "b"}) {
+    EXPECT_TRUE(test::wait_for_text(out / "runs" / run / "run.log", "stopped by SIGTERM at step", 120.0))
+        << read(out / "runs" / run / "run.log");
+    EXPECT_TRUE(fs::exists(out / "runs" / run / "checkpoint.gfc")) << run;
+  }
+  for (int k = 0; k < 600 && test::processes_mentioning((out / "runs").string()) > 0; ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_EQ(test::processes_mentioning((out / "runs").string()), 0) << "a run outlived its sweep";
 }
 
 TEST(ReproduceCli, QuickOrFullMustBeChosen) {

@@ -12,6 +12,8 @@
 #include <string>
 #include <thread>
 
+#include <unistd.h>
+
 #include <fmt/format.h>
 
 #include "granflow/io/checkpoint.hpp"
@@ -360,13 +362,14 @@ TEST(RunCli, LogFileShowsTheRunWhileItGoes) {
 // the same bits as a run never stopped. Without the handler the run dies with no checkpoint
 // (checkpoint_interval = 0 here).
 TEST(RunCli, ATermStopsTheRunAtACheckpointThatContinuesBitForBit) {
-  const fs::path dir = scratch("term");
+  const fs::path dir = scratch("term_" + std::to_string(::getpid()));
   write(dir / "long.toml", config(dir / "stopped", 1.0e4));
   test::BackgroundGranflow run({"run", (dir / "long.toml").string(), "--threads", "1"}, dir / "stopped.log");
   ASSERT_TRUE(run.started());
   ASSERT_TRUE(run.wait_for("collision time t_c", 60.0)) << run.log();
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   run.signal(SIGTERM);
+  run.signal(SIGTERM);  // as GNU timeout does: to the process, then to its group
   EXPECT_EQ(run.exit_code(), 128 + SIGTERM) << run.log();
   const LoadedCheckpoint ck = read_checkpoint(dir / "stopped" / "checkpoint.gfc");
   EXPECT_GT(ck.world.step, 0u);
@@ -384,6 +387,27 @@ TEST(RunCli, ATermStopsTheRunAtACheckpointThatContinuesBitForBit) {
                             dir);
   ASSERT_EQ(r.code, 0) << r.output;
   expect_same_state(dir / "straight", dir / "stopped");
+}
+
+// A stop during the pour of the chute's base (which has no state to checkpoint) ends the run
+// at once with nothing written, instead of after the whole pour.
+TEST(RunCli, AStopDuringThePourEndsTheRunAtOnce) {
+  const fs::path dir = scratch("pour_stop_" + std::to_string(::getpid()));
+  std::string text = config(dir / "out", 10.0);
+  text.replace(text.find("pour_time = 2.0"), 15, "pour_time = 1.0e5");  // a pour of hours
+  write(dir / "pour.toml", text);
+  test::BackgroundGranflow run({"run", (dir / "pour.toml").string(), "--threads", "1"}, dir / "pour.log");
+  ASSERT_TRUE(run.started());
+  ASSERT_TRUE(run.wait_for("building chute", 60.0)) << run.log();
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const auto sent = std::chrono::steady_clock::now();
+  run.signal(SIGTERM);
+  EXPECT_EQ(run.exit_code(), 128 + SIGTERM) << run.log();
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count(), 30.0);
+  EXPECT_NE(run.log().find("stopped by SIGTERM while the scene's bumpy walls were poured: nothing written"),
+            std::string::npos)
+      << run.log();
+  EXPECT_FALSE(fs::exists(dir / "out"));
 }
 
 }  // namespace

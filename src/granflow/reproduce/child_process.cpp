@@ -19,7 +19,7 @@ int exit_status(int status) {
   return 1;
 }
 
-// posix_spawn's file actions and attributes, released on every path out.
+// posix_spawn's file actions, released on every path out.
 struct FileActions {
   posix_spawn_file_actions_t actions{};
   FileActions() { posix_spawn_file_actions_init(&actions); }
@@ -27,18 +27,10 @@ struct FileActions {
   FileActions(const FileActions&) = delete;
   FileActions& operator=(const FileActions&) = delete;
 };
-struct SpawnAttributes {
-  posix_spawnattr_t attributes{};
-  SpawnAttributes() { posix_spawnattr_init(&attributes); }
-  ~SpawnAttributes() { posix_spawnattr_destroy(&attributes); }
-  SpawnAttributes(const SpawnAttributes&) = delete;
-  SpawnAttributes& operator=(const SpawnAttributes&) = delete;
-};
 
 }  // namespace
 
-pid_t spawn_process(const std::vector<std::string>& argv, const std::optional<std::filesystem::path>& log,
-                    bool own_process_group) {
+pid_t spawn_process(const std::vector<std::string>& argv, const std::optional<std::filesystem::path>& log) {
   std::vector<char*> c_argv;
   for (const auto& a : argv) c_argv.push_back(const_cast<char*>(a.c_str()));
   c_argv.push_back(nullptr);
@@ -50,13 +42,8 @@ pid_t spawn_process(const std::vector<std::string>& argv, const std::optional<st
     posix_spawn_file_actions_addopen(&fa.actions, 1, log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     posix_spawn_file_actions_adddup2(&fa.actions, 1, 2);
   }
-  SpawnAttributes sa;
-  if (own_process_group) {
-    posix_spawnattr_setflags(&sa.attributes, POSIX_SPAWN_SETPGROUP);
-    posix_spawnattr_setpgroup(&sa.attributes, 0);  // 0: a group led by the child
-  }
   pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, c_argv[0], log ? &fa.actions : nullptr, &sa.attributes, c_argv.data(), environ);
+  const int rc = posix_spawnp(&pid, c_argv[0], log ? &fa.actions : nullptr, nullptr, c_argv.data(), environ);
   if (rc != 0) throw std::runtime_error("cannot start " + argv[0] + ": " + std::strerror(rc));
   return pid;
 }

@@ -9,13 +9,11 @@
 
 namespace granflow {
 
-// Starts argv[0] (searched on PATH) with the given arguments. With `log`, the child's
-// stdout and stderr go to that file (created or truncated). With `own_process_group`, the
-// child leads a process group of its own, so that a Ctrl-C at the terminal reaches the
-// parent alone, which then decides what its children are told. Throws std::runtime_error
-// when the program cannot be started.
-pid_t spawn_process(const std::vector<std::string>& argv, const std::optional<std::filesystem::path>& log = {},
-                    bool own_process_group = false);
+// Starts argv[0] (searched on PATH) with the given arguments, in the caller's process
+// group (a Ctrl-C at the terminal reaches both). With `log`, the child's stdout and stderr
+// go to that file (created or truncated). Throws std::runtime_error when the program
+// cannot be started.
+pid_t spawn_process(const std::vector<std::string>& argv, const std::optional<std::filesystem::path>& log = {});
 
 // Waits for that child; returns its exit status (128 + signal number when killed).
 int wait_process(pid_t pid);

@@ -56,7 +56,7 @@ double recorded_seconds(const fs::path& done) {
 
 std::vector<std::string> run_command(const SweepJob& job, JobState state, int threads) {
   std::vector<std::string> argv{self_executable().string(), "run", (job.dir / "input.toml").string(), "-o",
-                                job.dir.string(), "--threads", std::to_string(threads)};
+                                job.dir.string(), "--threads", std::to_string(threads), "--stop-with-parent"};
   if (state == JobState::resumable) {
     argv.push_back("--restart");
     argv.push_back((job.dir / "checkpoint.gfc").string());
@@ -148,7 +148,7 @@ std::vector<JobResult> run_sweep(const std::vector<SweepJob>& jobs, int parallel
       if (r.state_before == JobState::fresh) write_file_atomic(job.dir / "input.toml", job.config_text);
       pid_t pid = 0;
       try {
-        pid = spawn_process(run_command(job, r.state_before, threads), job.dir / "run.log", true);
+        pid = spawn_process(run_command(job, r.state_before, threads), job.dir / "run.log");
       } catch (const std::runtime_error& e) {
         r.status = 127;
         log << fmt::format("reproduce: {} FAILED to start: {}\n", job.name, e.what());
@@ -184,13 +184,14 @@ std::vector<JobResult> run_sweep(const std::vector<SweepJob>& jobs, int parallel
     const SweepJob& job = jobs[it->second.job];
     JobResult& r = results[it->second.job];
     r.status = status;
-    r.stopped = told_to_stop && status == 128 + SIGTERM;
+    r.stopped = told_to_stop && (status == 128 + SIGTERM || status == 128 + SIGINT || status == 128 + SIGHUP);
     r.seconds = std::chrono::duration<double>(Clock::now() - it->second.start).count();
     running.erase(it);
     if (status == 0) write_file_atomic(job.dir / "reproduce.done", done_marker(job.config_text, r.seconds));
-    const std::string how = status == 0 ? "finished"
-                            : r.stopped ? "stopped at its checkpoint (resumable)"
-                                        : fmt::format("FAILED (exit status {}, see run.log)", status);
+    const std::string how = status == 0   ? "finished"
+                            : !r.stopped  ? fmt::format("FAILED (exit status {}, see run.log)", status)
+                            : fs::exists(job.dir / "checkpoint.gfc") ? "stopped at its checkpoint (resumable)"
+                                                                      : "stopped before its first checkpoint";
     log << fmt::format("reproduce: {} {} after {:.0f} s\n", job.name, how, r.seconds);
     log.flush();
     start_next();

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "granflow/run/stop_request.hpp"
+#include "granflow/core/stop_request.hpp"
 
 namespace granflow {
 
@@ -48,10 +48,11 @@ std::vector<JobResult> job_results_without_running(const std::vector<SweepJob>& 
 
 // Runs every job not finished, at most `parallel` at once, each with `threads` OpenMP
 // threads; prints a line when a run starts and ends. Returns one result per job, in order.
-// The runs lead process groups of their own. Once `stop` holds a signal, no run is started
-// and each running one is sent SIGTERM, so that it stops at its next step with a
-// checkpoint (`granflow run` does); the sweep returns when they have, and the same sweep
-// invoked again resumes them.
+// Once `stop` holds a signal, no run is started and each running one is sent SIGTERM, so
+// that it stops at its next step with a checkpoint (`granflow run` does); the sweep
+// returns when they have, and the same sweep invoked again resumes them. The runs share
+// the sweep's process group (a Ctrl-C, or `timeout`, reaches them at once too) and stop
+// as well when the sweep ends without telling them (`granflow run --stop-with-parent`).
 std::vector<JobResult> run_sweep(const std::vector<SweepJob>& jobs, int parallel, int threads, std::ostream& log,
                                  const StopRequest* stop = nullptr);
 

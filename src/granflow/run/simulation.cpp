@@ -207,7 +207,7 @@ struct Start {
 };
 
 Start start_world(const SimulationSpec& spec, const std::optional<fs::path>& restart, Stepper& stepper,
-                  std::ostream& log) {
+                  std::ostream& log, const StopRequest* stop) {
   if (restart) {
     LoadedCheckpoint ck = read_checkpoint(*restart);
     Start s{std::move(ck.world), RunRecord::parse(ck.run_blob, restart->string()), false};
@@ -234,14 +234,16 @@ Start start_world(const SimulationSpec& spec, const std::optional<fs::path>& res
     const ShearCellSpec& c = spec.shear_cell;
     log << fmt::format("building shear cell: {} flowing grains, V~ = {}, M~ = {}, mu_pw = {}, L_x = {}, W = {} (seed {})\n",
                        c.n_grains, c.wall_velocity, c.top_mass, spec.contact.mu_pw, c.lx, c.width, spec.run.seed);
-    Start s{build_shear_cell(spec), {}, true};
+    log.flush();  // in a log file before the pour of the walls, which may take a while
+    Start s{build_shear_cell(spec, stop), {}, true};
     s.world.contact.lever_overlap_fraction = lever_overlap_fraction(spec.lever_arm);
     stepper.prepare_fresh(s.world);
     return s;
   }
   log << fmt::format("building chute: {} flowing grains, theta = {} deg, L_x = {}, W = {} (seed {})\n",
                      spec.chute.n_grains, spec.chute.theta_deg, spec.chute.lx, spec.chute.width, spec.run.seed);
-  Start s{build_chute(spec), {}, true};
+  log.flush();  // in a log file before the pour of the base, which may take a while
+  Start s{build_chute(spec, stop), {}, true};
   s.world.contact.lever_overlap_fraction = lever_overlap_fraction(spec.lever_arm);
   stepper.prepare_fresh(s.world);
   return s;
@@ -341,7 +343,19 @@ RunOutcome run_simulation(const SimulationSpec& spec, const std::optional<fs::pa
     throw InputError("--measure-afresh", "needs --restart: a fresh run measures afresh anyway");
   check_output_dir(spec.output.dir);
   Stepper stepper(spec);
-  Start s = start_world(spec, restart, stepper, log);
+  std::optional<Start> started;
+  try {
+    started.emplace(start_world(spec, restart, stepper, log, stop));
+  } catch (const StopRequested& e) {
+    log << fmt::format("stopped by {} while the scene's bumpy walls were poured: nothing written (a new start "
+                       "pours them again)\n",
+                       signal_name(e.signal));
+    log.flush();
+    RunOutcome stopped;
+    stopped.stopped_by = e.signal;
+    return stopped;
+  }
+  Start& s = *started;
   if (measure_afresh) {
     if (!spec.measure.enabled)
       throw InputError("--measure-afresh", "needs [measure] enabled = true: there is no measurement to start");

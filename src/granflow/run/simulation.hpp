@@ -11,7 +11,7 @@
 #include <ostream>
 
 #include "granflow/run/run_spec.hpp"
-#include "granflow/run/stop_request.hpp"
+#include "granflow/core/stop_request.hpp"
 
 namespace granflow {
 
@@ -22,7 +22,7 @@ struct RunOutcome {
   double wall_seconds = 0;
   std::size_t grains = 0;        // real grains, glued included
   int stopped_by = 0;            // the signal of a stop request the run obeyed (0: it ran to its end)
-  std::filesystem::path checkpoint;  // where the stopped run's state went
+  std::filesystem::path checkpoint;  // where the stopped run's state went ("": stopped before it had one)
 };
 
 // measure_afresh (with a restart only): the checkpoint's measurement (SFD detection and

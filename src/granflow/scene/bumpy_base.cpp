@@ -30,7 +30,7 @@ World make_pour_world(const ChuteSpec& chute, const ContactSpec& contact, Rng& r
 }  // namespace
 
 Particles make_bumpy_base(const ChuteSpec& chute, const ContactSpec& contact, int dt_divisor, Rng& rng,
-                          const std::string& table) {
+                          const std::string& table, const StopRequest* stop) {
   World w = make_pour_world(chute, contact, rng);
   w.dt = shortest_collision_time(w) / dt_divisor;
   const double pour_steps = std::ceil(chute.base.pour_time / w.dt);
@@ -42,7 +42,10 @@ Particles make_bumpy_base(const ChuteSpec& chute, const ContactSpec& contact, in
   try {
     prepare(w);
     const auto steps = static_cast<std::uint64_t>(pour_steps);
-    for (std::uint64_t s = 0; s < steps; ++s) step(w, SafetyLimits{});
+    for (std::uint64_t s = 0; s < steps; ++s) {
+      throw_if_stop_requested(stop);
+      step(w, SafetyLimits{});
+    }
   } catch (const BlowUpError& e) {
     throw InputError(table, fmt::format("the pour of the bumpy wall blew up under its own guard (the default "
                                         "[safety] limits, whatever the config's): {}; its grains need a stiffer "

@@ -17,7 +17,7 @@ Vec3 chute_gravity(double theta_deg) {
   return {std::sin(t), 0.0, -std::cos(t)};
 }
 
-World build_chute(const SimulationSpec& spec) {
+World build_chute(const SimulationSpec& spec, const StopRequest* stop) {
   const ChuteSpec& chute = spec.chute;
   Rng rng(spec.run.seed);
   World w;
@@ -27,7 +27,7 @@ World build_chute(const SimulationSpec& spec) {
   w.contact = ContactModel::make(spec.contact.kn, spec.contact.en, spec.contact.kt_over_kn, spec.contact.mu_pp);
   apply_neighbor_settings(w, spec.neighbor);
 
-  w.particles = make_bumpy_base(chute, spec.contact, spec.run.dt_divisor, rng, "chute.base");
+  w.particles = make_bumpy_base(chute, spec.contact, spec.run.dt_divisor, rng, "chute.base", stop);
   double base_top = 0.0;
   for (std::size_t i = 0; i < w.particles.n_real; ++i)
     base_top = std::max(base_top, w.particles.pos[i].z + w.particles.radius[i]);

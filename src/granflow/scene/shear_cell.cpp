@@ -77,7 +77,7 @@ LoadedBody top_body(const World& w, double top_mass) {
 
 }  // namespace
 
-World build_shear_cell(const SimulationSpec& spec) {
+World build_shear_cell(const SimulationSpec& spec, const StopRequest* stop) {
   const ShearCellSpec& cell = spec.shear_cell;
   Rng rng(spec.run.seed);
   World w;
@@ -87,8 +87,8 @@ World build_shear_cell(const SimulationSpec& spec) {
   apply_neighbor_settings(w, spec.neighbor);
 
   const ChuteSpec box = pour_box(cell);
-  const Particles bottom = make_bumpy_base(box, spec.contact, spec.run.dt_divisor, rng, "shear_cell.walls");
-  const Particles top = make_bumpy_base(box, spec.contact, spec.run.dt_divisor, rng, "shear_cell.walls");
+  const Particles bottom = make_bumpy_base(box, spec.contact, spec.run.dt_divisor, rng, "shear_cell.walls", stop);
+  const Particles top = make_bumpy_base(box, spec.contact, spec.run.dt_divisor, rng, "shear_cell.walls", stop);
   add_bottom(w, bottom, cell);
   const LatticeRegion region{cell.lx, cell.width, highest_surface(bottom), cell.d_min, cell.d_max};
   const double lattice_top = insert_on_lattice(w.particles, cell.n_grains, region, cell.initial_speed,

@@ -11,11 +11,13 @@
 //     flowing grains, applied force -M g), members flagged body_flag(0), at rest;
 //   - the flat walls of scene/shear_cell_walls.hpp. Gravity (0, 0, -1).
 // Grain ids: bottom grains first, then the flowing grains, then the top's members.
+#include "granflow/core/stop_request.hpp"
 #include "granflow/run/run_spec.hpp"
 #include "granflow/state/world.hpp"
 
 namespace granflow {
 
-World build_shear_cell(const SimulationSpec& spec);
+// `stop`: a stop requested while the walls are poured throws StopRequested.
+World build_shear_cell(const SimulationSpec& spec, const StopRequest* stop = nullptr);
 
 }  // namespace granflow

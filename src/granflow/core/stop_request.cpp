@@ -1,4 +1,4 @@
-#include "granflow/run/stop_request.hpp"
+#include "granflow/core/stop_request.hpp"
 
 #include <csignal>
 
