@@ -9,6 +9,7 @@
 #include <iterator>
 #include <string>
 
+#include <fmt/format.h>
 #include <omp.h>
 #include <unistd.h>
 
@@ -111,20 +112,32 @@ TEST(Threads, ASmallerTeamThanRangesMovesAsOneThreadDoes) {
   World w = test::dense_world();
   prepare(w);
   write_checkpoint(dir / "start.gfc", w, "");
-  const auto run = [&](int limit, const std::string& name) {
+  const auto run = [&](int limit, const std::string& name, int ranges = 4) {
     const auto end = dir / (name + ".gfc");
     const auto log = dir / (name + ".txt");
-    const std::string cmd = "OMP_NUM_THREADS=4 OMP_THREAD_LIMIT=" + std::to_string(limit) + " " +
-                            std::string(GRANFLOW_BINARY) + " bench --state " + (dir / "start.gfc").string() +
-                            " --steps 300 --save-end " + end.string() + " > " + log.string() + " 2>&1";
+    const std::string cmd = fmt::format("OMP_NUM_THREADS={} OMP_THREAD_LIMIT={} {} bench --state {} --steps 300 "
+                                        "--save-end {} > {} 2>&1",
+                                        ranges, limit, GRANFLOW_BINARY, (dir / "start.gfc").string(), end.string(),
+                                        log.string());
     EXPECT_EQ(std::system(cmd.c_str()), 0) << bytes_of(log);
-    EXPECT_NE(bytes_of(log).find(" 4 threads"), std::string::npos) << "the split is not for 4 ranges: " << bytes_of(log);
+    EXPECT_NE(bytes_of(log).find(fmt::format(" {} threads", ranges)), std::string::npos)
+        << "the split is not for " << ranges << " ranges: " << bytes_of(log);
     return read_checkpoint(end).world;
   };
   const World reference = run(1, "team_of_1");
   for (int k = 0; k < 3; ++k) {
     SCOPED_TRACE(k);
     test::expect_same_motion(reference, run(2, "team_of_2_" + std::to_string(k)));
+  }
+  // A team of as many threads as ranges takes the split-phase stage (force_stage.cpp: each
+  // thread kicks most of its grains before the others' rows are done); it must move every
+  // grain as one thread does through the same ranges, 4 threads on 2 cores included (where
+  // its wait yields). Without its wait (tried) the 2-thread run differed and the 4-thread
+  // one crashed.
+  for (const int ranges : {2, 4}) {
+    SCOPED_TRACE(ranges);
+    const World one = run(1, "ranges_" + std::to_string(ranges) + "_team_of_1", ranges);
+    test::expect_same_motion(one, run(ranges, "ranges_" + std::to_string(ranges) + "_full_team", ranges));
   }
   std::filesystem::remove_all(dir);
 }

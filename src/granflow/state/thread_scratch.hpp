@@ -9,6 +9,9 @@
 // own grains (a ghost's to its owner), in range order: results are bit-identical run to
 // run at a fixed thread count (and equal up to round-off across thread counts) without
 // atomics, and no buffer of the size of the whole system is zeroed and summed each step.
+// In the split-phase stage (force_stage.cpp) "after all threads are done" is narrowed to
+// the grains that need it (RangeWaits); the others are finished before the wait.
+#include <atomic>
 #include <cstdint>
 #include <vector>
 
@@ -26,6 +29,29 @@ struct ThreadSpill {
   std::vector<Vec3> torque;  // same layout
 };
 
+// The step a thread range last finished its pair rows in (the split-phase stage of
+// force_stage.cpp): one per cache line, so that two threads' flags share none. Copied by
+// value with the world (a guard's copy of a world never runs a stage concurrently).
+struct alignas(64) RowsDone {
+  std::atomic<std::uint64_t> stage{0};
+  RowsDone() = default;
+  RowsDone(const RowsDone& o) : stage(o.stage.load()) {}
+  RowsDone& operator=(const RowsDone& o) {
+    stage.store(o.stage.load());
+    return *this;
+  }
+};
+
+// What one range of the split-phase stage kicks before and after the other ranges' rows.
+struct RangeWaits {
+  // Its grains whose forces take another range's rows: its part of a lower range's spill
+  // window, and the owners of ghosts that another range's rows reach. Ascending.
+  std::vector<std::uint32_t> grains;
+  // Its ghosts (range_ghosts' order) whose owner is one of those grains, and the others.
+  std::vector<std::uint32_t> waiting_ghosts;
+  std::vector<std::uint32_t> ready_ghosts;
+};
+
 struct ThreadScratch {
   std::vector<ThreadSpill> spill;        // [thread range]
   std::vector<std::uint32_t> row_split;  // thread range t takes list rows [row_split[t], row_split[t+1])
@@ -36,6 +62,9 @@ struct ThreadScratch {
   // of range_ghosts (made with the split; the fold of the spills reads them)
   std::vector<std::uint32_t> ghost_start;
   std::vector<std::uint32_t> range_ghosts;
+  std::vector<RangeWaits> waits;                    // [thread range], made with the split
+  std::vector<RowsDone> rows_done;                  // [thread range]
+  std::uint64_t stage_count = 0;                    // split-phase stages run (their flags' epoch)
   WallCandidates wall;                              // grains near a wall (neighbor/wall_candidates.hpp)
   std::vector<Vec3> wall_partial;                   // [thread][wall] force of the grains on the walls
   std::vector<ContactStats> pair_stats;             // [thread range]

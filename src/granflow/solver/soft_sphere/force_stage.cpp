@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <thread>
 
 #include <omp.h>
 
@@ -143,6 +144,44 @@ void group_ghosts_by_range(World& w) {
   for (std::size_t g = 0; g < ghosts; ++g) s.range_ghosts[next[range_of_grain(p.ghost_owner[g])]++] = static_cast<std::uint32_t>(g);
 }
 
+// The grains of each range whose forces take another range's rows, for the split-phase
+// stage (ThreadScratch::waits): those in a lower range's spill window (which that range's
+// rows also read), and the owners of ghosts that another range's rows reach.
+void mark_waits(World& w) {
+  ThreadScratch& s = w.scratch;
+  const Particles& p = w.particles;
+  const VerletList& list = w.list;
+  const std::size_t ranges = s.row_split.size() - 1;
+  s.waits.assign(ranges, RangeWaits{});
+  if (ranges < 2) return;
+  const auto n_real = static_cast<std::uint32_t>(p.n_real);
+  std::vector<std::uint8_t> waits(n_real, 0);
+  std::uint32_t reach = 0;  // the end of the lower ranges' windows
+  for (std::size_t t = 0; t < ranges; ++t) {
+    for (std::uint32_t i = s.row_split[t]; i < std::min(reach, s.row_split[t + 1]); ++i) waits[i] = 1;
+    reach = std::max(reach, s.spill_end[t]);
+  }
+  const auto range_of_grain = [&s](std::uint32_t o) {
+    return static_cast<std::size_t>(std::upper_bound(s.row_split.begin(), s.row_split.end(), o) - s.row_split.begin()) - 1;
+  };
+  for (std::size_t t = 0; t < ranges; ++t)
+    for (std::uint32_t k = list.row_start[s.row_split[t]]; k < list.row_start[s.row_split[t + 1]]; ++k) {
+      const std::uint32_t j = list.neighbor[k];
+      if (j < n_real) continue;
+      const std::uint32_t owner = p.ghost_owner[j - n_real];
+      if (range_of_grain(owner) != t) waits[owner] = 1;
+    }
+  for (std::size_t t = 0; t < ranges; ++t) {
+    RangeWaits& rw = s.waits[t];
+    for (std::uint32_t i = s.row_split[t]; i < s.row_split[t + 1]; ++i)
+      if (waits[i]) rw.grains.push_back(i);
+    for (std::uint32_t q = s.ghost_start[t]; q < s.ghost_start[t + 1]; ++q) {
+      const std::uint32_t g = s.range_ghosts[q];
+      (waits[p.ghost_owner[g]] ? rw.waiting_ghosts : rw.ready_ghosts).push_back(g);
+    }
+  }
+}
+
 void split_rows(World& w, std::size_t ranges) {
   ThreadScratch& s = w.scratch;
   const Particles& p = w.particles;
@@ -188,6 +227,7 @@ void split_rows(World& w, std::size_t ranges) {
     s.spill_end[t] = end;
   }
   group_ghosts_by_range(w);
+  mark_waits(w);
   s.split_rebuild = w.rebuilds;
   s.split_ghosts = p.size() - p.n_real;
 }
@@ -197,16 +237,14 @@ RowRange range_of(const ThreadScratch& s, std::size_t t) {
 }
 
 // Adds the spill buffers to the grains of range `into`: range by range in order, each
-// range's window and then its ghosts (those of `into`'s grains, ascending), whose slot goes
-// to the ghost's owner. A grain gets its additions in the order of one pass over all
-// ranges (fixed rounding), and the thread of range `into` writes only its own grains.
-void fold_spills(World& w, std::size_t into_range) {
+// range's window and then the slots of `ghosts` (ghosts of `into`'s grains, in
+// range_ghosts' order), whose slot goes to the ghost's owner. A grain gets its additions in
+// the order of one pass over all ranges (fixed rounding), and the thread of range `into`
+// writes only its own grains.
+void fold_spills(World& w, std::size_t into_range, const std::uint32_t* ghosts, std::size_t n_ghosts) {
   Particles& p = w.particles;
   ThreadScratch& s = w.scratch;
   const RowRange into = range_of(s, into_range);
-  const std::uint32_t* ghost = s.range_ghosts.data();
-  const std::uint32_t ghosts_begin = s.ghost_start[into_range];
-  const std::uint32_t ghosts_end = s.ghost_start[into_range + 1];
   for (std::size_t t = 0; t < s.spill.size(); ++t) {
     const RowRange r = range_of(s, t);
     const ThreadSpill& sp = s.spill[t];
@@ -216,8 +254,8 @@ void fold_spills(World& w, std::size_t into_range) {
       p.force[j] += sp.force[j - r.end];
       p.torque[j] += sp.torque[j - r.end];
     }
-    for (std::uint32_t q = ghosts_begin; q < ghosts_end; ++q) {
-      const std::uint32_t g = ghost[q];
+    for (std::size_t q = 0; q < n_ghosts; ++q) {
+      const std::uint32_t g = ghosts[q];
       const std::uint32_t o = p.ghost_owner[g];
       p.force[o] += sp.force[r.window + g];
       p.torque[o] += sp.torque[r.window + g];
@@ -225,9 +263,33 @@ void fold_spills(World& w, std::size_t into_range) {
   }
 }
 
+void fold_spills(World& w, std::size_t into_range) {
+  const ThreadScratch& s = w.scratch;
+  fold_spills(w, into_range, s.range_ghosts.data() + s.ghost_start[into_range],
+              s.ghost_start[into_range + 1] - s.ghost_start[into_range]);
+}
+
+// fold_spills for the ghosts whose owner no other range adds to (RangeWaits::ready_ghosts),
+// from the range's own spill alone: every other range's slot of such a ghost is +0.0, so
+// adding +0.0 in its place, in the same order, gives the same bits without reading a
+// buffer another thread may still be writing.
+void fold_own_ghost_spills(World& w, std::size_t into_range, const std::vector<std::uint32_t>& ghosts) {
+  Particles& p = w.particles;
+  const ThreadScratch& s = w.scratch;
+  const RowRange r = range_of(s, into_range);
+  const ThreadSpill& sp = s.spill[into_range];
+  for (std::size_t t = 0; t < s.spill.size(); ++t)
+    for (const std::uint32_t g : ghosts) {
+      const std::uint32_t o = p.ghost_owner[g];
+      p.force[o] += t == into_range ? sp.force[r.window + g] : Vec3{};
+      p.torque[o] += t == into_range ? sp.torque[r.window + g] : Vec3{};
+    }
+}
+
 // Grain–wall contacts of one grain: each wall is a grain of infinite mass and radius
 // (m_eff = m_i), the contact point again at lever arm a_i = r_i - f delta.
-void wall_contacts_of(World& w, std::uint32_t i, Vec3* wall_force, ContactStats& stats) {
+// Inlined into both callers: as a call it took ~5 % more instructions over the wall pass (callgrind).
+[[gnu::always_inline]] inline void wall_contacts_of(World& w, std::uint32_t i, Vec3* wall_force, ContactStats& stats) {
   Particles& p = w.particles;
   const ContactModel& law = w.contact;
   const std::size_t nw = w.walls.size();
@@ -329,6 +391,127 @@ void forces_of_thread(World& w, std::size_t me, std::size_t team) {
   s.wall_stats[me] = wall_stats;
 }
 
+// A pause in a spin-wait: lets the other hyperthread of a core on, and saves power.
+inline void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#endif
+}
+
+// Waits until every other range has finished its rows of this stage. It spins, as an
+// OpenMP barrier does, then yields: with more threads than free cores (tests run side by
+// side) a spinning thread would hold the core the thread it waits for needs.
+void wait_for_other_rows(const ThreadScratch& s, std::size_t me) {
+  const std::uint64_t stage = s.stage_count;
+  for (std::size_t t = 0; t < s.rows_done.size(); ++t) {
+    if (t == me) continue;
+    for (int spins = 0; s.rows_done[t].stage.load(std::memory_order_acquire) < stage; ++spins) {
+      if (spins < 4096) {
+        cpu_relax();
+      } else {
+        std::this_thread::yield();
+      }
+    }
+  }
+}
+
+// The wall contacts of range r's candidates that are (`waiting` false: are not) in the
+// ascending list `waiting`; their forces on the walls go to a scratch total, which
+// sum_wall_forces overwrites.
+void wall_contacts_split(World& w, const RowRange& r, const std::vector<std::uint32_t>& waiting, bool of_waiting,
+                         Vec3* wall_force, ContactStats& stats) {
+  const std::vector<std::uint32_t>& g = w.scratch.wall.grain;
+  auto next = waiting.begin();
+  for (auto c = std::lower_bound(g.begin(), g.end(), r.begin); c != g.end() && *c < r.end; ++c) {
+    while (next != waiting.end() && *next < *c) ++next;
+    const bool waits = next != waiting.end() && *next == *c;
+    if (waits == of_waiting) wall_contacts_of(w, *c, wall_force, stats);
+  }
+}
+
+// The range's total force on each wall, summed over its candidates in ascending order, as
+// wall_contacts_of_range sums it (a grain out of contact adds -(+0.0): no change), so that
+// the order the split-phase stage took them in does not show in the totals' rounding.
+void sum_wall_forces(const World& w, const RowRange& r, Vec3* wall_force) {
+  const std::size_t nw = w.walls.size();
+  std::fill(wall_force, wall_force + nw, Vec3{});
+  const std::vector<std::uint32_t>& g = w.scratch.wall.grain;
+  for (auto c = std::lower_bound(g.begin(), g.end(), r.begin); c != g.end() && *c < r.end; ++c)
+    for (std::size_t q = 0; q < nw; ++q) wall_force[q] -= w.wall_contact_force[*c * nw + q];
+}
+
+// Kicks the grains of range r that are (`waiting` false: are not) in `waiting`, in runs.
+void kick_split(World& w, const RowRange& r, const std::vector<std::uint32_t>& waiting, bool of_waiting,
+                const NextDriftTest& test, KinematicsCheck& check) {
+  if (of_waiting) {
+    for (std::size_t k = 0; k < waiting.size();) {
+      std::size_t e = k + 1;
+      while (e < waiting.size() && waiting[e] == waiting[e - 1] + 1) ++e;
+      kick_and_next_drift(w.particles, w.dt, test, waiting[k], waiting[e - 1] + 1, check);
+      k = e;
+    }
+    return;
+  }
+  std::uint32_t from = r.begin;
+  for (const std::uint32_t x : waiting) {
+    kick_and_next_drift(w.particles, w.dt, test, from, x, check);
+    from = x + 1;
+  }
+  kick_and_next_drift(w.particles, w.dt, test, from, r.end, check);
+}
+
+// The force stage and fused kick of thread `me` when its share is its range (a team of as
+// many threads as ranges, more than one), split in two phases around a wait instead of a
+// barrier. It sums gravity and its pair rows and flags them done; then, without waiting,
+// folds, takes the wall contacts of and kicks its grains to which no other range adds (most
+// of them); then waits for the other ranges' flags, and does the same for the rest
+// (RangeWaits). With the barrier after the rows the faster thread idled while the slower
+// finished its rows, and the slower at the region's end while the other kicked. Each grain
+// gets its additions in the order forces_of_thread gives them, and the ghosts are refreshed
+// only after the wait (the other ranges' rows read them): the same bits.
+KinematicsCheck forces_and_kick_split_phase(World& w, std::size_t me, const NextDriftTest& test) {
+  ThreadScratch& s = w.scratch;
+  const Particles& p = w.particles;
+  const std::size_t ghosts = p.size() - p.n_real;
+  const RowRange r = range_of(s, me);
+  s.spill[me].force.assign(r.window + ghosts, Vec3{});
+  s.spill[me].torque.assign(r.window + ghosts, Vec3{});
+  apply_gravity(w, r);
+  pair_rows(w, r, s.spill[me], s.pair_stats[me]);
+  s.rows_done[me].stage.store(s.stage_count, std::memory_order_release);
+
+  const RangeWaits& waits = s.waits[me];
+  ContactStats wall_stats;
+  Vec3* wall_force = s.wall_partial.data() + me * wall_stride(w.walls.size());
+  KinematicsCheck check;
+  fold_own_ghost_spills(w, me, waits.ready_ghosts);
+  wall_contacts_split(w, r, waits.grains, false, wall_force, wall_stats);
+  kick_split(w, r, waits.grains, false, test, check);
+
+  wait_for_other_rows(s, me);
+  fold_spills(w, me, waits.waiting_ghosts.data(), waits.waiting_ghosts.size());
+  wall_contacts_split(w, r, waits.grains, true, wall_force, wall_stats);
+  kick_split(w, r, waits.grains, true, test, check);
+  sum_wall_forces(w, r, wall_force);
+  s.wall_stats[me] = wall_stats;
+  const auto team = static_cast<int>(s.spill.size());
+  refresh_share_ghosts(w, static_cast<int>(me), team);
+  return check;
+}
+
+// The fused stage's part of thread `me` otherwise (one thread, or a team smaller than the
+// force ranges): forces_of_thread, then the kick of its share.
+void fused_forces_and_kick_of_thread(World& w, int me, int team, const NextDriftTest& test,
+                                     std::vector<KinematicsCheck>& slots) {
+  forces_of_thread(w, static_cast<std::size_t>(me), static_cast<std::size_t>(team));
+  // A smaller team than ranges (OMP_THREAD_LIMIT, OMP_DYNAMIC) kicks even shares, not
+  // the ranges it summed: those grains' forces are final only once every thread is done.
+  if (!shares_are_ranges(w.scratch, w.particles.n_real, team)) {
+#pragma omp barrier
+  }
+  slots[static_cast<std::size_t>(me)] = kick_share_and_next_drift(w, test, me, team);
+}
+
 // The threads' statistics and wall forces, merged in thread order.
 void merge_ranges(World& w) {
   const ThreadScratch& s = w.scratch;
@@ -358,17 +541,18 @@ KinematicsCheck step_forces_and_kick(World& w) {
   prepare_ranges(w, threads);
   const NextDriftTest test = next_drift_test(w);
   std::vector<KinematicsCheck>& slots = kick_check_slots(w, threads);
+  ThreadScratch& s = w.scratch;
+  s.rows_done.resize(s.spill.size());
+  ++s.stage_count;
 #pragma omp parallel num_threads(threads)
   {
     const int me = omp_get_thread_num();
     const int team = omp_get_num_threads();
-    forces_of_thread(w, static_cast<std::size_t>(me), static_cast<std::size_t>(team));
-    // A smaller team than ranges (OMP_THREAD_LIMIT, OMP_DYNAMIC) kicks even shares, not
-    // the ranges it summed: those grains' forces are final only once every thread is done.
-    if (!shares_are_ranges(w.scratch, w.particles.n_real, team)) {
-#pragma omp barrier
+    if (team > 1 && static_cast<std::size_t>(team) == s.spill.size()) {
+      slots[static_cast<std::size_t>(me)] = forces_and_kick_split_phase(w, static_cast<std::size_t>(me), test);
+    } else {
+      fused_forces_and_kick_of_thread(w, me, team, test, slots);
     }
-    slots[static_cast<std::size_t>(me)] = kick_share_and_next_drift(w, test, me, team);
   }
   merge_ranges(w);
   return finish_next_drift(w, test, slots);

@@ -15,7 +15,9 @@ void step_forces(World& w);
 // parallel region: a thread kicks and drifts its grains as soon as their forces are final,
 // without waiting for the other threads' (except in a team smaller than the force ranges,
 // whose shares are not its ranges), so the stages' imbalances add up per thread instead of
-// each ending in its own join. For a world without loaded bodies (their force is summed
+// each ending in its own join. A team of as many threads as ranges goes further (the
+// split-phase stage): a thread kicks the grains no other range adds to before it waits for
+// the other ranges' rows at all. For a world without loaded bodies (their force is summed
 // between the two). The same operations per grain in the same order: the same bits.
 KinematicsCheck step_forces_and_kick(World& w);
 

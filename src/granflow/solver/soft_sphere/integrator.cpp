@@ -123,14 +123,12 @@ NextDriftTest next_drift_test(const World& w) {
   return t;
 }
 
-KinematicsCheck kick_share_and_next_drift(World& w, const NextDriftTest& test, int me, int team) {
-  Particles& p = w.particles;
-  const double h = 0.5 * w.dt;
-  const double dt = w.dt;
-  KinematicsCheck c;  // thread-local: adjacent slots would share a cache line
+void kick_and_next_drift(Particles& p, double dt, const NextDriftTest& test, std::size_t begin, std::size_t end,
+                         KinematicsCheck& check) {
+  const double h = 0.5 * dt;
+  KinematicsCheck c = check;  // a local: through the reference, every store to p might alias it
   bool moved = false;
-  const GrainRange g = grain_share(w.scratch, p.n_real, me, team);
-  for (std::size_t i = g.begin; i < g.end; ++i) {
+  for (std::size_t i = begin; i < end; ++i) {
     const Vec3 dv = (h * p.inv_mass[i]) * p.force[i];       // (dt/2) F(t)/m
     const Vec3 dw = (h * p.inv_inertia[i]) * p.torque[i];  // (dt/2) T(t)/I
     // the step's end: v(t) = v(t - dt/2) + (dt/2) F(t)/m
@@ -147,10 +145,17 @@ KinematicsCheck kick_share_and_next_drift(World& w, const NextDriftTest& test, i
     p.pos[i] = x;
     if (test.on) moved |= norm2(x - test.ref[i]) > test.limit2;
   }
+  c.moved_near = c.moved_near || moved;
+  check = c;
+}
+
+KinematicsCheck kick_share_and_next_drift(World& w, const NextDriftTest& test, int me, int team) {
+  KinematicsCheck c;  // thread-local: adjacent slots would share a cache line
+  const GrainRange g = grain_share(w.scratch, w.particles.n_real, me, team);
+  kick_and_next_drift(w.particles, w.dt, test, g.begin, g.end, c);
   // the ghosts of the grains just moved, while their lines are this core's: spares the
   // next step's neighbour update a pass and a parallel region
   refresh_share_ghosts(w, me, team);
-  c.moved_near = moved;
   return c;
 }
 

@@ -41,6 +41,11 @@ struct NextDriftTest {
 };
 NextDriftTest next_drift_test(const World& w);
 KinematicsCheck kick_share_and_next_drift(World& w, const NextDriftTest& test, int me, int team);
+// Its kick, drift and test of grains [begin, end) into `c`, without the ghosts: for a
+// thread that kicks its share in pieces (force_stage.cpp, the split-phase stage), then
+// refreshes the share's ghosts itself.
+void kick_and_next_drift(Particles& p, double dt, const NextDriftTest& test, std::size_t begin, std::size_t end,
+                         KinematicsCheck& c);
 // One slot per thread for a kick's checks (half_kick's, kick_share_and_next_drift's), in
 // the world's scratch, reset.
 std::vector<KinematicsCheck>& kick_check_slots(World& w, int threads);
