@@ -114,7 +114,9 @@ void pair_rows(World& w, const RowRange& r, ThreadSpill& spill, ContactStats& st
 // it): weights 5, 1 and 0, roughly their measured ratio. A row itself costs 4 (its grain's
 // state, gravity, the chunk and batch bookkeeping): without it the dilute top's range took
 // 19 % longer than the dense bottom's on the bench state, with it the two are within 1 %
-// (docs/performance.md, "Two threads on Zen 1"). The near reach of the weights is
+// (docs/performance.md, "Two threads on Zen 1"); and 3 more for the grain's kick and wall
+// contacts, since the split-phase stage overlaps those with the other range's rows (7
+// against 4: +0.8 % on two threads, 2 and 10 slower; "A split-phase force stage"). The near reach of the weights is
 // fixed at the default near skin, not read from World::near_skin: the split fixes how
 // forces are grouped into the spill buffers, hence their rounding, and the near skin must
 // not change results. (Grains are sorted by
@@ -125,7 +127,7 @@ void pair_rows(World& w, const RowRange& r, ThreadSpill& spill, ContactStats& st
 constexpr double kCostReach = 0.02;  // <d>
 constexpr double kContactCost = 5.0;
 constexpr double kNearCost = 1.0;
-constexpr double kRowCost = 4.0;
+constexpr double kRowCost = 7.0;
 
 // The ghosts of each range's grains (ThreadScratch::range_ghosts), each range's ascending.
 void group_ghosts_by_range(World& w) {
