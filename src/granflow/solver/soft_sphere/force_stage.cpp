@@ -116,7 +116,8 @@ void pair_rows(World& w, const RowRange& r, ThreadSpill& spill, ContactStats& st
 // 19 % longer than the dense bottom's on the bench state, with it the two are within 1 %
 // (docs/performance.md, "Two threads on Zen 1"); and 3 more for the grain's kick and wall
 // contacts, since the split-phase stage overlaps those with the other range's rows (7
-// against 4: +0.8 % on two threads, 2 and 10 slower; "A split-phase force stage"). The near reach of the weights is
+// against 4: +0.8 % on two threads, 2 and 10 slower; "A split-phase force stage"; the
+// rounding of every run on 2 or more ranges changed with it). The near reach of the weights is
 // fixed at the default near skin, not read from World::near_skin: the split fixes how
 // forces are grouped into the spill buffers, hence their rounding, and the near skin must
 // not change results. (Grains are sorted by
@@ -470,7 +471,9 @@ void kick_split(World& w, const RowRange& r, const std::vector<std::uint32_t>& w
 // (RangeWaits). With the barrier after the rows the faster thread idled while the slower
 // finished its rows, and the slower at the region's end while the other kicked. Each grain
 // gets its additions in the order forces_of_thread gives them, and the ghosts are refreshed
-// only after the wait (the other ranges' rows read them): the same bits.
+// only after the wait (the other ranges' rows read them): the same bits. Only the grains
+// named in an exact tie (the fastest, the largest wall overlap) or in a blow-up with
+// several non-finite grains may differ, since the waiting grains come last.
 KinematicsCheck forces_and_kick_split_phase(World& w, std::size_t me, const NextDriftTest& test) {
   ThreadScratch& s = w.scratch;
   const Particles& p = w.particles;

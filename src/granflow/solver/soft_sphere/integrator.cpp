@@ -67,7 +67,10 @@ KinematicsCheck merged(const std::vector<KinematicsCheck>& slots) {
 
 // The threads' checks of a kick, merged in thread order after its region: deterministic,
 // and the shares are contiguous and in order, so the merge names the grain a single pass
-// would (the first of the fastest). A slot per thread in the scratch instead of an ordered
+// would (the first of the fastest), except in the split-phase stage (force_stage.cpp),
+// where a thread kicks its waiting grains after the others: in an exact tie of speeds, or
+// when several grains are non-finite at once, it may name another of them (the values
+// are the same). A slot per thread in the scratch instead of an ordered
 // merge inside the region: on Zen 5 that merge and its barrier made the kick pass on two
 // threads of 15 194 grains 1.2x faster than on one, not 2x (docs/performance.md).
 std::vector<KinematicsCheck>& kick_check_slots(World& w, int threads) {
