@@ -147,6 +147,7 @@ std::vector<std::string> draw_figures(const SweepSpec& sweep, const std::vector<
         if (r.name == name) argv.push_back(r.dir.string());
     if (argv.size() == 4) continue;
     const int rc = wait_process(spawn_process(argv, out / "figures" / (f.name + ".log")));
+    if (stop_signal(&stop) != 0) break;  // a Ctrl-C reached the plot too: stopped, not failed
     if (rc != 0) {
       std::cerr << fmt::format("reproduce: figure {} failed (see figures/{}.log)\n", f.name, f.name);
       failed.push_back(f.name);
@@ -157,11 +158,13 @@ std::vector<std::string> draw_figures(const SweepSpec& sweep, const std::vector<
 
 // A sweep asked to stop (SIGINT, SIGTERM) writes no report: its runs stopped at their
 // checkpoints, and the same command resumes them.
-int stopped_sweep(const std::vector<JobResult>& ran, int signal) {
+int stopped_sweep(const std::vector<JobResult>& ran, int signal, bool while_drawing = false) {
   const auto stopped = std::count_if(ran.begin(), ran.end(), [](const JobResult& r) { return r.stopped; });
-  std::cout << fmt::format("reproduce: stopped by {}: {} run(s) stopped, no report written; the same command "
+  std::cout << fmt::format("reproduce: stopped by {}: {} run(s) stopped, no report written{}; the same command "
                            "resumes the sweep\n",
-                           signal_name(signal), stopped);
+                           signal_name(signal), stopped,
+                           while_drawing ? " (while the figures were drawn: figures/ may be newer than report.md)"
+                                         : "");
   return 128 + signal;
 }
 
@@ -218,7 +221,7 @@ int reproduce(const ReproduceArgs& a) {
     }
   }
   if (!a.no_figures) in.failed_figures = draw_figures(sweep, in.results, out, stop);
-  if (stop_signal(&stop) != 0) return stopped_sweep(ran, stop_signal(&stop));
+  if (stop_signal(&stop) != 0) return stopped_sweep(ran, stop_signal(&stop), !a.no_figures);
   in.claims = evaluate_paper_claims(in.results);
   in.figure_files = {"vx_z.png",      "vx_z_semilog.png", "vx_transverse.png", "T_z.png",     "T_transverse.png",
                      "T_vs_gamma.png", "kappa_z.png",      "mu_tau_z.png",      "psi_vs_slip.png"};

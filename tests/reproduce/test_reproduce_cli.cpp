@@ -284,6 +284,29 @@ TEST(ReproduceCli, ASweepKilledOutrightStopsItsRunsToo) {
   EXPECT_EQ(test::processes_mentioning((out / "runs").string()), 0) << "a run outlived its sweep";
 }
 
+// A stop while the figures are drawn (the runs all finished) ends the sweep after the
+// figure under way, as stopped, not as a failed figure, and says the figures may be newer
+// than the report.
+TEST(ReproduceCli, AStopWhileDrawingIsNotAFailedFigure) {
+  const fs::path dir = make_sweep("drawing_" + std::to_string(::getpid()));
+  const fs::path out = dir / "out";
+  const std::string sweep_toml = (dir / "sweep.toml").string();
+  ASSERT_EQ(run_granflow("reproduce --quick --no-figures --sweep " + sweep_toml + " -o " + out.string(),
+                         dir / "first.txt")
+                .code,
+            0);
+  test::BackgroundGranflow sweep({"reproduce", "--quick", "--sweep", sweep_toml, "-o", out.string()},
+                                 dir / "sweep.log");
+  ASSERT_TRUE(sweep.started());
+  for (int k = 0; k < 1200 && !fs::exists(out / "figures" / "both.log"); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_TRUE(fs::exists(out / "figures" / "both.log")) << sweep.log();
+  sweep.signal(SIGTERM);  // the sweep alone: its plot goes on to its end
+  EXPECT_EQ(sweep.exit_code(), 128 + SIGTERM) << sweep.log();
+  EXPECT_NE(sweep.log().find("while the figures were drawn"), std::string::npos) << sweep.log();
+  EXPECT_EQ(sweep.log().find("failed"), std::string::npos) << sweep.log();
+}
+
 TEST(ReproduceCli, QuickOrFullMustBeChosen) {
   const fs::path dir = make_sweep("mode");
   const auto r = run_granflow("reproduce --sweep " + (dir / "sweep.toml").string(), dir / "log.txt");
