@@ -15,6 +15,7 @@
 
 #include "granflow/core/rng.hpp"
 #include "granflow/io/checkpoint.hpp"
+#include "granflow/solver/soft_sphere/integrator.hpp"
 #include "granflow/solver/soft_sphere/step.hpp"
 #include "granflow/solver/soft_sphere/threading.hpp"
 #include "granflow/solver/soft_sphere/time_step.hpp"
@@ -91,6 +92,60 @@ TEST(Threads, GrainSharesFollowTheRowSplitOfTheirTeam) {
     }
     EXPECT_EQ(next, n);
   }
+}
+
+// The split-phase stage kicks a range's waiting grains after the others and merges the two
+// passes' checks by grain index: the merge must name the grain one pass in index order
+// names, the first of the fastest or the first non-finite, also on exact ties.
+TEST(Threads, TwoPassesMergedByIndexNameTheGrainOnePassNames) {
+  Particles p;
+  for (std::uint32_t i = 0; i < 12; ++i) p.add(100 + i, {1.5 * i, 0.0, 1.0}, 0.5, reduced_density(), false);
+  // speeds with ties: grains 3, 7 and 9 share the largest, 2 and 8 the next
+  const double speed[12] = {0.1, 0.2, 0.5, 0.9, 0.3, 0.4, 0.2, 0.9, 0.5, 0.9, 0.1, 0.3};
+  for (std::size_t i = 0; i < 12; ++i) p.vel[i] = {speed[i], 0.0, 0.0};
+  const NextDriftTest no_test;
+  const auto one_pass = [&](Particles q) {
+    KinematicsCheck c;
+    kick_and_next_drift(q, 0.0, no_test, 0, q.n_real, c);
+    return c;
+  };
+  // "waiting" grains 3..4 and 9, the rest "ready" (kicked first)
+  const auto two_passes = [&](Particles q) {
+    KinematicsCheck ready, waiting;
+    kick_and_next_drift(q, 0.0, no_test, 0, 3, ready);
+    kick_and_next_drift(q, 0.0, no_test, 5, 9, ready);
+    kick_and_next_drift(q, 0.0, no_test, 10, 12, ready);
+    kick_and_next_drift(q, 0.0, no_test, 3, 5, waiting);
+    kick_and_next_drift(q, 0.0, no_test, 9, 10, waiting);
+    return merged_in_index_order(ready, waiting);
+  };
+  const KinematicsCheck single = one_pass(p);
+  const KinematicsCheck merged = two_passes(p);
+  EXPECT_EQ(single.fastest_grain, 103u);  // the first of 3, 7 and 9
+  EXPECT_EQ(merged.fastest_grain, single.fastest_grain);
+  EXPECT_EQ(merged.max_speed2, single.max_speed2);
+  EXPECT_EQ(merged.min_radius, single.min_radius);
+  // the ready pass alone would name grain 7
+  KinematicsCheck ready;
+  kick_and_next_drift(p, 0.0, no_test, 5, 9, ready);
+  EXPECT_EQ(ready.fastest_grain, 107u);
+  // two non-finite grains, 4 (waiting) and 6 (ready): the first, 4, is named
+  Particles bad = p;
+  bad.vel[4].x = std::nan("");
+  bad.vel[6].y = HUGE_VAL;
+  EXPECT_EQ(one_pass(bad).fastest_grain, 104u);
+  EXPECT_FALSE(two_passes(bad).finite);
+  EXPECT_EQ(two_passes(bad).fastest_grain, 104u);
+  EXPECT_EQ(two_passes(bad).max_speed2, one_pass(bad).max_speed2);
+
+  // wall statistics: the lower index wins a tie of overlaps
+  ContactStats a{3, 0.01, 70, 10};
+  const ContactStats b{2, 0.01, 30, 5};
+  ContactStats m = merged_in_index_order(a, b);
+  EXPECT_EQ(m.contacts, 5u);
+  EXPECT_EQ(m.max_overlap_grain, 30u);
+  a.max_overlap = 0.02;
+  EXPECT_EQ(merged_in_index_order(a, b).max_overlap_grain, 70u);
 }
 
 std::string bytes_of(const std::filesystem::path& file) {

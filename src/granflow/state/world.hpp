@@ -24,8 +24,24 @@ namespace granflow {
 struct ContactStats {
   std::size_t contacts = 0;       // grain–grain + grain–wall contacts with delta > 0
   double max_overlap = 0;         // largest delta, <d>
-  std::uint32_t max_overlap_grain = 0;  // id of a grain in that contact
+  std::uint32_t max_overlap_grain = 0;  // id of a grain in that contact (the first found)
+  std::uint32_t max_overlap_index = 0;  // that grain's index, while a stage runs (not saved)
 };
+
+// The statistics of one pass in index order over the grains of two passes over disjoint
+// sets of grains, each in index order (the split-phase stage's wall contacts): on a tie the
+// grain of the lower index is named, as a single pass names the first.
+inline ContactStats merged_in_index_order(const ContactStats& a, const ContactStats& b) {
+  ContactStats m = a;
+  m.contacts = a.contacts + b.contacts;
+  if (b.max_overlap > a.max_overlap || (b.max_overlap == a.max_overlap && b.max_overlap > 0 &&
+                                        b.max_overlap_index < a.max_overlap_index)) {
+    m.max_overlap = b.max_overlap;
+    m.max_overlap_grain = b.max_overlap_grain;
+    m.max_overlap_index = b.max_overlap_index;
+  }
+  return m;
+}
 
 struct World {
   Domain domain;

@@ -18,11 +18,12 @@ namespace granflow {
 namespace {
 
 // Tracks the largest overlap seen in this evaluation (for the thermo log and the guard).
-void note_overlap(ContactStats& s, double delta, std::uint32_t grain_id) {
+void note_overlap(ContactStats& s, double delta, std::uint32_t grain_id, std::uint32_t index) {
   ++s.contacts;
   if (delta > s.max_overlap) {
     s.max_overlap = delta;
     s.max_overlap_grain = grain_id;
+    s.max_overlap_index = index;
   }
 }
 
@@ -32,6 +33,7 @@ void merge(ContactStats& into, const ContactStats& s) {
   if (s.max_overlap > into.max_overlap) {
     into.max_overlap = s.max_overlap;
     into.max_overlap_grain = s.max_overlap_grain;
+    into.max_overlap_index = s.max_overlap_index;
   }
 }
 
@@ -80,7 +82,7 @@ void flush(PairBatch& b, const World& w, const ReactionSink& sink, Vec3* shear, 
     sink.torque[i] -= Vec3{b.tix[m], b.tiy[m], b.tiz[m]};
     sink.add(b.j[m], -f, -Vec3{b.tjx[m], b.tjy[m], b.tjz[m]});
     shear[b.entry[m]] = {b.xix[m], b.xiy[m], b.xiz[m]};
-    note_overlap(stats, b.delta[m], w.particles.id[i]);
+    note_overlap(stats, b.delta[m], w.particles.id[i], i);
   }
   b.count = 0;
 }
@@ -314,7 +316,7 @@ void fold_own_ghost_spills(World& w, std::size_t into_range, const std::vector<s
     p.torque[i] -= arm * cross(n, f.tangential);
     wall_force[q] -= f.total;
     on_grain = f.total;
-    note_overlap(stats, delta, p.id[i]);
+    note_overlap(stats, delta, p.id[i], i);
   }
 }
 
@@ -470,10 +472,10 @@ void kick_split(World& w, const RowRange& r, const std::vector<std::uint32_t>& w
 // of them); then waits for the other ranges' flags, and does the same for the rest
 // (RangeWaits). With the barrier after the rows the faster thread idled while the slower
 // finished its rows, and the slower at the region's end while the other kicked. Each grain
-// gets its additions in the order forces_of_thread gives them, and the ghosts are refreshed
-// only after the wait (the other ranges' rows read them): the same bits. Only the grains
-// named in an exact tie (the fastest, the largest wall overlap) or in a blow-up with
-// several non-finite grains may differ, since the waiting grains come last.
+// gets its additions in the order forces_of_thread gives them, the ghosts are refreshed
+// only after the wait (the other ranges' rows read them), and the two passes' checks and
+// wall statistics are merged by grain index, so that a tie names the grain one pass would:
+// the same bits.
 KinematicsCheck forces_and_kick_split_phase(World& w, std::size_t me, const NextDriftTest& test) {
   ThreadScratch& s = w.scratch;
   const Particles& p = w.particles;
@@ -486,22 +488,22 @@ KinematicsCheck forces_and_kick_split_phase(World& w, std::size_t me, const Next
   s.rows_done[me].stage.store(s.stage_count, std::memory_order_release);
 
   const RangeWaits& waits = s.waits[me];
-  ContactStats wall_stats;
+  ContactStats ready_walls, waiting_walls;
   Vec3* wall_force = s.wall_partial.data() + me * wall_stride(w.walls.size());
-  KinematicsCheck check;
+  KinematicsCheck ready_check, waiting_check;
   fold_own_ghost_spills(w, me, waits.ready_ghosts);
-  wall_contacts_split(w, r, waits.grains, false, wall_force, wall_stats);
-  kick_split(w, r, waits.grains, false, test, check);
+  wall_contacts_split(w, r, waits.grains, false, wall_force, ready_walls);
+  kick_split(w, r, waits.grains, false, test, ready_check);
 
   wait_for_other_rows(s, me);
   fold_spills(w, me, waits.waiting_ghosts.data(), waits.waiting_ghosts.size());
-  wall_contacts_split(w, r, waits.grains, true, wall_force, wall_stats);
-  kick_split(w, r, waits.grains, true, test, check);
+  wall_contacts_split(w, r, waits.grains, true, wall_force, waiting_walls);
+  kick_split(w, r, waits.grains, true, test, waiting_check);
   sum_wall_forces(w, r, wall_force);
-  s.wall_stats[me] = wall_stats;
+  s.wall_stats[me] = merged_in_index_order(ready_walls, waiting_walls);
   const auto team = static_cast<int>(s.spill.size());
   refresh_share_ghosts(w, static_cast<int>(me), team);
-  return check;
+  return merged_in_index_order(ready_check, waiting_check);
 }
 
 // The fused stage's part of thread `me` otherwise (one thread, or a team smaller than the

@@ -25,12 +25,18 @@ namespace {
   const double probe = v2 + (norm2(w) + x.x + x.y + x.z) * 0.0;
   if (probe <= c.max_speed2) return;  // finite and not the fastest so far
   if (!std::isfinite(probe)) {
-    if (c.finite) c.fastest_grain = p.id[i];
+    if (c.finite) {
+      c.fastest_grain = p.id[i];
+      c.fastest_index = static_cast<std::uint32_t>(i);
+    }
     c.finite = false;
     return;
   }
   c.max_speed2 = v2;
-  if (c.finite) c.fastest_grain = p.id[i];
+  if (c.finite) {
+    c.fastest_grain = p.id[i];
+    c.fastest_index = static_cast<std::uint32_t>(i);
+  }
 }
 
 [[gnu::always_inline]] inline void inspect(KinematicsCheck& c, const Particles& p, std::size_t i) {
@@ -50,6 +56,7 @@ void merge(KinematicsCheck& into, const KinematicsCheck& c) {
   if (c.max_speed2 > into.max_speed2) {
     into.max_speed2 = c.max_speed2;
     into.fastest_grain = c.fastest_grain;
+    into.fastest_index = c.fastest_index;
   }
 }
 
@@ -67,10 +74,8 @@ KinematicsCheck merged(const std::vector<KinematicsCheck>& slots) {
 
 // The threads' checks of a kick, merged in thread order after its region: deterministic,
 // and the shares are contiguous and in order, so the merge names the grain a single pass
-// would (the first of the fastest), except in the split-phase stage (force_stage.cpp),
-// where a thread kicks its waiting grains after the others: in an exact tie of speeds, or
-// when several grains are non-finite at once, it may name another of them (the values
-// are the same). A slot per thread in the scratch instead of an ordered
+// would (the first of the fastest; the split-phase stage of force_stage.cpp merges a
+// thread's two passes by index, merged_in_index_order). A slot per thread in the scratch instead of an ordered
 // merge inside the region: on Zen 5 that merge and its barrier made the kick pass on two
 // threads of 15 194 grains 1.2x faster than on one, not 2x (docs/performance.md).
 std::vector<KinematicsCheck>& kick_check_slots(World& w, int threads) {
