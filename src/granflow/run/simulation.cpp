@@ -291,10 +291,6 @@ std::uint64_t stretch_within_latency(std::uint64_t previous, std::uint64_t steps
   return static_cast<std::uint64_t>(next);
 }
 
-}  // namespace
-
-namespace {
-
 // The run's last step, duration / dt rounded; a duration of more steps than a step counter
 // can count exactly (kMaxRunSteps, 2^53) is refused rather than left to overflow.
 std::uint64_t last_step(const SimulationSpec& spec, double dt) {
