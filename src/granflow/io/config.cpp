@@ -20,6 +20,7 @@
 #include <toml++/toml.h>
 
 #include "granflow/core/error.hpp"
+#include "granflow/io/toml_location.hpp"
 #include "granflow/run/validate_spec.hpp"
 
 namespace granflow {
@@ -56,18 +57,11 @@ std::string_view type_name(toml::node_type t) {
   return "nothing";
 }
 
-// " (at file:line:col)" for a value or key read from a document, "" for one made in code.
-std::string location(const toml::source_region& src) {
-  if (!src.begin) return {};
-  return fmt::format(" (at {}:{}:{})", src.path ? *src.path : std::string("<input>"), src.begin.line,
-                     src.begin.column);
-}
-
 [[noreturn]] void wrong_type(const std::string& path, std::string_view expected, const toml::node& n) {
   std::string hint;
   if (expected == "integer" && n.is_floating_point()) hint = "; write it without a decimal point or exponent";
   throw InputError(path, fmt::format("wrong type: expected {}, found {}{}{}", expected, type_name(n.type()), hint,
-                                     location(n.source())));
+                                     toml_location(n.source())));
 }
 
 // Floats accept TOML integers too ("kn = 5600000"); booleans and strings are rejected.
@@ -90,16 +84,16 @@ void read_value(const toml::node& n, const std::string& path, Int& out) {
   const std::int64_t v = i->get();
   if constexpr (std::is_unsigned_v<Int>) {
     if (v < 0) {
-      throw InputError(path, fmt::format("must be a non-negative integer, got {}{}", v, location(n.source())));
+      throw InputError(path, fmt::format("must be a non-negative integer, got {}{}", v, toml_location(n.source())));
     }
     if (static_cast<std::uint64_t>(v) > std::numeric_limits<Int>::max()) {
       throw InputError(path, fmt::format("{} is too large (at most {}){}", v, std::numeric_limits<Int>::max(),
-                                         location(n.source())));
+                                         toml_location(n.source())));
     }
   } else {
     if (v < std::numeric_limits<Int>::min() || v > std::numeric_limits<Int>::max()) {
       throw InputError(path, fmt::format("{} does not fit (allowed [{}, {}]){}", v, std::numeric_limits<Int>::min(),
-                                         std::numeric_limits<Int>::max(), location(n.source())));
+                                         std::numeric_limits<Int>::max(), toml_location(n.source())));
     }
   }
   out = static_cast<Int>(v);
@@ -134,7 +128,7 @@ void read_value(const toml::node& n, const std::string& path, ProgressMode& out)
     }
   }
   throw InputError(path, fmt::format("must be one of \"auto\", \"bar\", \"lines\", \"none\", got \"{}\"{}", s->get(),
-                                     location(n.source())));
+                                     toml_location(n.source())));
 }
 
 // 17 significant digits identify every binary64 value; ".0" keeps an integral value a
@@ -212,7 +206,7 @@ void read_enum(const toml::node& n, const std::string& path, Enum& out, const st
     quoted.push_back(fmt::format("\"{}\"", name));
   }
   throw InputError(path, fmt::format("must be one of {}, got \"{}\"{}", fmt::join(quoted, ", "), s->get(),
-                                     location(n.source())));
+                                     toml_location(n.source())));
 }
 
 // An out-of-range value (cast from an integer) writes the first name; validate_spec rejects it.
@@ -500,7 +494,7 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
   }
   const std::string suggestion = best.empty() ? std::string() : fmt::format("; did you mean '{}'?", best);
   const std::string where_in = table.empty() ? std::string("at the top level") : fmt::format("in [{}]", table);
-  throw InputError(path, fmt::format("unknown key '{}' {}{}; valid keys: {}{}", key, where_in, location(src),
+  throw InputError(path, fmt::format("unknown key '{}' {}{}; valid keys: {}{}", key, where_in, toml_location(src),
                                      fmt::join(valid, ", "), suggestion));
 }
 
@@ -573,7 +567,7 @@ SimulationSpec parse_config(std::string_view toml_text, const std::string& sourc
     if (message.size() >= key.size() + 2) message.erase(0, key.size() + 2);  // drop InputError's "where: "
     const toml::node_view<const toml::node> node = std::as_const(doc).at_path(key);
     if (node) {
-      message += location(node.node()->source());
+      message += toml_location(node.node()->source());
     } else {
       message += fmt::format(" (the default: {} does not set it)", source_name);
     }

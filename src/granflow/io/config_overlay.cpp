@@ -10,6 +10,7 @@
 
 #include "granflow/core/error.hpp"
 #include "granflow/io/config.hpp"
+#include "granflow/io/toml_location.hpp"
 
 namespace granflow {
 
@@ -68,10 +69,7 @@ std::string position_in(const toml::table& doc, const Spot& spot) {
   const std::string name = dot == std::string::npos ? spot.path : spot.path.substr(dot + 1);
   for (const auto& [key, node] : *parent) {
     if (key.str() != name) continue;
-    const toml::source_region& src = spot.is_key ? key.source() : node.source();
-    if (!src.begin) return "";
-    return fmt::format(" (at {}:{}:{})", src.path ? *src.path : std::string("<input>"), src.begin.line,
-                       src.begin.column);
+    return toml_location(spot.is_key ? key.source() : node.source());
   }
   return "";
 }
