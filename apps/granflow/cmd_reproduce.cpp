@@ -124,12 +124,22 @@ std::vector<SweepJob> selected_jobs(const std::vector<SweepJob>& jobs, const Rep
 }
 
 // One result per job of the sweep, in its order: of this invocation's run for a selected job,
-// else as the job stands (a run of an earlier invocation, finished or not).
+// else as the job stands (a run of an earlier invocation, finished or not). Only the jobs
+// not run now are looked at again (each look reads the run's checkpoint and results).
 std::vector<JobResult> every_job(const std::vector<SweepJob>& jobs, const std::vector<JobResult>& ran) {
-  std::vector<JobResult> out = job_results_without_running(jobs);
-  for (JobResult& r : out)
-    for (const JobResult& now : ran)
-      if (now.name == r.name) r = now;
+  const auto ran_now = [&](const std::string& name) {
+    return std::find_if(ran.begin(), ran.end(), [&](const JobResult& r) { return r.name == name; });
+  };
+  std::vector<SweepJob> others;
+  for (const SweepJob& j : jobs)
+    if (ran_now(j.name) == ran.end()) others.push_back(j);
+  const std::vector<JobResult> standing = job_results_without_running(others);
+  std::vector<JobResult> out;
+  auto next_other = standing.begin();
+  for (const SweepJob& j : jobs) {
+    const auto now = ran_now(j.name);
+    out.push_back(now != ran.end() ? *now : *next_other++);
+  }
   return out;
 }
 
