@@ -322,22 +322,12 @@ TEST(RunCli, RestartsAndRunsThatWouldDoNothingOrMisrecordAreRefused) {
   EXPECT_FALSE(fs::exists(dir / "none"));
 }
 
-// Starts `granflow run` on `toml` in the background, its output into `log`, and waits up to
-// a minute for `text` to appear there; then stops it. True if the text appeared.
+// Starts `granflow run` on `toml` in the background (one thread), its output into `log`,
+// and waits up to a minute for `text` to appear there; then kills it. True if the text
+// appeared. --stop-with-parent: should this test die first, the run stops with it.
 bool appears_while_running(const fs::path& toml, const fs::path& log, const std::string& text) {
-  const fs::path pid_file = log.parent_path() / "pid.txt";
-  // one thread, and a timeout in case this test dies before its kill
-  const std::string cmd = fmt::format("timeout 120 '{}' run '{}' --threads 1 > '{}' 2>&1 & echo $! > '{}'",
-                                      GRANFLOW_BINARY, toml.string(), log.string(), pid_file.string());
-  if (std::system(cmd.c_str()) != 0) return false;
-  bool seen = false;
-  for (int k = 0; k < 600 && !seen; ++k) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    seen = slurp(log).find(text) != std::string::npos;
-  }
-  const std::string pid = slurp(pid_file);
-  std::system(fmt::format("kill {} 2>/dev/null", pid.substr(0, pid.find('\n'))).c_str());  // TERM: timeout passes it on
-  return seen;
+  const test::BackgroundGranflow run({"run", toml.string(), "--threads", "1", "--stop-with-parent"}, log);
+  return run.started() && run.wait_for(text, 60.0);
 }
 
 // A run's messages reach a log file as they are printed, not when the run ends (the first

@@ -3,8 +3,6 @@
 // its stdout and stderr go to a log file that the test watches for a line.
 #include <chrono>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -14,22 +12,17 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include "../analysis/cli_support.hpp"  // read_text
+
 extern char** environ;
 
 namespace granflow::test {
-
-inline std::string file_text(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // Waits until `text` is in `file`, at most `seconds`; false if it never came.
 inline bool wait_for_text(const std::filesystem::path& file, const std::string& text, double seconds) {
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
   while (std::chrono::steady_clock::now() < until) {
-    if (file_text(file).find(text) != std::string::npos) return true;
+    if (read_text(file).find(text) != std::string::npos) return true;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   return false;
@@ -39,7 +32,7 @@ inline bool wait_for_text(const std::filesystem::path& file, const std::string& 
 inline int processes_mentioning(const std::string& text) {
   int n = 0;
   for (const auto& e : std::filesystem::directory_iterator("/proc")) {
-    std::string cmdline = file_text(e.path() / "cmdline");
+    std::string cmdline = read_text(e.path() / "cmdline");
     for (char& c : cmdline) c = c == '\0' ? ' ' : c;
     n += cmdline.find(text) != std::string::npos;
   }
@@ -72,7 +65,7 @@ class BackgroundGranflow {
   }
 
   bool started() const { return pid_ > 0; }
-  std::string log() const { return file_text(log_); }
+  std::string log() const { return read_text(log_); }
   // Waits until `text` is in the log, at most `seconds`; false if it never came.
   bool wait_for(const std::string& text, double seconds) const { return wait_for_text(log_, text, seconds); }
   void signal(int sig) const { kill(pid_, sig); }
