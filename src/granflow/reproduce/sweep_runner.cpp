@@ -1,7 +1,6 @@
 #include "granflow/reproduce/sweep_runner.hpp"
 
 #include <chrono>
-#include <csignal>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -9,7 +8,7 @@
 #include <thread>
 
 #include <fmt/format.h>
-#include <signal.h>
+#include <signal.h>  // kill, SIGTERM
 
 #include "granflow/core/atomic_file.hpp"
 #include "granflow/core/checksum.hpp"

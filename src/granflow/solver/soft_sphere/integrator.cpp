@@ -75,9 +75,10 @@ KinematicsCheck merged(const std::vector<KinematicsCheck>& slots) {
 // The threads' checks of a kick, merged in thread order after its region: deterministic,
 // and the shares are contiguous and in order, so the merge names the grain a single pass
 // would (the first of the fastest; the split-phase stage of force_stage.cpp merges a
-// thread's two passes by index, merged_in_index_order). A slot per thread in the scratch instead of an ordered
-// merge inside the region: on Zen 5 that merge and its barrier made the kick pass on two
-// threads of 15 194 grains 1.2x faster than on one, not 2x (docs/performance.md).
+// thread's two passes by index, merged_in_index_order). A slot per thread in the scratch
+// instead of an ordered merge inside the region: on Zen 5 that merge and its barrier made
+// the kick pass on two threads of 15 194 grains 1.2x faster than on one, not 2x
+// (docs/performance.md).
 std::vector<KinematicsCheck>& kick_check_slots(World& w, int threads) {
   w.scratch.kick_checks.assign(static_cast<std::size_t>(threads), KinematicsCheck{});
   return w.scratch.kick_checks;
