@@ -88,7 +88,7 @@ class OutputLock {
 };
 
 // The config each run of the sweep executes: its paper-parameter file, under --quick with
-// the overlay of its geometry set over it; parsed here so a bad config stops the sweep
+// the overlay of its geometry set over it, then the run's own quick overlay if it has one; parsed here so a bad config stops the sweep
 // before any run. Every run of the sweep is planned: --only picks those run now
 // (selected_jobs), the report still covers them all.
 std::vector<SweepJob> plan_jobs(const SweepSpec& sweep, const ReproduceArgs& a, const fs::path& out) {
@@ -106,6 +106,9 @@ std::vector<SweepJob> plan_jobs(const SweepSpec& sweep, const ReproduceArgs& a, 
       const fs::path& overlay = r.geometry == "chute" ? sweep.quick_chute : sweep.quick_shear_cell;
       text = checked_overlay_toml(text, r.config.string(), read_text(overlay), overlay.string(),
                                   r.config.string() + " (with the quick overlay)");
+      if (!r.quick.empty())
+        text = checked_overlay_toml(text, r.config.string() + " (with the quick overlay)", read_text(r.quick),
+                                    r.quick.string(), r.config.string() + " (with both quick overlays)");
     }
     jobs.push_back({r.name, out / "runs" / r.name, text});
   }
@@ -217,6 +220,8 @@ int reproduce(const ReproduceArgs& a) {
   if (a.quick) {
     in.quick_chute_overlay = read_text(sweep.quick_chute);
     in.quick_shear_overlay = read_text(sweep.quick_shear_cell);
+    for (const SweepRun& r : sweep.runs)
+      if (!r.quick.empty()) in.quick_run_overlays.emplace_back(r.name, read_text(r.quick));
   }
   for (const SweepJob& j : jobs) {
     std::string why;

@@ -53,6 +53,10 @@ TEST(SweepManifest, AValidOneReads) {
   const SweepSpec s = load_sweep_manifest(manifest("valid", std::string(kQuick) + kRun + kFigure));
   ASSERT_EQ(s.runs.size(), 1u);
   EXPECT_TRUE(s.runs[0].config.is_absolute());
+  EXPECT_TRUE(s.runs[0].quick.empty());
+  const SweepSpec own = load_sweep_manifest(manifest("own_quick", std::string(kQuick) + kRun + "quick = \"quick.toml\"\n" + kFigure));
+  EXPECT_EQ(own.runs[0].quick.filename(), "quick.toml");
+  EXPECT_TRUE(own.runs[0].quick.is_absolute());
 }
 
 TEST(SweepManifest, EachMalformedOneNamesItsKey) {
@@ -67,6 +71,8 @@ TEST(SweepManifest, EachMalformedOneNamesItsKey) {
       {"unknown_run_key", q + r + "seed = 3\n" + f, "run[0].seed"},
       {"missing_config", q + "[[run]]\nname = \"a\"\ngeometry = \"chute\"\n" + f, "run[0].config"},
       {"absent_file", q + "[[run]]\nname = \"a\"\nconfig = \"nope.toml\"\ngeometry = \"chute\"\n" + f, "run[0].config"},
+      {"absent_run_quick", q + r + "quick = \"nope.toml\"\n" + f, "run[0].quick"},
+      {"run_quick_not_a_string", q + r + "quick = 3\n" + f, "run[0].quick"},
       {"bad_geometry", q + "[[run]]\nname = \"a\"\nconfig = \"run.toml\"\ngeometry = \"silo\"\n" + f, "run[0].geometry"},
       {"duplicate", q + r + r + f, "run[1].name"},
       {"unknown_figure_run", q + r + "[[figure]]\nname = \"f\"\ncaption = \"c\"\nruns = [\"b\"]\n", "figure[0].runs"},

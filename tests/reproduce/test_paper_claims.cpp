@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <utility>
+#include <vector>
 
 #include "granflow/io/profile_csv.hpp"
 #include "granflow/reproduce/paper_claims.hpp"
@@ -54,8 +56,15 @@ TEST(PaperClaims, LocalisationAgreesForACreepingBaseAndNotForASlidingOne) {
   EXPECT_EQ(find(evaluate_paper_claims({chute(40, 0.5, 10, 0.17, 1e-3)}), "Flow localised").verdict, Verdict::agree);
   EXPECT_EQ(find(evaluate_paper_claims({chute(40, 0.5, 10, 0.17, 2.0)}), "Flow localised").verdict, Verdict::disagree);
   EXPECT_EQ(find(evaluate_paper_claims({chute(40, 0.0, 10, 0.17, 2.0)}), "Whole-height").verdict, Verdict::agree);
-  // base/max = 0.3 / 5.3 = 5.7 %: the base shears (a Bagnold-like profile), not localised
-  EXPECT_EQ(find(evaluate_paper_claims({chute(40, 0.0, 10, 0.17, 0.3)}), "Whole-height").verdict, Verdict::agree);
+  // base/max = 0.06 / 4.47 = 1.3 %: the base shears (a Bagnold profile 57 <d> deep gives
+  // 2.6 % over its first 2 <d>), not localised
+  EXPECT_EQ(find(evaluate_paper_claims({chute(40, 0.0, 10, 0.17, 0.06)}), "Whole-height").verdict, Verdict::agree);
+  EXPECT_EQ(find(evaluate_paper_claims({chute(40, 0.5, 10, 0.17, 0.06)}), "Flow localised").verdict,
+            Verdict::disagree);
+  // 0.04 / 4.45 = 0.9 %: localised
+  EXPECT_EQ(find(evaluate_paper_claims({chute(40, 0.0, 10, 0.17, 0.04)}), "Whole-height").verdict,
+            Verdict::disagree);
+  EXPECT_EQ(find(evaluate_paper_claims({chute(40, 0.5, 10, 0.17, 0.04)}), "Flow localised").verdict, Verdict::agree);
   EXPECT_EQ(find(evaluate_paper_claims({chute(40, 0.0, 10, 0.17, 1e-3)}), "Whole-height").verdict,
             Verdict::disagree);
 }
@@ -124,6 +133,43 @@ TEST(PaperClaims, ShearRegimes) {
   s.summary["zones"]["regime"] = "top_localised";
   EXPECT_EQ(find(evaluate_paper_claims({s}), "Bottom localisation").verdict, Verdict::disagree);
   EXPECT_EQ(find(evaluate_paper_claims({s}), "Top localisation").verdict, Verdict::not_measured);
+}
+
+// A light-top shear cell (M~ = 0.2) at mu_pw whose analysis found `regime`.
+RunResults light_top(double mu_pw, const char* regime) {
+  RunResults s = shear_run(regime);
+  s.mass_tilde = 0.2;
+  s.mu_pw = mu_pw;
+  return s;
+}
+
+// The paper orders the light-top regimes along mu_pw (top, central plug, bottom); the rules
+// ask for that order, not for fixed bounds on mu_pw.
+TEST(PaperClaims, LightTopRegimesInTheirOrder) {
+  const auto verdicts = [](const std::vector<RunResults>& runs) {
+    const auto c = evaluate_paper_claims(runs);
+    return std::pair{find(c, "Top localisation").verdict, find(c, "A central plug").verdict};
+  };
+  using V = Verdict;
+  EXPECT_EQ(verdicts({light_top(0.1, "top_localised"), light_top(0.11, "central_plug"),
+                      light_top(0.3, "bottom_localised"), light_top(0.5, "bottom_localised")}),
+            std::pair(V::agree, V::agree));
+  // no plug between the two: the top claim holds, the plug claim not
+  EXPECT_EQ(verdicts({light_top(0.1, "top_localised"), light_top(0.3, "bottom_localised")}),
+            std::pair(V::agree, V::disagree));
+  // a plug below a top-localised run steps back
+  EXPECT_EQ(verdicts({light_top(0.1, "central_plug"), light_top(0.2, "top_localised"),
+                      light_top(0.3, "bottom_localised")}),
+            std::pair(V::disagree, V::disagree));
+  // a plug with no bottom-localised run above it is not "intermediate"
+  EXPECT_EQ(verdicts({light_top(0.1, "top_localised"), light_top(0.2, "central_plug")}),
+            std::pair(V::agree, V::disagree));
+  // an undetermined regime is out of order
+  EXPECT_EQ(verdicts({light_top(0.1, "top_localised"), light_top(0.2, "undetermined"),
+                      light_top(0.3, "bottom_localised")}),
+            std::pair(V::disagree, V::disagree));
+  // one mu_pw alone says nothing about an order
+  EXPECT_EQ(verdicts({light_top(0.1, "top_localised")}), std::pair(V::not_measured, V::not_measured));
 }
 
 // The F-zone fit's length is negative where v_x falls away from the moving bottom: the rule

@@ -49,10 +49,11 @@ fs::path make_sweep(const std::string& tag, bool bad_figure = false) {
   std::ofstream(dir / "a.toml") << tiny_chute(0.5);
   std::ofstream(dir / "b.toml") << tiny_chute(0.3);
   std::ofstream(dir / "quick.toml") << "[run]\nduration = 25.0\n";
+  std::ofstream(dir / "quick_b.toml") << "[run]\nduration = 24.0\n";
   std::ofstream(dir / "sweep.toml")
       << "[quick]\nchute = \"quick.toml\"\nshear_cell = \"quick.toml\"\n"
          "[[run]]\nname = \"a\"\nconfig = \"a.toml\"\ngeometry = \"chute\"\n"
-         "[[run]]\nname = \"b\"\nconfig = \"b.toml\"\ngeometry = \"chute\"\n"
+         "[[run]]\nname = \"b\"\nconfig = \"b.toml\"\ngeometry = \"chute\"\nquick = \"quick_b.toml\"\n"
          "[[figure]]\nname = \"both\"\ncaption = \"Two tiny chutes.\"\nruns = [\"a\", \""
       << (bad_figure ? "c" : "b") << "\"]\n";
   return dir;
@@ -67,10 +68,14 @@ TEST(ReproduceCli, RunsReportsSkipsAndResumes) {
   for (const char* run : {"a", "b"}) {
     EXPECT_TRUE(fs::exists(out / "runs" / run / "summary.json")) << run;
     EXPECT_TRUE(fs::exists(out / "runs" / run / "reproduce.done")) << run;
-    // The quick overlay reached the run: its resolved config has the overlay's duration.
-    EXPECT_NE(read(out / "runs" / run / "input.toml").find("duration = 25"), std::string::npos) << run;
   }
+  // The quick overlay reached the runs: a's resolved config has the geometry overlay's
+  // duration, b's that of its own overlay, set over the geometry's.
+  EXPECT_NE(read(out / "runs" / "a" / "input.toml").find("duration = 25"), std::string::npos);
+  EXPECT_NE(read(out / "runs" / "b" / "input.toml").find("duration = 24"), std::string::npos);
+  EXPECT_EQ(read(out / "runs" / "b" / "input.toml").find("duration = 25"), std::string::npos);
   const std::string report = read(out / "report.md");
+  EXPECT_NE(report.find("run b alone:\n```toml\n[run]\nduration = 24.0\n```"), std::string::npos) << report;
   EXPECT_NE(report.find("| chute | Flow localised near the free surface"), std::string::npos) << report;
   EXPECT_NE(report.find("quick sweep"), std::string::npos);
   EXPECT_FALSE(fs::exists(out / "report.md.tmp"));

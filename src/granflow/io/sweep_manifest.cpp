@@ -65,13 +65,14 @@ std::string plain_name(const toml::table& t, const std::string& where) {
 SweepRun read_run(const toml::node& n, const std::string& where, const fs::path& dir) {
   const toml::table* t = n.as_table();
   if (t == nullptr) throw InputError(where, "must be a table");
-  only_keys(*t, where, {"name", "config", "geometry"});
+  only_keys(*t, where, {"name", "config", "geometry", "quick"});
   SweepRun r;
   r.name = plain_name(*t, where);
   r.config = existing_file(dir, required_string(*t, where, "config"), where + ".config");
   r.geometry = required_string(*t, where, "geometry");
   if (r.geometry != "chute" && r.geometry != "shear_cell")
     throw InputError(where + ".geometry", "must be \"chute\" or \"shear_cell\", got \"" + r.geometry + "\"");
+  if (t->contains("quick")) r.quick = existing_file(dir, required_string(*t, where, "quick"), where + ".quick");
   return r;
 }
 

@@ -1,7 +1,8 @@
 #pragma once
 // Reads a sweep manifest (examples/paper/sweep.toml; docs/reproduce.md has its keys):
 //   [quick] chute = "FILE", shear_cell = "FILE"       overlays of `reproduce --quick`
-//   [[run]] name, config, geometry                     one per run
+//   [[run]] name, config, geometry [, quick = "FILE"]  one per run; its own quick overlay,
+//                                                      set over the geometry's
 //   [[figure]] name, caption, runs = [names]           one per figure
 // Paths are relative to the manifest. Unknown keys, missing keys, duplicate names, a figure
 // naming an unknown run and missing files are InputErrors naming the key.

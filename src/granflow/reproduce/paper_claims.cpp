@@ -130,15 +130,23 @@ void decide(Claim& c, const std::vector<bool>& passes) {
 
 void add(std::string& text, const std::string& more) { text += (text.empty() ? "" : "; ") + more; }
 
+// Where localised and whole-height chute flows part: ⟨v_x⟩ over the first 2⟨d⟩ of dense
+// grains as a fraction of the largest ⟨v_x⟩. A Bagnold profile of depth h,
+// v ∝ 1 − (1 − z/h)^(3/2), gives ≈ 1.5/h there (2.6 % at the paper's h ≈ 57⟨d⟩), so 1 %
+// is below it for any depth up to 150⟨d⟩; localised runs give ~10⁻⁸, and a chute creeping
+// near its stopping angle ~10⁻⁴. (It was 5 %, which is Bagnold's value at z = 2⟨d⟩, not
+// its mean over the first 2⟨d⟩: docs/reproduce.md.)
+constexpr double kBaseFraction = 0.01;
+
 Claim chute_localised(const std::vector<RunResults>& all) {
   Claim c = claim("chute", "Flow localised near the free surface for any finite μ_pw",
                   "every chute run with μ_pw > 0 has ⟨v_x⟩ over the first 2⟨d⟩ of dense grains (φ > 0.3) "
-                  "below 5 % of the largest ⟨v_x⟩");
+                  "below 1 % of the largest ⟨v_x⟩");
   std::vector<bool> pass;
   for (const RunResults* r : select(all, "chute", [](const RunResults& x) { return x.mu_pw > 0; })) {
     const Value ratio = base_over_surface(*r);
     add(c.measured, fmt::format("{}: v_base/v_max = {}", label(*r), show(ratio)));
-    pass.push_back(ratio.ok() && ratio.v < 0.05);
+    pass.push_back(ratio.ok() && ratio.v < kBaseFraction);
   }
   decide(c, pass);
   return c;
@@ -149,7 +157,7 @@ Claim chute_whole_height(const std::vector<RunResults>& all) {
   // flow instead of creeping. (The first rule, above 30 %, asked for sliding at the base; a
   // chute on a bumpy base shears down to it instead, docs/reproduce.md.)
   Claim c = claim("chute", "Whole-height flow at μ_pw = 0",
-                  "every chute run with μ_pw = 0 has ⟨v_x⟩ over the first 2⟨d⟩ of dense grains at or above 5 % of "
+                  "every chute run with μ_pw = 0 has ⟨v_x⟩ over the first 2⟨d⟩ of dense grains at or above 1 % of "
                   "the largest ⟨v_x⟩ (the negation of the localisation rule)");
   std::vector<bool> pass;
   const auto frictionless = [](const RunResults& x) { return x.mu_pw == 0; };
@@ -157,7 +165,7 @@ Claim chute_whole_height(const std::vector<RunResults>& all) {
     const Value ratio = base_over_surface(*r);
     add(c.measured, fmt::format("{}: v_base/v_max = {}{}", label(*r), show(ratio),
                                 r->unsteady ? " (unsteady: no SFD state, averaged while it accelerates)" : ""));
-    pass.push_back(ratio.ok() && ratio.v >= 0.05);
+    pass.push_back(ratio.ok() && ratio.v >= kBaseFraction);
   }
   decide(c, pass);
   return c;
@@ -463,6 +471,64 @@ Claim shear_regime(const std::vector<RunResults>& all, const char* statement, co
   return c;
 }
 
+// The light-top regimes in the order the paper gives them as μ_pw rises at low M̃: top
+// localisation (low μ_pw), a central plug (intermediate), bottom localisation (high); -1
+// for none of them.
+int light_top_rank(const RunResults& r) {
+  const std::string got = regime_of(r);
+  if (got == "top_localised") return 0;
+  if (got == "central_plug") return 1;
+  if (got == "bottom_localised") return 2;
+  return -1;
+}
+
+// At each M̃ < 1 with runs at two or more μ_pw, `passes` judges the regimes in the order of
+// μ_pw (their ranks above); the paper gives the order of the regimes, not where along μ_pw
+// they change, so the rules ask for the order.
+Claim light_top_order(const std::vector<RunResults>& all, const char* statement, const char* rule,
+                      const std::function<bool(const std::vector<int>&)>& passes) {
+  Claim c = claim("shear cell", statement, rule);
+  std::vector<bool> pass;
+  const auto light = [](const RunResults& r) { return r.mass_tilde < 1; };
+  for (const auto& [m, group] : group_by(select(all, "shear_cell", light), &RunResults::mass_tilde, &RunResults::mu_pw)) {
+    if (group.size() < 2) continue;
+    std::vector<int> ranks;
+    std::string list;
+    for (const RunResults* r : group) {
+      ranks.push_back(light_top_rank(*r));
+      const std::string got = regime_of(*r);
+      add(list, fmt::format("μ_pw={:g}: {}", r->mu_pw, got.empty() ? "no regime" : got));
+    }
+    add(c.measured, fmt::format("M̃={:g}: {}", m, list));
+    pass.push_back(passes(ranks));
+  }
+  decide(c, pass);
+  return c;
+}
+
+// Ranks that never step back (no regime of a lower μ_pw after one of a higher).
+bool in_order(const std::vector<int>& ranks) {
+  return std::all_of(ranks.begin(), ranks.end(), [](int k) { return k >= 0; }) &&
+         std::is_sorted(ranks.begin(), ranks.end());
+}
+
+Claim shear_top_localised(const std::vector<RunResults>& all) {
+  return light_top_order(all, "Top localisation for low M̃ and low μ_pw",
+                         "at each M̃ < 1 with ≥ 2 μ_pw: the lowest μ_pw is top-localised, and the regimes never step "
+                         "back along μ_pw (top, central plug, bottom)",
+                         [](const std::vector<int>& k) { return in_order(k) && k.front() == 0; });
+}
+
+Claim shear_central_plug(const std::vector<RunResults>& all) {
+  return light_top_order(all, "A central plug for low M̃ and intermediate μ_pw",
+                         "at each M̃ < 1 with ≥ 2 μ_pw: a run with a central plug lies between a top-localised run "
+                         "(lower μ_pw) and a bottom-localised one (higher), and the regimes never step back",
+                         [](const std::vector<int>& k) {
+                           return in_order(k) && k.front() == 0 && k.back() == 2 &&
+                                  std::find(k.begin(), k.end(), 1) != k.end();
+                         });
+}
+
 Claim shear_creep_length(const std::vector<RunResults>& all) {
   Claim c = claim("shear cell", "Creep lengths of a few tens of ⟨d⟩, growing as μ_pw falls",
                   "bottom-localised runs: the F-zone length |ℓ_F| ≥ 5⟨d⟩ and, at one M̃, |ℓ_F| does not rise with "
@@ -559,12 +625,8 @@ std::vector<Claim> evaluate_paper_claims(const std::vector<RunResults>& runs) {
   out.push_back(shear_regime(runs, "Bottom localisation for high M̃ and/or high μ_pw",
                              "every shear-cell run with M̃ ≥ 1 or μ_pw ≥ 0.5 is bottom-localised", "bottom_localised",
                              [](const RunResults& r) { return r.mass_tilde >= 1 || r.mu_pw >= 0.5; }));
-  out.push_back(shear_regime(runs, "Top localisation for low M̃ and low μ_pw",
-                             "every shear-cell run with M̃ < 1 and μ_pw ≤ 0.15 is top-localised", "top_localised",
-                             [](const RunResults& r) { return r.mass_tilde < 1 && r.mu_pw <= 0.15; }));
-  out.push_back(shear_regime(runs, "A central plug for low M̃ and intermediate μ_pw",
-                             "every shear-cell run with M̃ < 1 and 0.15 < μ_pw < 0.5 has a central plug", "central_plug",
-                             [](const RunResults& r) { return r.mass_tilde < 1 && r.mu_pw > 0.15 && r.mu_pw < 0.5; }));
+  out.push_back(shear_top_localised(runs));
+  out.push_back(shear_central_plug(runs));
   out.push_back(shear_creep_length(runs));
   out.push_back(shear_temperature_peak(runs));
   out.push_back(shear_kappa(runs));

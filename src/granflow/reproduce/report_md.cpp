@@ -36,6 +36,8 @@ void header(std::string& out, const ReportInput& in) {
     out += "Quick mode applies these reductions to the paper's parameters (every other key as in the paper's "
            "config, examples/paper/):\n\nChute runs:\n```toml\n" +
            in.quick_chute_overlay + "```\nShear-cell runs:\n```toml\n" + in.quick_shear_overlay + "```\n\n";
+    for (const auto& [run, overlay] : in.quick_run_overlays)
+      out += fmt::format("And over those, run {} alone:\n```toml\n{}```\n\n", run, overlay);
   }
 }
 

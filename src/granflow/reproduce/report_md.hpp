@@ -4,6 +4,7 @@
 // granflow measured and the verdict.
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "granflow/reproduce/paper_claims.hpp"
@@ -18,6 +19,7 @@ struct ReportInput {
   std::string date;                 // UTC date and time of the report
   std::string quick_chute_overlay;  // text of the overlays applied (quick mode only)
   std::string quick_shear_overlay;
+  std::vector<std::pair<std::string, std::string>> quick_run_overlays;  // run name, its own overlay's text
   const SweepSpec* sweep = nullptr;
   std::vector<JobResult> jobs;
   double sweep_seconds = 0;          // wall time of the invocation that ran the jobs (0: none ran)

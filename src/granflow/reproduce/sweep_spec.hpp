@@ -12,6 +12,9 @@ struct SweepRun {
   std::string name;                  // result sub-directory and label, e.g. "chute_theta40_mupw0.5"
   std::filesystem::path config;      // paper-parameter config (absolute once read)
   std::string geometry;              // "chute" or "shear_cell": which quick overlay applies
+  // Under --quick, a second overlay set over the geometry's, for a run whose reduced version
+  // needs more than the geometry's reduction (a slow transient's longer duration); empty: none.
+  std::filesystem::path quick;
 };
 
 struct SweepFigure {
