@@ -59,6 +59,24 @@ TEST(ChuteZones, WholeHeightFlowHasItsInterceptAtTheBase) {
   EXPECT_NEAR(z.a_bottom.value, 20.0, 1e-9);
 }
 
+// A Bagnold profile, v = 16 (1 - (1 - z/h)^(3/2)) over dense grains up to h = 57, then
+// gas: sheared over its whole depth with no linear zone under a gaseous layer. The steepest
+// window is at the base and its line ends far inside the dense grains, so no B (nor an A of
+// dense grains above it) is reported. (The synthetic chute above, whose line ends 1.75 <d>
+// below its dense grains' top, is the case found.)
+TEST(ChuteZones, ABagnoldProfileHasNoFlowZoneUnderGas) {
+  const auto v = test::noisy(test::bin_centres(60.0, kH),
+                             [](double z) { return z < 57.0 ? 16.0 * (1.0 - std::pow(1.0 - z / 57.0, 1.5)) : 16.0; },
+                             0.002, 0.0, 7);
+  std::vector<double> phi(v.x.size());
+  for (std::size_t i = 0; i < phi.size(); ++i) phi[i] = v.x[i] < 57.0 ? 0.57 : 5e-4;
+  const ChuteZones z = detect_chute_zones({v.x, phi, v.y, v.sigma});
+  EXPECT_FALSE(z.flow_found);
+  EXPECT_TRUE(std::isnan(z.a_bottom.value));
+  EXPECT_TRUE(std::isnan(z.a.value));
+  EXPECT_NEAR(z.surface.value, 57.0, 1e-9);
+}
+
 // Degenerate but valid profiles (a fuzzing review, 2026-12-24): no zone is reported that the
 // data do not have, and a zone not found has no limits.
 ChuteZones zones_with(std::vector<double> phi, double (*vx)(double)) {

@@ -52,6 +52,8 @@ void find_flow_zone(const ChuteProfileView& p, const ChuteZoneRules& r, std::siz
   // plug: v_x = 5 + 10^-4 z gives z0 = -50 000) has no B/C limit in it.
   const double base = p.z.front() - 0.5 * h;
   if (!(b_bottom.value < a_bottom.value && b_bottom.value > base - (a_bottom.value - base))) return;
+  const double dense_top = p.z[end - 1] + 0.5 * h;
+  if (dense_top - a_bottom.value > r.a_reach) return;  // rule 5: B ends in dense grains, A would not be gas
   out.flow_fit = reg.fit;
   out.flow_fit_zlo = p.z[reg.lo];
   out.flow_fit_zhi = p.z[reg.hi];

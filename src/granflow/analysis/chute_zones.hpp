@@ -15,7 +15,11 @@
 //     upper location where v_x differs significantly from linearity, or where phi drops
 //     below phi_gas). Lower limit of B: the depth where the line crosses v_x = 0,
 //     z0 = -a/b with its propagated fit error (paper: "the depth at which the linear fit
-//     intercepts the vertical axis").
+//     intercepts the vertical axis"). A is the paper's "very dilute gaseous zone atop the
+//     flow", so B's upper edge must lie within a_reach of the dense bins' top (rule 2): a
+//     line that ends deeper, inside the dense grains, has a curved profile above it and no
+//     gas (a flow sheared over its whole depth, Bagnold-like at mu_pw = 0), and no B is
+//     found.
 //  6. D: on the bins below z0 with v_x > min_signal sigma_v, the seed is the lowest
 //     seed_bins of them; the exponential (a line through ln v_x) is grown the same way
 //     with tolerance ln_tol on ln v_x. D spans the accepted bins' outer edges; its
@@ -40,6 +44,7 @@ struct ChuteZoneRules {
   double lin_tol = 0.005;
   double ln_tol = 0.01;
   double min_signal = 2.0;
+  double a_reach = 5.0;  // <d>: B's top at most this far below the dense bins' top (rule 5)
 };
 
 struct ChuteProfileView {

@@ -58,7 +58,7 @@ json to_json(const ChuteZones& z, const ChuteZoneRules& r) {
   j["D"]["fit"] = to_json(z.creep_fit);
   j["rules"] = {{"phi_empty", r.phi_empty}, {"phi_gas", r.phi_gas},   {"seed_bins", r.seed_bins},
                 {"k_sigma", r.k_sigma},     {"max_fail", r.max_fail}, {"lin_tol", r.lin_tol},
-                {"ln_tol", r.ln_tol},       {"min_signal", r.min_signal}};
+                {"ln_tol", r.ln_tol},       {"min_signal", r.min_signal}, {"a_reach", r.a_reach}};
   return j;
 }
 
