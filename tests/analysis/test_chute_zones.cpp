@@ -72,8 +72,10 @@ TEST(ChuteZones, ABagnoldProfileHasNoFlowZoneUnderGas) {
   for (std::size_t i = 0; i < phi.size(); ++i) phi[i] = v.x[i] < 57.0 ? 0.57 : 5e-4;
   const ChuteZones z = detect_chute_zones({v.x, phi, v.y, v.sigma});
   EXPECT_FALSE(z.flow_found);
+  EXPECT_FALSE(z.creep_found);  // D lies below z0, and without B there is no z0
   EXPECT_TRUE(std::isnan(z.a_bottom.value));
   EXPECT_TRUE(std::isnan(z.a.value));
+  EXPECT_TRUE(std::isnan(z.d_top.value));
   EXPECT_NEAR(z.surface.value, 57.0, 1e-9);
 }
 

@@ -170,6 +170,8 @@ TEST(PaperClaims, LightTopRegimesInTheirOrder) {
             std::pair(V::disagree, V::disagree));
   // one mu_pw alone says nothing about an order
   EXPECT_EQ(verdicts({light_top(0.1, "top_localised")}), std::pair(V::not_measured, V::not_measured));
+  const auto alone = evaluate_paper_claims({light_top(0.1, "top_localised")});
+  EXPECT_EQ(find(alone, "A central plug").measured, "no M̃ < 1 with runs at two or more μ_pw");
 }
 
 // The F-zone fit's length is negative where v_x falls away from the moving bottom: the rule

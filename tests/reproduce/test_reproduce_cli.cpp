@@ -167,6 +167,12 @@ TEST(ReproduceCli, OverlayErrorsNameTheOverlayAndGeometryMustMatch) {
             std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("did you mean 'n_grains'?"), std::string::npos) << r.output;
+  std::ofstream(dir / "quick.toml") << "[run]\nduration = 25.0\n";
+  std::ofstream(dir / "quick_b.toml") << "# run b's own overlay\n[measure]\nsfd_window = 0.0\n";
+  r = run_granflow("reproduce --quick --dry-run --sweep " + (dir / "sweep.toml").string(), dir / "log.txt");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("measure.sfd_window"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("(at " + (dir / "quick_b.toml").string() + ":3:"), std::string::npos) << r.output;
 
   dir = make_sweep("overlay_geometry");
   std::string sweep = read(dir / "sweep.toml");
@@ -229,7 +235,8 @@ TEST(ReproduceCli, LostResultsAreRedoneAndMisuseIsRefused) {
 // report is written, and the same command resumes them.
 // Runs that would go on for minutes: the quick overlay of a sweep of make_sweep, made long.
 void make_runs_long(const fs::path& dir) {
-  std::ofstream(dir / "quick.toml") << "[run]\nduration = 1.0e4\n[measure]\naveraging_duration = 1.0e4\n";
+  for (const char* overlay : {"quick.toml", "quick_b.toml"})  // b's own overlay is set over the geometry's
+    std::ofstream(dir / overlay) << "[run]\nduration = 1.0e4\n[measure]\naveraging_duration = 1.0e4\n";
 }
 
 TEST(ReproduceCli, AnInterruptStopsTheRunsAtTheirCheckpoints) {

@@ -63,10 +63,11 @@ void find_flow_zone(const ChuteProfileView& p, const ChuteZoneRules& r, std::siz
 }
 
 void find_creep_zone(const ChuteProfileView& p, const ChuteZoneRules& r, std::size_t end, ChuteZones& out) {
+  if (!out.flow_found) return;  // rule 6 seeks D below z0: without B there is none
   const double h = out.bin_width;
   std::vector<std::size_t> idx;
   for (std::size_t i : significant_positive(p.vx.first(end), p.vx_err.first(end), r.min_signal))
-    if (!out.flow_found || p.z[i] < out.b_bottom.value) idx.push_back(i);
+    if (p.z[i] < out.b_bottom.value) idx.push_back(i);
   if (idx.size() < std::max<std::size_t>(r.seed_bins, 3)) return;
   const std::vector<double> z = gather(p.z, idx), v = gather(p.vx, idx), s = gather(p.vx_err, idx);
   std::vector<double> lnv(idx.size()), sl(idx.size()), tol(idx.size(), r.ln_tol);

@@ -133,8 +133,8 @@ void add(std::string& text, const std::string& more) { text += (text.empty() ? "
 // Where localised and whole-height chute flows part: ⟨v_x⟩ over the first 2⟨d⟩ of dense
 // grains as a fraction of the largest ⟨v_x⟩. A Bagnold profile of depth h,
 // v ∝ 1 − (1 − z/h)^(3/2), gives ≈ 1.5/h there (2.6 % at the paper's h ≈ 57⟨d⟩), so 1 %
-// is below it for any depth up to 150⟨d⟩; localised runs give ~10⁻⁸, and a chute creeping
-// near its stopping angle ~10⁻⁴. (It was 5 %, which is Bagnold's value at z = 2⟨d⟩, not
+// is below it for any depth up to ~145⟨d⟩; the localised quick runs give 10⁻⁸ to 6 × 10⁻⁴,
+// and a chute creeping near its stopping angle 1.5 × 10⁻⁴. (It was 5 %, which is Bagnold's value at z = 2⟨d⟩, not
 // its mean over the first 2⟨d⟩: docs/reproduce.md.)
 constexpr double kBaseFraction = 0.01;
 
@@ -190,8 +190,12 @@ std::map<double, std::vector<const RunResults*>> group_by(const Runs& runs, doub
                                                           double RunResults::*order) {
   std::map<double, std::vector<const RunResults*>> g;
   for (const RunResults* r : runs) g[r->*key].push_back(r);
+  // Ties (two runs at one value, e.g. two seeds) are taken in the order of their names, so
+  // a verdict never depends on the order the runs were listed in.
   for (auto& [k, list] : g)
-    std::sort(list.begin(), list.end(), [&](const RunResults* a, const RunResults* b) { return a->*order < b->*order; });
+    std::sort(list.begin(), list.end(), [&](const RunResults* a, const RunResults* b) {
+      return a->*order != b->*order ? a->*order < b->*order : a->name < b->name;
+    });
   return g;
 }
 
@@ -502,6 +506,7 @@ Claim light_top_order(const std::vector<RunResults>& all, const char* statement,
     add(c.measured, fmt::format("M̃={:g}: {}", m, list));
     pass.push_back(passes(ranks));
   }
+  if (pass.empty()) c.measured = "no M̃ < 1 with runs at two or more μ_pw";
   decide(c, pass);
   return c;
 }
