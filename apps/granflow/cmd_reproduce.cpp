@@ -88,8 +88,8 @@ class OutputLock {
 };
 
 // The config each run of the sweep executes: its paper-parameter file, under --quick with
-// the overlay of its geometry set over it, then the run's own quick overlay if it has one; parsed here so a bad config stops the sweep
-// before any run. Every run of the sweep is planned: --only picks those run now
+// the overlay of its geometry set over it, then the run's own quick overlay if it has one;
+// parsed here so a bad config stops the sweep before any run. Every run of the sweep is planned: --only picks those run now
 // (selected_jobs), the report still covers them all.
 std::vector<SweepJob> plan_jobs(const SweepSpec& sweep, const ReproduceArgs& a, const fs::path& out) {
   std::vector<SweepJob> jobs;

@@ -134,8 +134,8 @@ void add(std::string& text, const std::string& more) { text += (text.empty() ? "
 // grains as a fraction of the largest ⟨v_x⟩. A Bagnold profile of depth h,
 // v ∝ 1 − (1 − z/h)^(3/2), gives ≈ 1.5/h there (2.6 % at the paper's h ≈ 57⟨d⟩), so 1 %
 // is below it for any depth up to ~145⟨d⟩; the localised quick runs give 10⁻⁸ to 6 × 10⁻⁴,
-// and a chute creeping near its stopping angle 1.5 × 10⁻⁴. (It was 5 %, which is Bagnold's value at z = 2⟨d⟩, not
-// its mean over the first 2⟨d⟩: docs/reproduce.md.)
+// and a chute creeping near its stopping angle 1.5 × 10⁻⁴. (It was 5 %, which is Bagnold's
+// value at z = 2⟨d⟩, not its mean over the first 2⟨d⟩: docs/reproduce.md.)
 constexpr double kBaseFraction = 0.01;
 
 Claim chute_localised(const std::vector<RunResults>& all) {
@@ -478,11 +478,10 @@ Claim shear_regime(const std::vector<RunResults>& all, const char* statement, co
 // The light-top regimes in the order the paper gives them as μ_pw rises at low M̃: top
 // localisation (low μ_pw), a central plug (intermediate), bottom localisation (high); -1
 // for none of them.
-int light_top_rank(const RunResults& r) {
-  const std::string got = regime_of(r);
-  if (got == "top_localised") return 0;
-  if (got == "central_plug") return 1;
-  if (got == "bottom_localised") return 2;
+int light_top_rank(const std::string& regime) {
+  if (regime == "top_localised") return 0;
+  if (regime == "central_plug") return 1;
+  if (regime == "bottom_localised") return 2;
   return -1;
 }
 
@@ -499,8 +498,8 @@ Claim light_top_order(const std::vector<RunResults>& all, const char* statement,
     std::vector<int> ranks;
     std::string list;
     for (const RunResults* r : group) {
-      ranks.push_back(light_top_rank(*r));
       const std::string got = regime_of(*r);
+      ranks.push_back(light_top_rank(got));
       add(list, fmt::format("μ_pw={:g}: {}", r->mu_pw, got.empty() ? "no regime" : got));
     }
     add(c.measured, fmt::format("M̃={:g}: {}", m, list));
