@@ -108,7 +108,10 @@ Command add_export_command(CLI::App& app) {
       std::cout << "granflow.toml runs the same physics from data.lammps (granflow run granflow.toml, from " << dir.string()
                 << ")\n";
     } else {
-      std::cout << "no granflow.toml: " << why_not << "\n";
+      // One left by an earlier export into this directory would describe another state.
+      const bool removed = std::filesystem::remove(dir / "granflow.toml");
+      std::cout << "no granflow.toml" << (removed ? " (the one of an earlier export removed)" : "") << ": " << why_not
+                << "\n";
     }
     std::size_t glued = 0;
     for (std::size_t i = 0; i < w.particles.n_real; ++i) glued += w.particles.glued[i];

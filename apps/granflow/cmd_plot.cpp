@@ -40,8 +40,7 @@ void check_profiles(const fs::path& dir) {
   for (const fs::path& json : {dir / "measure.json", dir / "summary.json"})
     if (fs::exists(json)) read_measure_json(json);
   if (fs::exists(p / "measure.json")) run_info(read_measure_json(p / "measure.json"), p / "measure.json");
-  if (fs::exists(p / "profile_z.csv") && read_profile_z(p / "profile_z.csv").z.empty())
-    throw InputError((p / "profile_z.csv").string(), "no data rows (a run writes its profiles with one bin or more)");
+  if (fs::exists(p / "profile_z.csv")) read_profile_z(p / "profile_z.csv");
   if (fs::exists(p / "wall_z.csv")) read_wall_z(p / "wall_z.csv");
   if (fs::exists(p / "profile_yz.csv")) read_profile_yz(p / "profile_yz.csv");
   for (const char* name : {"kappa_z.csv", "psi_z.csv"})  // analysis outputs: nan where a fit has too few points

@@ -4,8 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <functional>
 #include <iterator>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -125,6 +128,42 @@ TEST(AnalyzeCli, MissingOrNegativeWallFrictionIsRejected) {
   r = run_granflow("analyze " + dir.string(), dir / "log.txt");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("measure.json: mu_pw: missing"), std::string::npos) << r.output;
+}
+
+// Damaged profiles that would read as a physical result (no bins: no zones found) are
+// refused, naming the file and, where there is one, the line.
+TEST(AnalyzeCli, ProfilesWithoutBinsOrWithARepeatedBinAreRejected) {
+  struct Case {
+    const char* name;
+    std::function<void(const test::fs::path&)> damage;
+    const char* message;
+  };
+  const auto header_only = [](const test::fs::path& file) {
+    std::string text = test::read_text(file), kept;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) {
+      kept += line + "\n";
+      if (line.rfind('#', 0) != 0) break;  // the header row
+    }
+    std::ofstream(file) << kept;
+  };
+  const std::vector<Case> cases = {
+      {"no_bins", [&](const auto& d) { header_only(d / "profiles" / "profile_z.csv"); },
+       "profile_z.csv: no data rows"},
+      {"repeated_bin", [](const auto& d) { replace_in(d / "profiles" / "profile_z.csv", "\n0.75,", "\n0.25,"); },
+       "profile_z.csv:5: z does not rise strictly"},
+      {"bin_width", [](const auto& d) { replace_in(d / "profiles" / "measure.json", "\"bin_width\": 0.5", "\"bin_width\": -3"); },
+       "measure.json: bin_width: must be finite and > 0, got -3"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const auto dir = fixture_copy("analysis_chute", std::string("damaged_") + c.name);
+    c.damage(dir);
+    const auto r = run_granflow("analyze " + dir.string(), dir / "log.txt");
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.output.find(c.message), std::string::npos) << r.output;
+    EXPECT_FALSE(test::fs::exists(dir / "summary.json"));
+  }
 }
 
 }  // namespace

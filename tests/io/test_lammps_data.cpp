@@ -201,6 +201,10 @@ TEST(LammpsData, MalformedFilesNameTheirLine) {
        "a data row after the section that ended at line 13"},
       {"a second atoms count", "title\n\n3 atoms\n2 atom types\n5 atoms\n0 10 xlo xhi\n\n" + atoms, 5,
        "a second 'N atoms' line (the first is line 3)"},
+      {"an x box too long to resolve overlaps", "title\n\n3 atoms\n2 atom types\n-1e308 1e308 xlo xhi\n\n" + atoms, 5,
+       "long along x"},
+      {"an x box beyond 1e8", "title\n\n3 atoms\n2 atom types\n0 1e9 xlo xhi\n\n" + atoms, 5, "at most 1e+08"},
+      {"no atoms", "title\n\n0 atoms\n2 atom types\n0 10 xlo xhi\n\nAtoms # sphere\n\n", 3, "no atoms"},
       {"a second box line", "title\n\n3 atoms\n2 atom types\n0 10 xlo xhi\n0 12 xlo xhi\n\n" + atoms, 6,
        "a second 'xlo xhi' line (the first is line 5)"},
   };

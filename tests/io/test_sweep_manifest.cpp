@@ -7,7 +7,9 @@
 
 #include "granflow/core/error.hpp"
 #include "granflow/io/config.hpp"
+#include "granflow/io/config_overlay.hpp"
 #include "granflow/io/sweep_manifest.hpp"
+#include "../analysis/cli_support.hpp"  // read_text
 
 namespace granflow {
 namespace {
@@ -25,6 +27,22 @@ TEST(SweepManifest, ThePaperSweepReadsAndEveryConfigParses) {
     for (const std::string& name : f.runs) EXPECT_NE(s.find(name), nullptr) << f.name;
 }
 
+// Each geometry runs with the paper's own method under --full (the chute soft-sphere MD,
+// the shear cell contact dynamics, as in LMGC90), and the quick shear cell with stiff MD
+// (quick_shear_cell.toml says why); both quick overlays keep the chute's method.
+TEST(SweepManifest, FullRunsUseThePapersMethodAndQuickShearCellsMd) {
+  const SweepSpec s = load_sweep_manifest(kPaper / "sweep.toml");
+  for (const SweepRun& r : s.runs) {
+    const std::string text = test::read_text(r.config);
+    const bool shear = r.geometry == "shear_cell";
+    EXPECT_EQ(parse_config(text, r.config.string()).run.method, shear ? Method::contact_dynamics : Method::soft_sphere)
+        << r.name;
+    const fs::path overlay = shear ? s.quick_shear_cell : s.quick_chute;
+    const std::string quick = checked_overlay_toml(text, r.config.string(), test::read_text(overlay), overlay.string(), r.name);
+    EXPECT_EQ(parse_config(quick, r.name).run.method, Method::soft_sphere) << r.name;
+  }
+}
+
 // Writes a manifest next to a valid config and overlay; returns its path.
 fs::path manifest(const std::string& name, const std::string& body) {
   const fs::path dir = fs::temp_directory_path() / "granflow_sweep_manifest";
@@ -36,11 +54,12 @@ fs::path manifest(const std::string& name, const std::string& body) {
   return file;
 }
 
-std::string where_of(const fs::path& file) {
+// The error the manifest raises ("<where>: <message>"), or "accepted".
+std::string error_of(const fs::path& file) {
   try {
     load_sweep_manifest(file);
   } catch (const InputError& e) {
-    return e.where();
+    return e.what();
   }
   return "accepted";
 }
@@ -67,7 +86,10 @@ TEST(SweepManifest, EachMalformedOneNamesItsKey) {
     std::string where;
   } cases[] = {
       {"no_quick", r + f, "granflow_sweep_manifest"},
-      {"unknown_top", q + r + f + "[extra]\n", "extra"},
+      {"unknown_top", q + r + f + "[extra]\n", "unknown_top.toml: extra: unknown key"},
+      {"quick_not_a_table", "quick = 5\n" + r + f, "quick: must be a table ([quick])"},
+      {"run_not_tables", "run = 5\n" + q + f, "run: must be an array of tables ([[run]])"},
+      {"no_run", q + f, "run: needs at least one [[run]]"},
       {"unknown_run_key", q + r + "seed = 3\n" + f, "run[0].seed"},
       {"missing_config", q + "[[run]]\nname = \"a\"\ngeometry = \"chute\"\n" + f, "run[0].config"},
       {"absent_file", q + "[[run]]\nname = \"a\"\nconfig = \"nope.toml\"\ngeometry = \"chute\"\n" + f, "run[0].config"},
@@ -84,7 +106,7 @@ TEST(SweepManifest, EachMalformedOneNamesItsKey) {
        "figure[0].name"},
   };
   for (const auto& c : cases) {
-    const std::string got = where_of(manifest(c.name, c.body));
+    const std::string got = error_of(manifest(c.name, c.body));
     EXPECT_NE(got.find(c.where), std::string::npos) << c.name << ": " << got;
   }
 }

@@ -296,6 +296,28 @@ TEST(RunCli, ExportWritesTheInclineAsGiven) {
       << slurp(dir / "ex" / "granflow.toml");
 }
 
+// A state without a granflow config of its own (a contact-dynamics chute: its dt is no
+// t_c / integer) exported into a directory of an earlier export removes that export's
+// granflow.toml, which would describe the other state beside the new data file.
+TEST(RunCli, ExportRemovesAnEarlierExportsConfig) {
+  const fs::path dir = scratch("export_stale");
+  write(dir / "md.toml", config(dir / "md", 0.1));
+  write(dir / "cd.toml", config(dir / "cd", 0.02, "", "method = \"contact_dynamics\""));
+  ASSERT_EQ(granflow("run " + (dir / "md.toml").string(), dir).code, 0);
+  ASSERT_EQ(granflow("run " + (dir / "cd.toml").string(), dir).code, 0);
+  const auto exported = [&](const char* run) {
+    return granflow(fmt::format("export --lammps {} -o {}", (dir / run / "checkpoint.gfc").string(), (dir / "ex").string()),
+                    dir);
+  };
+  ASSERT_EQ(exported("md").code, 0);
+  ASSERT_TRUE(fs::exists(dir / "ex" / "granflow.toml"));
+  const Result r = exported("cd");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("no granflow.toml (the one of an earlier export removed)"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "ex" / "granflow.toml"));
+  EXPECT_TRUE(fs::exists(dir / "ex" / "data.lammps"));
+}
+
 // A restart that would record another run in config.toml (another grain count), or that
 // ends before its checkpoint, and a run shorter than a step, are refused, naming the key.
 TEST(RunCli, RestartsAndRunsThatWouldDoNothingOrMisrecordAreRefused) {

@@ -16,6 +16,7 @@
 #include "granflow/io/text_fields.hpp"
 #include "granflow/core/atomic_file.hpp"
 #include "granflow/core/error.hpp"
+#include "granflow/state/domain.hpp"
 #include "granflow/state/particles.hpp"
 
 namespace granflow {
@@ -153,6 +154,11 @@ class Parser {
         const double hi = number<double>(l, 1, "box high bound");
         if (!(hi > lo)) fail(l.number, fmt::format("box {} bounds must have hi > lo, got {} {}", t[2][0], lo, hi));
         const char axis = t[2][0];
+        // Along x the box is the periodic cell (its length becomes L_x).
+        if (axis == 'x' && !(hi - lo <= kMaxCellSide))
+          fail(l.number, fmt::format("the box is {} long along x (xhi - xlo); at most {:g} <d> (double-precision "
+                                     "positions then resolve 1e-8 <d>)",
+                                     hi - lo, kMaxCellSide));
         std::size_t& seen = box_line[axis - 'x'];
         if (seen != 0)
           fail(l.number, fmt::format("a second '{}lo {}hi' line (the first is line {})", axis, axis, seen));
@@ -175,6 +181,7 @@ class Parser {
     if (!types) fail(at, "the header does not give the number of atom types ('T atom types')");
     if (!have_x) fail(at, "the header does not give the periodic box along x ('xlo xhi xlo xhi')");
     if (*types < 1) fail(at, "the number of atom types must be at least 1");
+    if (*atoms == 0) fail(atoms_line, "the file has no atoms ('0 atoms')");
     n_atoms_ = *atoms;
     data_.atom_types = *types;
     return k;

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <optional>
 #include <sstream>
 
@@ -109,8 +110,17 @@ void write_csv_table(const std::filesystem::path& file, const std::vector<std::s
   write_file_atomic(file, out);
 }
 
+namespace {
+// A profile the measurement wrote: a table with one row per bin, and at least one bin.
+CsvTable read_data_rows(const std::filesystem::path& file) {
+  CsvTable t = read_csv_table(file);
+  if (t.rows.empty()) throw InputError(file.string(), "no data rows (a run writes its profiles with one bin or more)");
+  return t;
+}
+}  // namespace
+
 ProfileZ read_profile_z(const std::filesystem::path& file) {
-  const CsvTable t = read_csv_table(file);
+  const CsvTable t = read_data_rows(file);
   ProfileZ p;
   p.z = t.finite_numbers("z");
   p.phi = t.finite_numbers("phi");
@@ -121,12 +131,15 @@ ProfileZ read_profile_z(const std::filesystem::path& file) {
   p.t_err = t.finite_numbers("T_err");
   p.gamma_dot = t.finite_numbers("gamma_dot");
   p.gamma_dot_err = t.finite_numbers("gamma_dot_err");
-  if (!std::is_sorted(p.z.begin(), p.z.end())) throw InputError(file.string(), "z is not ascending");
+  const auto step_back = std::adjacent_find(p.z.begin(), p.z.end(), std::greater_equal<>());
+  if (step_back != p.z.end())
+    throw InputError(where(file, t.lines[static_cast<std::size_t>(step_back - p.z.begin()) + 1]),
+                     "z does not rise strictly from the row before (each bin is one row)");
   return p;
 }
 
 ProfileYZ read_profile_yz(const std::filesystem::path& file) {
-  const CsvTable t = read_csv_table(file);
+  const CsvTable t = read_data_rows(file);
   ProfileYZ p;
   p.y = t.numbers("y");
   p.z = t.numbers("z");
@@ -146,6 +159,8 @@ std::vector<double> pick(const std::vector<double>& v, const std::vector<std::si
 }  // namespace
 
 WallProfile read_wall_z(const std::filesystem::path& file) {
+  // No rows is a run whose grains never touched a sidewall in a sampled bin: its wall
+  // friction is then undetermined, not an error.
   const CsvTable t = read_csv_table(file);
   const std::vector<std::string> side = t.text("side");
   const bool has_both = std::find(side.begin(), side.end(), "both") != side.end();
@@ -201,6 +216,8 @@ RunInfo run_info(const nlohmann::json& measure, const std::filesystem::path& fil
   if (!mu_pw) throw InputError(file.string() + ": mu_pw", "missing (the sidewall friction of the run)");
   info.mu_pw = *mu_pw;
   info.bin_width = number("bin_width").value_or(info.bin_width);
+  if (!(std::isfinite(info.bin_width) && info.bin_width > 0.0))
+    throw InputError(file.string() + ": bin_width", fmt::format("must be finite and > 0, got {}", info.bin_width));
   if (!(std::isfinite(info.mu_pw) && info.mu_pw >= 0.0))
     throw InputError(file.string() + ": mu_pw", fmt::format("must be finite and >= 0, got {}", info.mu_pw));
   return info;

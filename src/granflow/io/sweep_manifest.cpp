@@ -18,12 +18,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Rejects any key of `t` outside `allowed`, naming it as "<where>.<key>".
-void only_keys(const toml::table& t, const std::string& where, std::initializer_list<std::string_view> allowed) {
+// Rejects any key of `t` outside `allowed`, naming it as "<prefix><key>".
+void only_keys(const toml::table& t, const std::string& prefix, std::initializer_list<std::string_view> allowed) {
   for (const auto& [key, value] : t) {
     bool known = false;
     for (std::string_view a : allowed) known = known || key.str() == a;
-    if (!known) throw InputError(where + "." + std::string(key.str()), "unknown key");
+    if (!known) throw InputError(prefix + std::string(key.str()), "unknown key");
   }
 }
 
@@ -43,8 +43,12 @@ fs::path existing_file(const fs::path& dir, const std::string& name, const std::
 }
 
 const toml::array& array_of_tables(const toml::table& doc, std::string_view key, const std::string& file) {
+  const std::string where = file + ": " + std::string(key);
+  const std::string tables = "[[" + std::string(key) + "]]";
+  if (doc.contains(key) && !doc.get_as<toml::array>(key))
+    throw InputError(where, "must be an array of tables (" + tables + ")");
   const toml::array* a = doc.get_as<toml::array>(key);
-  if (a == nullptr || a->empty()) throw InputError(file + ": " + std::string(key), "needs at least one [[" + std::string(key) + "]]");
+  if (a == nullptr || a->empty()) throw InputError(where, "needs at least one " + tables);
   return *a;
 }
 
@@ -65,7 +69,7 @@ std::string plain_name(const toml::table& t, const std::string& where) {
 SweepRun read_run(const toml::node& n, const std::string& where, const fs::path& dir) {
   const toml::table* t = n.as_table();
   if (t == nullptr) throw InputError(where, "must be a table");
-  only_keys(*t, where, {"name", "config", "geometry", "quick"});
+  only_keys(*t, where + ".", {"name", "config", "geometry", "quick"});
   SweepRun r;
   r.name = plain_name(*t, where);
   r.config = existing_file(dir, required_string(*t, where, "config"), where + ".config");
@@ -79,7 +83,7 @@ SweepRun read_run(const toml::node& n, const std::string& where, const fs::path&
 SweepFigure read_figure(const toml::node& n, const std::string& where, const SweepSpec& spec) {
   const toml::table* t = n.as_table();
   if (t == nullptr) throw InputError(where, "must be a table");
-  only_keys(*t, where, {"name", "caption", "runs"});
+  only_keys(*t, where + ".", {"name", "caption", "runs"});
   SweepFigure f;
   f.name = plain_name(*t, where);
   f.caption = required_string(*t, where, "caption");
@@ -112,13 +116,14 @@ toml::table parse_file(const fs::path& file) {
 SweepSpec load_sweep_manifest(const fs::path& file) {
   const toml::table doc = parse_file(file);
   const std::string name = file.string();
-  only_keys(doc, name, {"quick", "run", "figure"});
+  only_keys(doc, name + ": ", {"quick", "run", "figure"});
   const fs::path dir = fs::absolute(file).parent_path();
   SweepSpec spec;
   spec.source = fs::absolute(file);
+  if (!doc.contains("quick")) throw InputError(name + ": quick", "missing [quick] table");
   const toml::table* quick = doc.get_as<toml::table>("quick");
-  if (quick == nullptr) throw InputError(name + ": quick", "missing [quick] table");
-  only_keys(*quick, "quick", {"chute", "shear_cell"});
+  if (quick == nullptr) throw InputError(name + ": quick", "must be a table ([quick])");
+  only_keys(*quick, "quick.", {"chute", "shear_cell"});
   spec.quick_chute = existing_file(dir, required_string(*quick, "quick", "chute"), "quick.chute");
   spec.quick_shear_cell = existing_file(dir, required_string(*quick, "quick", "shear_cell"), "quick.shear_cell");
 

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "granflow/core/error.hpp"
+#include "granflow/state/domain.hpp"
 
 namespace granflow {
 namespace {
@@ -66,10 +67,6 @@ void check_bumpy_walls(const BumpyBaseSpec& b, const char* table) {
   check_real(key("pour_time").c_str(), b.pour_time, b.pour_time > 0, "> 0 (time, sqrt(<d>/g))");
   check_real(key("glue_gap").c_str(), b.glue_gap, b.glue_gap > 0, "> 0 (length, <d>)");
 }
-
-// The longest cell side: positions near 10^8 <d> still resolve 10^-8 <d> in double
-// precision, far below any overlap; the insertion lattice counts its sites in size_t.
-constexpr double kMaxCellSide = 1e8;
 
 void check_cell_sides(const char* lx_key, double lx, const char* width_key, double width) {
   const std::string allowed = fmt::format("<= {:g} (length, <d>: double-precision positions then resolve 1e-8 <d>)",

@@ -3,6 +3,10 @@
 // open in z (a free surface: nothing is wrapped or lost along z).
 namespace granflow {
 
+// The longest cell side, <d>: positions near 10^8 <d> still resolve 10^-8 <d> in double
+// precision, far below any overlap; the insertion lattice counts its sites in size_t.
+inline constexpr double kMaxCellSide = 1e8;
+
 struct Domain {
   double lx = 25.0;  // streamwise period, <d>
 
