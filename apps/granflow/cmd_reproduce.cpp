@@ -87,31 +87,13 @@ class OutputLock {
   int fd_ = -1;
 };
 
-// The config each run of the sweep executes: its paper-parameter file, under --quick with
-// the overlay of its geometry set over it, then the run's own quick overlay if it has one;
-// parsed here so a bad config stops the sweep before any run. Every run of the sweep is planned: --only picks those run now
-// (selected_jobs), the report still covers them all.
+// The config each run of the sweep executes (sweep_run_config, which parses it: a bad config
+// stops the sweep before any run). Every run of the sweep is planned: --only picks those run
+// now (selected_jobs), the report still covers them all.
 std::vector<SweepJob> plan_jobs(const SweepSpec& sweep, const ReproduceArgs& a, const fs::path& out) {
   std::vector<SweepJob> jobs;
-  for (const SweepRun& r : sweep.runs) {
-    std::string text = read_text(r.config);
-    // The declared geometry picks the quick overlay: it must be the config's scene.
-    const SimulationSpec own = parse_config(text, r.config.string());
-    const char* scene = own.run.scene == SceneKind::shear_cell ? "shear_cell" : "chute";
-    if (r.geometry != scene)
-      throw InputError(a.sweep, fmt::format("run '{}' is declared geometry = \"{}\" but its config {} is a {} "
-                                            "(run.scene)",
-                                            r.name, r.geometry, r.config.string(), scene));
-    if (a.quick) {
-      const fs::path& overlay = r.geometry == "chute" ? sweep.quick_chute : sweep.quick_shear_cell;
-      text = checked_overlay_toml(text, r.config.string(), read_text(overlay), overlay.string(),
-                                  r.config.string() + " (with the quick overlay)");
-      if (!r.quick.empty())
-        text = checked_overlay_toml(text, r.config.string() + " (with the quick overlay)", read_text(r.quick),
-                                    r.quick.string(), r.config.string() + " (with both quick overlays)");
-    }
-    jobs.push_back({r.name, out / "runs" / r.name, text});
-  }
+  for (const SweepRun& r : sweep.runs)
+    jobs.push_back({r.name, out / "runs" / r.name, sweep_run_config(sweep, r, a.quick)});
   for (const std::string& name : a.only)
     if (std::none_of(sweep.runs.begin(), sweep.runs.end(), [&](const SweepRun& r) { return r.name == name; }))
       throw InputError("--only", fmt::format("'{}' is no run of the sweep {}", name, a.sweep));

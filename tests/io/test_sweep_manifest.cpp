@@ -7,9 +7,7 @@
 
 #include "granflow/core/error.hpp"
 #include "granflow/io/config.hpp"
-#include "granflow/io/config_overlay.hpp"
 #include "granflow/io/sweep_manifest.hpp"
-#include "../analysis/cli_support.hpp"  // read_text
 
 namespace granflow {
 namespace {
@@ -28,18 +26,14 @@ TEST(SweepManifest, ThePaperSweepReadsAndEveryConfigParses) {
 }
 
 // Each geometry runs with the paper's own method under --full (the chute soft-sphere MD,
-// the shear cell contact dynamics, as in LMGC90), and the quick shear cell with stiff MD
-// (quick_shear_cell.toml says why); both quick overlays keep the chute's method.
+// the shear cell contact dynamics, as in LMGC90), and under --quick every run is stiff MD
+// (quick_shear_cell.toml says why), through the configs `reproduce` executes.
 TEST(SweepManifest, FullRunsUseThePapersMethodAndQuickShearCellsMd) {
   const SweepSpec s = load_sweep_manifest(kPaper / "sweep.toml");
   for (const SweepRun& r : s.runs) {
-    const std::string text = test::read_text(r.config);
-    const bool shear = r.geometry == "shear_cell";
-    EXPECT_EQ(parse_config(text, r.config.string()).run.method, shear ? Method::contact_dynamics : Method::soft_sphere)
-        << r.name;
-    const fs::path overlay = shear ? s.quick_shear_cell : s.quick_chute;
-    const std::string quick = checked_overlay_toml(text, r.config.string(), test::read_text(overlay), overlay.string(), r.name);
-    EXPECT_EQ(parse_config(quick, r.name).run.method, Method::soft_sphere) << r.name;
+    const Method full = parse_config(sweep_run_config(s, r, false), r.name).run.method;
+    EXPECT_EQ(full, r.geometry == "shear_cell" ? Method::contact_dynamics : Method::soft_sphere) << r.name;
+    EXPECT_EQ(parse_config(sweep_run_config(s, r, true), r.name).run.method, Method::soft_sphere) << r.name;
   }
 }
 

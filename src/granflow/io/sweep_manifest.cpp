@@ -11,6 +11,8 @@
 #include <toml++/toml.h>
 
 #include "granflow/core/error.hpp"
+#include "granflow/io/config.hpp"
+#include "granflow/io/config_overlay.hpp"
 
 namespace granflow {
 
@@ -45,9 +47,9 @@ fs::path existing_file(const fs::path& dir, const std::string& name, const std::
 const toml::array& array_of_tables(const toml::table& doc, std::string_view key, const std::string& file) {
   const std::string where = file + ": " + std::string(key);
   const std::string tables = "[[" + std::string(key) + "]]";
-  if (doc.contains(key) && !doc.get_as<toml::array>(key))
-    throw InputError(where, "must be an array of tables (" + tables + ")");
-  const toml::array* a = doc.get_as<toml::array>(key);
+  const toml::node* n = doc.get(key);
+  const toml::array* a = n == nullptr ? nullptr : n->as_array();
+  if (n != nullptr && a == nullptr) throw InputError(where, "must be an array of tables (" + tables + ")");
   if (a == nullptr || a->empty()) throw InputError(where, "needs at least one " + tables);
   return *a;
 }
@@ -98,13 +100,19 @@ SweepFigure read_figure(const toml::node& n, const std::string& where, const Swe
   return f;
 }
 
-toml::table parse_file(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throw InputError(file.string(), "cannot read the sweep manifest");
+// The whole of a file of the sweep (`what` names it in the error).
+std::string read_file(const fs::path& file, const char* what) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string(), fmt::format("cannot read the {}", what));
   std::ostringstream text;
   text << in.rdbuf();
+  return text.str();
+}
+
+toml::table parse_file(const fs::path& file) {
+  const std::string text = read_file(file, "sweep manifest");
   try {
-    return toml::parse(text.str(), file.string());
+    return toml::parse(text, file.string());
   } catch (const toml::parse_error& e) {
     throw InputError(fmt::format("{}:{}:{}", file.string(), e.source().begin.line, e.source().begin.column),
                      std::string(e.description()));
@@ -120,8 +128,9 @@ SweepSpec load_sweep_manifest(const fs::path& file) {
   const fs::path dir = fs::absolute(file).parent_path();
   SweepSpec spec;
   spec.source = fs::absolute(file);
-  if (!doc.contains("quick")) throw InputError(name + ": quick", "missing [quick] table");
-  const toml::table* quick = doc.get_as<toml::table>("quick");
+  const toml::node* quick_node = doc.get("quick");
+  if (quick_node == nullptr) throw InputError(name + ": quick", "missing [quick] table");
+  const toml::table* quick = quick_node->as_table();
   if (quick == nullptr) throw InputError(name + ": quick", "must be a table ([quick])");
   only_keys(*quick, "quick.", {"chute", "shear_cell"});
   spec.quick_chute = existing_file(dir, required_string(*quick, "quick", "chute"), "quick.chute");
@@ -143,6 +152,25 @@ SweepSpec load_sweep_manifest(const fs::path& file) {
     spec.figures.push_back(std::move(f));
   }
   return spec;
+}
+
+std::string sweep_run_config(const SweepSpec& sweep, const SweepRun& run, bool quick) {
+  std::string text = read_file(run.config, "run's config");
+  // The declared geometry picks the quick overlay: it must be the config's scene.
+  const SimulationSpec own = parse_config(text, run.config.string());
+  const char* scene = own.run.scene == SceneKind::shear_cell ? "shear_cell" : "chute";
+  if (run.geometry != scene)
+    throw InputError(sweep.source.string(), fmt::format("run '{}' is declared geometry = \"{}\" but its config {} is a "
+                                                        "{} (run.scene)",
+                                                        run.name, run.geometry, run.config.string(), scene));
+  if (!quick) return text;
+  const fs::path& overlay = run.geometry == "chute" ? sweep.quick_chute : sweep.quick_shear_cell;
+  text = checked_overlay_toml(text, run.config.string(), read_file(overlay, "quick overlay"), overlay.string(),
+                              run.config.string() + " (with the quick overlay)");
+  if (run.quick.empty()) return text;
+  return checked_overlay_toml(text, run.config.string() + " (with the quick overlay)",
+                              read_file(run.quick, "run's quick overlay"), run.quick.string(),
+                              run.config.string() + " (with both quick overlays)");
 }
 
 }  // namespace granflow
