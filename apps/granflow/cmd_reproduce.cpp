@@ -6,10 +6,8 @@
 #include <chrono>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -25,6 +23,7 @@
 #include "granflow/core/error.hpp"
 #include "granflow/io/config.hpp"
 #include "granflow/io/config_overlay.hpp"
+#include "granflow/io/read_file.hpp"
 #include "granflow/io/sweep_manifest.hpp"
 #include "granflow/reproduce/child_process.hpp"
 #include "granflow/reproduce/report_md.hpp"
@@ -49,13 +48,7 @@ struct ReproduceArgs {
   std::string command;
 };
 
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file.string(), "cannot read");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string read_text(const fs::path& file) { return read_input_file(file, "quick overlay"); }
 
 std::string utc_now() {
   const std::time_t t = std::time(nullptr);

@@ -5,19 +5,16 @@
 #include <algorithm>
 #include <bit>
 #include <cassert>
-#include <cerrno>
 #include <cmath>
 #include <cstdint>
-#include <fstream>
-#include <iterator>
 #include <limits>
-#include <system_error>
 #include <vector>
 
 #include <fmt/format.h>
 
 #include "granflow/core/atomic_file.hpp"
 #include "granflow/core/error.hpp"
+#include "granflow/io/read_file.hpp"
 #include "granflow/solver/soft_sphere/neighbor_update.hpp"
 
 namespace granflow {
@@ -230,16 +227,6 @@ void write_history_and_blob(ByteWriter& out, const World& w, std::string_view ru
 
 // ---- reading ----
 
-std::string read_whole_file(const std::filesystem::path& path, const std::string& where) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InputError(where, "is a directory, not a checkpoint file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(where, "cannot open for reading: " + std::generic_category().message(errno));
-  std::string data{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  if (in.bad()) throw InputError(where, "read error: " + std::generic_category().message(errno));
-  return data;
-}
-
 // Magic, version, declared size and checksum: what can be checked before parsing.
 void check_envelope(std::string_view data, const std::string& where) {
   const std::size_t head = std::min(data.size(), kMagic.size());
@@ -441,7 +428,7 @@ void write_checkpoint(const std::filesystem::path& path, const World& w, std::st
 
 LoadedCheckpoint read_checkpoint(const std::filesystem::path& path) {
   const std::string where = path.string();
-  const std::string data = read_whole_file(path, where);
+  const std::string data = read_input_file(path, "checkpoint file");
   check_envelope(data, where);
   ByteReader in(std::string_view(data).substr(kHeaderSize, data.size() - kHeaderSize - kChecksumSize), where);
   LoadedCheckpoint out;

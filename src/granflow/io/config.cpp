@@ -2,12 +2,8 @@
 
 #include <algorithm>
 #include <array>
-#include <cerrno>
 #include <cstdint>
-#include <cstring>
-#include <fstream>
 #include <functional>
-#include <iterator>
 #include <limits>
 #include <string>
 #include <string_view>
@@ -20,6 +16,7 @@
 #include <toml++/toml.h>
 
 #include "granflow/core/error.hpp"
+#include "granflow/io/read_file.hpp"
 #include "granflow/io/toml_location.hpp"
 #include "granflow/run/validate_spec.hpp"
 
@@ -577,21 +574,7 @@ SimulationSpec parse_config(std::string_view toml_text, const std::string& sourc
 }
 
 SimulationSpec load_config(const std::filesystem::path& file) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(file, ec)) {
-    throw InputError(file.string(), "cannot read config file: it is a directory");
-  }
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
-    const int err = errno;
-    throw InputError(file.string(), fmt::format("cannot open config file: {}", std::strerror(err)));
-  }
-  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  if (in.bad()) {
-    const int err = errno;
-    throw InputError(file.string(), fmt::format("cannot read config file: {}", std::strerror(err)));
-  }
-  return parse_config(text, file.string());
+  return parse_config(read_input_file(file, "config file"), file.string());
 }
 
 std::string to_toml(const SimulationSpec& spec) {

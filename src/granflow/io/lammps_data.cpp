@@ -1,11 +1,8 @@
 #include "granflow/io/lammps_data.hpp"
 
 #include <algorithm>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstring>
-#include <fstream>
 #include <iterator>
 #include <limits>
 #include <optional>
@@ -13,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include "granflow/io/read_file.hpp"
 #include "granflow/io/text_fields.hpp"
 #include "granflow/core/atomic_file.hpp"
 #include "granflow/core/error.hpp"
@@ -307,15 +305,7 @@ LammpsData parse_lammps_data(std::string_view text, const std::string& source_na
 }
 
 LammpsData read_lammps_data(const std::filesystem::path& file) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(file, ec)) throw InputError(file.string(), "cannot read data file: it is a directory");
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
-    const int err = errno;
-    throw InputError(file.string(), fmt::format("cannot open LAMMPS data file: {}", std::strerror(err)));
-  }
-  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  return parse_lammps_data(text, file.string());
+  return parse_lammps_data(read_input_file(file, "LAMMPS data file"), file.string());
 }
 
 double exact_density(double radius, double mass) {

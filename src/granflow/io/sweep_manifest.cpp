@@ -2,9 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
-#include <fstream>
 #include <set>
-#include <sstream>
 #include <string_view>
 
 #include <fmt/format.h>
@@ -13,6 +11,7 @@
 #include "granflow/core/error.hpp"
 #include "granflow/io/config.hpp"
 #include "granflow/io/config_overlay.hpp"
+#include "granflow/io/read_file.hpp"
 
 namespace granflow {
 
@@ -100,17 +99,8 @@ SweepFigure read_figure(const toml::node& n, const std::string& where, const Swe
   return f;
 }
 
-// The whole of a file of the sweep (`what` names it in the error).
-std::string read_file(const fs::path& file, const char* what) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file.string(), fmt::format("cannot read the {}", what));
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 toml::table parse_file(const fs::path& file) {
-  const std::string text = read_file(file, "sweep manifest");
+  const std::string text = read_input_file(file, "sweep manifest");
   try {
     return toml::parse(text, file.string());
   } catch (const toml::parse_error& e) {
@@ -155,7 +145,7 @@ SweepSpec load_sweep_manifest(const fs::path& file) {
 }
 
 std::string sweep_run_config(const SweepSpec& sweep, const SweepRun& run, bool quick) {
-  std::string text = read_file(run.config, "run's config");
+  std::string text = read_input_file(run.config, "run's config");
   // The declared geometry picks the quick overlay: it must be the config's scene.
   const SimulationSpec own = parse_config(text, run.config.string());
   const char* scene = own.run.scene == SceneKind::shear_cell ? "shear_cell" : "chute";
@@ -165,11 +155,11 @@ std::string sweep_run_config(const SweepSpec& sweep, const SweepRun& run, bool q
                                                         run.name, run.geometry, run.config.string(), scene));
   if (!quick) return text;
   const fs::path& overlay = run.geometry == "chute" ? sweep.quick_chute : sweep.quick_shear_cell;
-  text = checked_overlay_toml(text, run.config.string(), read_file(overlay, "quick overlay"), overlay.string(),
+  text = checked_overlay_toml(text, run.config.string(), read_input_file(overlay, "quick overlay"), overlay.string(),
                               run.config.string() + " (with the quick overlay)");
   if (run.quick.empty()) return text;
   return checked_overlay_toml(text, run.config.string() + " (with the quick overlay)",
-                              read_file(run.quick, "run's quick overlay"), run.quick.string(),
+                              read_input_file(run.quick, "run's quick overlay"), run.quick.string(),
                               run.config.string() + " (with both quick overlays)");
 }
 

@@ -1,7 +1,6 @@
 #include "granflow/reproduce/sweep_runner.hpp"
 
 #include <chrono>
-#include <fstream>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -14,6 +13,7 @@
 #include "granflow/core/checksum.hpp"
 #include "granflow/io/cd_records_io.hpp"
 #include "granflow/io/checkpoint.hpp"
+#include "granflow/io/read_file.hpp"
 #include "granflow/reproduce/child_process.hpp"
 #include "granflow/reproduce/run_results.hpp"
 #include "granflow/run/run_record.hpp"
@@ -28,13 +28,8 @@ using Clock = std::chrono::steady_clock;
 // How often the sweep looks for ended runs and a stop request while its runs go on.
 constexpr auto kPollInterval = std::chrono::milliseconds(100);
 
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return {};
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+// A file the sweep wrote for itself; "" when it is not there (yet).
+std::string read_text(const fs::path& file) { return read_file_if_present(file, "sweep file").value_or(""); }
 
 // reproduce.done: the config's checksum on the first line, the wall time in seconds on the second.
 std::string config_checksum_line(const std::string& config_text) {
