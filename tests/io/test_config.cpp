@@ -441,7 +441,7 @@ const BadCase bad_cases[] = {
     // Integers out of their field's type.
     {"NegativeSeed", "[run]\nseed = -1\n", "run.seed", "non-negative"},
     {"NegativeGrainCount", "[chute]\nn_grains = -5\n", "chute.n_grains", "non-negative"},
-    {"IntegerOverflowsInt", "[run]\ndt_divisor = 3000000000\n", "run.dt_divisor", "does not fit"},
+    {"IntegerOverflowsInt", "[run]\ndt_divisor = 3000000000\n", "run.dt_divisor", "3000000000 is far outside the allowed values"},
     // Non-finite values.
     {"NanStiffness", "[contact]\nkn = nan\n", "contact.kn", "nan"},
     {"InfLength", "[chute]\nlx = inf\n", "chute.lx", "inf"},

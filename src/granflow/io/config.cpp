@@ -88,9 +88,12 @@ void read_value(const toml::node& n, const std::string& path, Int& out) {
                                          toml_location(n.source())));
     }
   } else {
+    // The type's own bounds are wider than any key's allowed values (validate_spec checks
+    // those on the value read), so the message sends the user to them instead of naming
+    // the type's range as if it were allowed.
     if (v < std::numeric_limits<Int>::min() || v > std::numeric_limits<Int>::max()) {
-      throw InputError(path, fmt::format("{} does not fit (allowed [{}, {}]){}", v, std::numeric_limits<Int>::min(),
-                                         std::numeric_limits<Int>::max(), toml_location(n.source())));
+      throw InputError(path, fmt::format("{} is far outside the allowed values (docs/config.md lists them){}", v,
+                                         toml_location(n.source())));
     }
   }
   out = static_cast<Int>(v);
