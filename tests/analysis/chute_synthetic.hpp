@@ -4,7 +4,7 @@
 //   C  15 .. 20     v linear from 0.2 to 2          buffer (kinks at both ends)
 //   B  20 .. 30     v = z - 18                      flow zone, intercept z0 = 18
 //   A  z > 30       v = 12, phi = 0.58 exp(-(z - 30))  gaseous, surface at phi = 1e-3
-// with Gaussian noise of 0.5 % on v.
+// with Gaussian noise of 0.5 % on v (plus an absolute floor if asked).
 #include <cmath>
 #include <vector>
 
@@ -25,9 +25,13 @@ struct ChuteSynthetic {
   std::vector<double> z, phi, vx, vx_err;
 };
 
-inline ChuteSynthetic chute_synthetic(unsigned seed) {
+// Independent noise by default; `correlated`: the bins' noise correlated as the sphere
+// kernel correlates it; `floor`: an absolute part of sigma (deep creep sinks into it).
+inline ChuteSynthetic chute_synthetic(unsigned seed, bool correlated = false, double floor = 0.0) {
   ChuteSynthetic c;
-  const Noisy v = noisy(bin_centres(40.0, 0.25), chute_vx, 0.005, 0.0, seed);
+  const std::vector<double> centres = bin_centres(40.0, 0.25);
+  const Noisy v = correlated ? kernel_noisy(centres, 0.25, chute_vx, 0.005, floor, seed)
+                             : noisy(centres, chute_vx, 0.005, floor, seed);
   c.z = v.x;
   c.vx = v.y;
   c.vx_err = v.sigma;

@@ -1,6 +1,8 @@
 #pragma once
 // Synthetic noisy profiles for the analysis tests: Gaussian noise of a known sigma on a
-// known curve, reproducible from a seed.
+// known curve, reproducible from a seed; independent per bin, or correlated between bins
+// as the profiles' sphere kernel correlates them.
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <random>
@@ -22,6 +24,46 @@ inline Noisy noisy(const std::vector<double>& x, const std::function<double(doub
   for (double xi : x) {
     const double s = rel * std::abs(f(xi)) + abs_floor;
     out.y.push_back(f(xi) + s * n01(rng));
+    out.sigma.push_back(s);
+  }
+  return out;
+}
+
+// Unit-variance noise on bins of width h correlated as the sphere kernel correlates them
+// (bin_correlation.hpp): white noise on a grid 16 times finer, smoothed per bin by the slab
+// profile of a grain of diameter 1, A(s) = 1 - (2s)^2 for |s| < 1/2 around the bin centre.
+inline std::vector<double> kernel_noise(std::size_t bins, double h, std::mt19937_64& rng) {
+  std::normal_distribution<double> n01(0.0, 1.0);
+  const double step = h / 16.0;
+  const auto reach = static_cast<long>(std::ceil(0.5 / step));
+  const auto fine = static_cast<long>(bins) * 16 + 2 * reach;
+  std::vector<double> xi(static_cast<std::size_t>(fine));
+  for (double& v : xi) v = n01(rng);
+  std::vector<double> out(bins);
+  for (std::size_t i = 0; i < bins; ++i) {
+    const long centre = reach + static_cast<long>(i) * 16 + 8;
+    double sum = 0.0, norm = 0.0;
+    for (long k = -reach; k <= reach; ++k) {
+      const double s = static_cast<double>(k) * step;
+      const double w = std::max(0.0, 1.0 - 4.0 * s * s);
+      sum += w * xi[static_cast<std::size_t>(centre + k)];
+      norm += w * w;
+    }
+    out[i] = sum / std::sqrt(norm);
+  }
+  return out;
+}
+
+// As noisy(), with the noise of kernel_noise on the bins of width h.
+inline Noisy kernel_noisy(const std::vector<double>& x, double h, const std::function<double(double)>& f, double rel,
+                          double abs_floor, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  const std::vector<double> e = kernel_noise(x.size(), h, rng);
+  Noisy out;
+  out.x = x;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double s = rel * std::abs(f(x[i])) + abs_floor;
+    out.y.push_back(f(x[i]) + s * e[i]);
     out.sigma.push_back(s);
   }
   return out;

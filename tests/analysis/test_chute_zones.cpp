@@ -2,6 +2,7 @@
 // within two bins and the creep length within 3 sigma, over many noise seeds.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -46,6 +47,43 @@ TEST(ChuteZones, LimitsAreStableOverNoiseSeeds) {
     ell_ok += std::abs(z.creep_fit.length() - 2.0) < 3.0 * z.creep_fit.length_err();
   }
   EXPECT_GE(ell_ok, 97);
+}
+
+// The fits' errors allow for bins that share grains: on noise correlated between bins as the
+// sphere kernel correlates it, the pulls (l - 2) / sigma_l of the creep length and
+// (z0 - 18) / sigma_z0 of the flow zone's intercept over 200 seeds spread by about 1
+// (by 1.6 when the fits took the bins as independent: tried).
+TEST(ChuteZones, FitErrorsHoldOnKernelCorrelatedNoise) {
+  std::vector<double> ell, z0;
+  for (unsigned seed = 1; seed <= 200; ++seed) {
+    const ChuteZones z = zones_of(test::chute_synthetic(seed, true));
+    ASSERT_TRUE(z.flow_found && z.creep_found) << "seed " << seed;
+    ell.push_back((z.creep_fit.length() - 2.0) / z.creep_fit.length_err());
+    z0.push_back((z.b_bottom.value - 18.0) / z.b_bottom.err);
+  }
+  const auto [ell_mean, ell_sd] = test::mean_std(ell);
+  const auto [z0_mean, z0_sd] = test::mean_std(z0);
+  EXPECT_NEAR(ell_sd, 1.0, 0.3);
+  EXPECT_NEAR(ell_mean, 0.0, 0.3);
+  EXPECT_NEAR(z0_sd, 1.0, 0.3);
+  EXPECT_NEAR(z0_mean, 0.0, 0.3);
+}
+
+// Deep creep sinks into a noise floor (sigma = 0.5 % of v + 1e-3): below z ~ 5.8 the bins
+// pass v > 2 sigma only by chance. The creep fit must keep to the signal: over 200 seeds
+// every l within 0.3 of 2 and D's bottom above z = 4. (Seeded on the lowest signal bins
+// and grown through the gaps, as before, the worst l was 26.6 and D reached z = 0: tried.)
+TEST(ChuteZones, CreepAtANoiseFloorIsFittedOnTheSignal) {
+  double lowest_bottom = INFINITY, worst = 0.0;
+  for (unsigned seed = 1; seed <= 200; ++seed) {
+    const ChuteZones z = zones_of(test::chute_synthetic(seed, false, 1e-3));
+    ASSERT_TRUE(z.creep_found) << "seed " << seed;
+    EXPECT_LT(std::abs(z.creep_fit.length() - 2.0), 3.0 * z.creep_fit.length_err()) << "seed " << seed;
+    lowest_bottom = std::min(lowest_bottom, z.d_bottom.value);
+    worst = std::max(worst, std::abs(z.creep_fit.length() - 2.0));
+  }
+  EXPECT_LT(worst, 0.3);
+  EXPECT_GT(lowest_bottom, 4.0);
 }
 
 // Frictionless-like case: one line from the base to the surface, no exponential creep:

@@ -44,6 +44,56 @@ TEST(ShearCellZones, TheMovingWallIsNotPartOfTheShearBand) {
   EXPECT_NEAR(z.e_fit.length(), -2.0, 3.0 * z.e_fit.length_err());
   EXPECT_NEAR(z.ef_break.value, 9.0, 2 * kH);
   EXPECT_NEAR(z.e.value, 8.0, 2 * kH);
+  // E starts above the wall's bins, and its limits and thickness agree.
+  EXPECT_NEAR(z.e_bottom.value, 1.0, 2 * kH);
+  EXPECT_NEAR(z.e_bottom.value + z.e.value, z.ef_break.value, 1e-12);
+}
+
+// One exponential over the whole cell has no E/F limit: the least-chi2 split of a single
+// exponential's noise is no break (before the slopes were compared it was reported, with
+// a sub-bin error, at places as far apart as z = 12 and 36).
+TEST(ShearCellZones, ASingleExponentialHasNoBreak) {
+  int found = 0;
+  constexpr int seeds = 100;
+  for (unsigned seed = 1; seed <= seeds; ++seed) {
+    const auto v = test::kernel_noisy(test::bin_centres(40.0, kH), kH, [](double z) { return std::exp(-z / 5.0); },
+                                      0.01, 0.0, seed);
+    const ShearCellZones z = detect_shear_cell_zones({v.x, v.y, v.sigma});
+    ASSERT_EQ(z.regime, ShearRegime::bottom_localised);
+    found += !std::isnan(z.ef_break.value);
+    if (std::isnan(z.ef_break.value)) {
+      EXPECT_TRUE(std::isnan(z.e.value) && std::isnan(z.f.value) && !z.e_fit.ok() && !z.f_fit.ok());
+    }
+  }
+  EXPECT_LE(found, 5);
+}
+
+// The break of two exponentials holds on kernel-correlated noise too, with honest errors.
+TEST(ShearCellZones, FindsTheBreakOnKernelCorrelatedNoise) {
+  int ok = 0, found = 0;
+  constexpr int seeds = 100;
+  for (unsigned seed = 1; seed <= seeds; ++seed) {
+    const auto v = test::kernel_noisy(test::bin_centres(40.0, kH), kH, bottom_localised, 0.01, 0.0, seed);
+    const ShearCellZones z = detect_shear_cell_zones({v.x, v.y, v.sigma});
+    if (std::isnan(z.ef_break.value)) continue;
+    ++found;
+    EXPECT_NEAR(z.ef_break.value, 8.0, 4 * kH) << "seed " << seed;
+    ok += std::abs(z.e_fit.length() + 2.0) < 3.0 * z.e_fit.length_err() &&
+          std::abs(z.f_fit.length() + 20.0) < 3.0 * z.f_fit.length_err();
+  }
+  EXPECT_EQ(found, seeds);
+  EXPECT_GE(ok, 95);
+}
+
+// u falling linearly from the bottom to the top (a Couette-like profile): u = 1/2 at
+// mid-height, so neither wall holds the shear and no regime is claimed.
+TEST(ShearCellZones, ALinearProfileHasNoRegime) {
+  const auto v = test::noisy(test::bin_centres(40.0, kH), [](double z) { return 1.0 - z / 40.0 + 0.001; }, 0.002,
+                             0.0, 4);
+  const ShearCellZones z = detect_shear_cell_zones({v.x, v.y, v.sigma});
+  EXPECT_EQ(z.regime, ShearRegime::undetermined);
+  EXPECT_NEAR(z.z_half, 20.0, 0.5);
+  EXPECT_TRUE(std::isnan(z.ef_break.value));
 }
 
 // Plug at V = 1 up to z = 32, then a band where the deficit grows as 0.01 exp((z-32)/2).

@@ -35,7 +35,7 @@ json analyze_shear_cell(const ProfileZ& p, json& kappa) {
   const ShearCellRules rules;
   const ShearCellZones z = detect_shear_cell_zones({p.z, p.vx, p.vx_err}, rules);
   if (z.regime == ShearRegime::bottom_localised) {
-    kappa["shear_band"] = to_json(fit_zone_kappa(p, z.bottom.value, z.ef_break.value));
+    kappa["shear_band"] = to_json(fit_zone_kappa(p, z.e_bottom.value, z.ef_break.value));
     kappa["creep"] = to_json(fit_zone_kappa(p, z.ef_break.value, z.top.value));
   } else if (z.regime != ShearRegime::undetermined) {
     kappa["top_band"] = to_json(fit_zone_kappa(p, z.plug_top.value, z.top.value));

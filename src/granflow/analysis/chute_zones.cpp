@@ -5,6 +5,7 @@
 #include <optional>
 #include <vector>
 
+#include "granflow/analysis/bin_correlation.hpp"
 #include "granflow/analysis/profile_grid.hpp"
 #include "granflow/analysis/region_growth.hpp"
 
@@ -44,9 +45,10 @@ void find_flow_zone(const ChuteProfileView& p, const ChuteZoneRules& r, std::siz
   const GrowthRule g{r.k_sigma, r.max_fail, true, true};
   const GrownRegion reg = grow_linear_region(p.z.first(end), p.vx.first(end), p.vx_err.first(end), tol, s,
                                              s + r.seed_bins - 1, g);
-  if (!reg.fit.ok() || !(reg.fit.slope > 0.0)) return;
+  const LinearFit fit = with_correlated_bins(reg.fit, correlated_bins(h));
+  if (!fit.ok() || !(fit.slope > 0.0)) return;
   const ZoneLimit a_bottom{p.z[reg.hi] + 0.5 * h, 0.5 * h};
-  const ZoneLimit b_bottom{reg.fit.root(), reg.fit.root_err()};
+  const ZoneLimit b_bottom{fit.root(), fit.root_err()};
   // z0 must lie below the top of B, and no further below the base (the lowest bin's lower
   // edge) than B reaches above it: a line that meets v_x = 0 far below the cell (a sliding
   // plug: v_x = 5 + 10^-4 z gives z0 = -50 000) has no B/C limit in it.
@@ -54,7 +56,7 @@ void find_flow_zone(const ChuteProfileView& p, const ChuteZoneRules& r, std::siz
   if (!(b_bottom.value < a_bottom.value && b_bottom.value > base - (a_bottom.value - base))) return;
   const double dense_top = p.z[end - 1] + 0.5 * h;
   if (dense_top - a_bottom.value > r.a_reach) return;  // rule 5: B ends in dense grains, A would not be gas
-  out.flow_fit = reg.fit;
+  out.flow_fit = fit;
   out.flow_fit_zlo = p.z[reg.lo];
   out.flow_fit_zhi = p.z[reg.hi];
   out.a_bottom = a_bottom;
@@ -69,6 +71,14 @@ void find_creep_zone(const ChuteProfileView& p, const ChuteZoneRules& r, std::si
   for (std::size_t i : significant_positive(p.vx.first(end), p.vx_err.first(end), r.min_signal))
     if (p.z[i] < out.b_bottom.value) idx.push_back(i);
   if (idx.size() < std::max<std::size_t>(r.seed_bins, 3)) return;
+  // The creep carries on from the buffer zone down: the fit keeps to the unbroken run of
+  // signal bins that reaches up to z0. Below a bin without signal, the bins that pass the
+  // test are the noise's upward fluctuations, and would flatten the fitted exponential (a
+  // creep length biased long).
+  std::size_t run_begin = idx.size() - 1;
+  while (run_begin > 0 && idx[run_begin - 1] + 1 == idx[run_begin]) --run_begin;
+  if (idx.size() - run_begin < r.seed_bins) return;
+  idx.erase(idx.begin(), idx.begin() + static_cast<std::ptrdiff_t>(run_begin));
   const std::vector<double> z = gather(p.z, idx), v = gather(p.vx, idx), s = gather(p.vx_err, idx);
   std::vector<double> lnv(idx.size()), sl(idx.size()), tol(idx.size(), r.ln_tol);
   for (std::size_t k = 0; k < idx.size(); ++k) {
@@ -77,7 +87,7 @@ void find_creep_zone(const ChuteProfileView& p, const ChuteZoneRules& r, std::si
   }
   const GrowthRule g{r.k_sigma, r.max_fail, true, true};
   const GrownRegion reg = grow_linear_region(z, lnv, sl, tol, 0, r.seed_bins - 1, g);
-  const ExponentialFit fit{reg.fit};
+  const ExponentialFit fit{with_correlated_bins(reg.fit, correlated_bins(h))};
   if (!(fit.ok() && fit.length() > 0.0)) return;  // no creep zone: its limits stay undetermined
   out.creep_fit = fit;
   out.d_bottom = {z[reg.lo] - 0.5 * h, 0.5 * h};

@@ -20,8 +20,10 @@
 //     line that ends deeper, inside the dense grains, has a curved profile above it and no
 //     gas (a flow sheared over its whole depth, Bagnold-like at mu_pw = 0), and no B is
 //     found.
-//  6. D: on the bins below z0 with v_x > min_signal sigma_v, the seed is the lowest
-//     seed_bins of them; the exponential (a line through ln v_x) is grown the same way
+//  6. D: the bins below z0 with v_x > min_signal sigma_v, kept to their unbroken run that
+//     reaches up towards z0 (deep creep at its noise floor passes the signal test in single
+//     bins by chance; such bins below a gap are upward noise, which would bias the length
+//     long). The seed is the lowest seed_bins of that run; the exponential (a line through ln v_x) is grown the same way
 //     with tolerance ln_tol on ln v_x. D spans the accepted bins' outer edges; its
 //     characteristic length l (v_x = A exp(z / l)) and error come from the fit.
 //  7. C: from the top of D to z0 (thickness clamped at 0 when they overlap).

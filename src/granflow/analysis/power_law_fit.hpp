@@ -2,8 +2,8 @@
 // T = c gamma^kappa fitted as the straight line ln T = ln c + kappa ln gamma. Both
 // coordinates carry errors, so the fit uses the effective variance
 //   sigma_i^2 = (sigma_T / T)^2 + kappa^2 (sigma_gamma / gamma)^2,
-// iterated from the T-only fit until kappa settles (a few passes suffice: the weights
-// depend on kappa only weakly). The shear rate enters by its magnitude |gamma| so the
+// iterated four times from the T-only fit (the weights depend on kappa only weakly, so
+// four passes settle it). The shear rate enters by its magnitude |gamma| so the
 // same fit serves a velocity growing (chute) or decaying (shear cell) with z.
 #include <span>
 

@@ -6,6 +6,7 @@
 #include <optional>
 #include <vector>
 
+#include "granflow/analysis/bin_correlation.hpp"
 #include "granflow/analysis/profile_grid.hpp"
 
 namespace granflow {
@@ -115,6 +116,17 @@ BreakScan scan_breaks(std::span<const double> z, std::span<const double> v, std:
   return scan;
 }
 
+// The two lengths of a break differ: |b_E - b_F| > k sigma, the fits' errors already
+// scaled for correlated bins and fit quality (bin_correlation.hpp).
+bool distinct_slopes(const ExponentialFit& e, const ExponentialFit& f, double k) {
+  if (!e.ok() || !f.ok()) return false;
+  return std::abs(e.line.slope - f.line.slope) > k * std::hypot(e.line.slope_err(), f.line.slope_err());
+}
+
+ExponentialFit fit_band(std::span<const double> z, std::span<const double> v, std::span<const double> s, double c) {
+  return ExponentialFit{with_correlated_bins(fit_exponential(z, v, s).line, c)};
+}
+
 // Rule 3.
 // The lowest bins, inside and at the moving bumpy wall, move with it (u within plug_eps of
 // 1): they are the wall, not the shear band, and are left out of both fits.
@@ -130,10 +142,16 @@ void two_exponentials(const ShearCellProfileView& p, std::span<const double> u, 
   const BreakScan scan = scan_breaks(z, v, s, r.min_segment);
   const std::size_t j = scan.best;
   if (j == 0) return;
-  out.e_fit = fit_exponential(std::span(z).first(j), std::span(v).first(j), std::span(s).first(j));
-  out.f_fit = fit_exponential(std::span(z).subspan(j), std::span(v).subspan(j), std::span(s).subspan(j));
-  const double dof = static_cast<double>(z.size()) - 4.0;
-  const double dchi2 = std::max(1.0, dof > 0.0 ? scan.chi2[j] / dof : 1.0);
+  const double c = correlated_bins(out.bin_width);
+  const ExponentialFit e_fit = fit_band(std::span(z).first(j), std::span(v).first(j), std::span(s).first(j), c);
+  const ExponentialFit f_fit = fit_band(std::span(z).subspan(j), std::span(v).subspan(j), std::span(s).subspan(j), c);
+  // The scan always finds a least chi2; it is a break only if the two slopes differ.
+  if (!distinct_slopes(e_fit, f_fit, r.break_sigmas)) return;
+  out.e_fit = e_fit;
+  out.f_fit = f_fit;
+  // Four line parameters and the break itself.
+  const double dof = static_cast<double>(z.size()) - 5.0;
+  const double dchi2 = c * std::max(1.0, dof > 0.0 ? scan.chi2[j] / dof : 1.0);
   double zlo = INFINITY, zhi = -INFINITY;
   for (std::size_t k = 1; k < z.size(); ++k) {
     if (!(scan.chi2[k] - scan.chi2[j] <= dchi2)) continue;
@@ -141,7 +159,8 @@ void two_exponentials(const ShearCellProfileView& p, std::span<const double> u, 
     zhi = std::max(zhi, 0.5 * (z[k - 1] + z[k]));
   }
   out.ef_break = {0.5 * (z[j - 1] + z[j]), std::max(0.5 * out.bin_width, 0.5 * (zhi - zlo))};
-  out.e = thickness({z.front() - 0.5 * out.bin_width, 0.0}, out.ef_break);
+  out.e_bottom = {z.front() - 0.5 * out.bin_width, 0.5 * out.bin_width};
+  out.e = thickness(out.e_bottom, out.ef_break);
   out.f = thickness(out.ef_break, out.top);
 }
 
@@ -162,7 +181,7 @@ void top_band(const ShearCellProfileView& p, std::span<const double> u, const Sh
   }
   const std::vector<std::size_t> idx = significant_positive(deficit, s, r.min_signal);
   if (idx.size() >= r.min_segment)
-    out.top_band_fit = fit_exponential(gather(z, idx), gather(deficit, idx), gather(s, idx));
+    out.top_band_fit = fit_band(gather(z, idx), gather(deficit, idx), gather(s, idx), correlated_bins(h));
 }
 
 void central(const ShearCellProfileView& p, Run run, ShearCellZones& out) {
@@ -189,6 +208,8 @@ ShearCellZones detect_shear_cell_zones(const ShearCellProfileView& p, const Shea
   if (const auto plug = central_plug(u, rules)) {
     out.regime = ShearRegime::central_plug;
     central(p, *plug, out);
+  } else if (std::abs(out.z_half - 0.5 * (out.bottom.value + out.top.value)) < rules.regime_margin) {
+    return out;  // u = 1/2 near mid-height: neither wall holds the shear (a Couette-like profile)
   } else if (out.z_half < 0.5 * (out.bottom.value + out.top.value)) {
     out.regime = ShearRegime::bottom_localised;
     two_exponentials(p, u, rules, out);

@@ -66,7 +66,7 @@ json to_json(const ShearCellZones& z, const ShearCellRules& r) {
   json j = {{"regime", to_string(z.regime)}, {"bin_width", z.bin_width}, {"z_half", z.z_half},
             {"bottom", to_json(z.bottom)},   {"top", to_json(z.top)}};
   if (z.regime == ShearRegime::bottom_localised) {
-    j["E"] = zone(z.bottom, z.ef_break, z.e);
+    j["E"] = zone(z.e_bottom, z.ef_break, z.e);
     j["E"]["fit"] = to_json(z.e_fit);
     j["F"] = zone(z.ef_break, z.top, z.f);
     j["F"]["fit"] = to_json(z.f_fit);
@@ -78,7 +78,8 @@ json to_json(const ShearCellZones& z, const ShearCellRules& r) {
     if (z.regime == ShearRegime::central_plug) j["bottom_band"] = zone(z.bottom, z.plug_bottom, z.bottom_band);
   }
   j["rules"] = {{"plug_eps", r.plug_eps},       {"wall_eps", r.wall_eps},       {"plug_min_bins", r.plug_min_bins},
-                {"plug_min_fraction", r.plug_min_fraction}, {"min_segment", r.min_segment}, {"min_signal", r.min_signal}};
+                {"plug_min_fraction", r.plug_min_fraction}, {"min_segment", r.min_segment}, {"min_signal", r.min_signal},
+                {"break_sigmas", r.break_sigmas}, {"regime_margin", r.regime_margin}};
   return j;
 }
 

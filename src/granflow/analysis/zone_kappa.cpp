@@ -3,6 +3,9 @@
 #include <cmath>
 #include <vector>
 
+#include "granflow/analysis/bin_correlation.hpp"
+#include "granflow/analysis/profile_grid.hpp"
+
 namespace granflow {
 
 ZoneKappa fit_zone_kappa(const ProfileZ& p, double z_lo, double z_hi, double min_signal) {
@@ -20,7 +23,9 @@ ZoneKappa fit_zone_kappa(const ProfileZ& p, double z_lo, double z_hi, double min
   // Fewer than three bins leave no degree of freedom to judge the fit by (the local kappa
   // of kappa_z.csv asks as much).
   if (g.size() < kMinZoneKappaBins) return {z_lo, z_hi, {}};
-  return {z_lo, z_hi, fit_power_law(g, ge, t, te)};
+  PowerLawFit fit = fit_power_law(g, ge, t, te);
+  fit.line = with_correlated_bins(fit.line, correlated_bins(median_spacing(p.z)));
+  return {z_lo, z_hi, fit};
 }
 
 }  // namespace granflow
