@@ -75,6 +75,13 @@ TEST(WallFriction, UndeterminedMuDaggerOrZeroDLeaveNoPsi) {
   EXPECT_FALSE(psi_determined(0.0, flat));
   for (double v : rescaled_friction(zero, err, 0.0, flat).psi_err) EXPECT_TRUE(std::isnan(v));
   EXPECT_TRUE(psi_determined(0.5, flat));
+  // D within 3 sigma of 0: the ratio would be noise over noise.
+  MuDagger near{flat};
+  near.value = 0.47;
+  near.err = 0.011;
+  EXPECT_FALSE(psi_determined(0.5, near));
+  near.err = 0.009;
+  EXPECT_TRUE(psi_determined(0.5, near));
 }
 
 }  // namespace

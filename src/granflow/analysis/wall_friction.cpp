@@ -44,7 +44,10 @@ MuDagger estimate_mu_dagger(std::span<const double> slip, std::span<const double
 }
 
 bool psi_determined(double mu_pw, const MuDagger& dagger) {
-  return dagger.bins > 0 && std::isfinite(dagger.value) && mu_pw - dagger.value != 0.0;
+  if (!(dagger.bins > 0 && std::isfinite(dagger.value))) return false;
+  // D = mu_pw - mu_dagger within 3 sigma of 0 would make Psi an unbounded ratio of noise.
+  const double d = std::abs(mu_pw - dagger.value);
+  return d > 0.0 && !(d <= kPsiMinSigmas * dagger.err);
 }
 
 PsiProfile rescaled_friction(std::span<const double> mu_x, std::span<const double> mu_x_err, double mu_pw,

@@ -40,7 +40,9 @@ struct PsiProfile {
   std::vector<double> psi, psi_err;
 };
 
-// Psi can be formed: mu_dagger was estimated (bins > 0) and D = mu_pw - mu_dagger != 0.
+// Psi can be formed: mu_dagger was estimated (bins > 0) and D = mu_pw - mu_dagger is
+// nonzero and more than kPsiMinSigmas of mu_dagger's errors from 0.
+constexpr double kPsiMinSigmas = 3.0;
 bool psi_determined(double mu_pw, const MuDagger& dagger);
 // Psi per bin; NaN in every bin when !psi_determined.
 PsiProfile rescaled_friction(std::span<const double> mu_x, std::span<const double> mu_x_err, double mu_pw,
