@@ -2,6 +2,7 @@
 // of a top-localised band and of a central plug.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "granflow/analysis/shear_cell_zones.hpp"
@@ -108,6 +109,19 @@ TEST(ShearCellZones, TopLocalisedBandLength) {
   // The flatness test (u within 10 % of the plug) ends the plug where the deficit reaches
   // ~0.055 of V, i.e. 2 ln 5.5 = 3.4 <d> above 32.
   EXPECT_NEAR(z.plug_top.value, 32.0 + 2.0 * std::log(5.5), 2 * kH);
+}
+
+// The band reaches the top wall: from z = 30 + 2 ln 100 = 39.2 up, the grains move with the
+// top (v = 0) and the deficit stays at v_plug. Those bins are the wall, not the band: with
+// them in the fit the length came out 10.3 +- 4.5 for a true 2 (tried).
+TEST(ShearCellZones, TheTopWallsBinsAreNotPartOfTheTopBand) {
+  const auto f = [](double z) { return z < 30.0 ? 1.0 : std::max(0.0, 1.0 - 0.01 * std::exp((z - 30.0) / 2.0)); };
+  const auto v = test::noisy(test::bin_centres(42.0, kH), f, 0.002, 1e-3, 6);
+  const ShearCellZones z = detect_shear_cell_zones({v.x, v.y, v.sigma});
+  ASSERT_EQ(z.regime, ShearRegime::top_localised);
+  ASSERT_TRUE(z.top_band_fit.ok());
+  EXPECT_NEAR(z.top_band_fit.length(), 2.0, 3.0 * z.top_band_fit.length_err());
+  EXPECT_LT(std::abs(z.top_band_fit.length() - 2.0), 0.2) << z.top_band_fit.length() << " +- " << z.top_band_fit.length_err();
 }
 
 // Bands at both walls around a plug at V/2.

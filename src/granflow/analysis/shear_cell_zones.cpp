@@ -173,8 +173,13 @@ void top_band(const ShearCellProfileView& p, std::span<const double> u, const Sh
   out.plug_top = {p.z[plug.hi] + 0.5 * h, 0.5 * h};
   out.plug_velocity = plug_velocity(p, plug);
   out.top_band = thickness(out.plug_top, out.top);
+  // The highest bins, moving with the top wall (u within plug_eps of 0), are the wall: the
+  // deficit saturates at v_plug there and would bend the exponential, as the moving
+  // bottom's bins would bend E's.
+  std::size_t end = p.z.size();
+  while (end > plug.hi + 1 && u[end - 1] < r.plug_eps) --end;
   std::vector<double> z, deficit, s;
-  for (std::size_t i = plug.hi + 1; i < p.z.size(); ++i) {
+  for (std::size_t i = plug.hi + 1; i < end; ++i) {
     z.push_back(p.z[i]);
     deficit.push_back(out.plug_velocity.value - p.vx[i]);
     s.push_back(std::hypot(p.vx_err[i], out.plug_velocity.err));

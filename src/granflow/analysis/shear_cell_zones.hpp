@@ -27,7 +27,9 @@
 //  4. Top localisation: the plug is the flat run (as in 1) from the lowest bin; the band
 //     is above it. The plug speed is the weighted mean of v_x over the middle half of the
 //     plug (its edges lean towards the bands). The band's length is the exponential fit of
-//     v_plug - v_x (the deficit relative to the plug, growing towards the top wall).
+//     v_plug - v_x (the deficit relative to the plug, growing towards the top wall), on
+//     the band's bins below those moving with the top wall (u < plug_eps: the deficit
+//     saturates at v_plug there).
 #include <cstddef>
 #include <limits>
 #include <span>
