@@ -14,7 +14,17 @@ namespace {
 
 constexpr double kH = 0.25;
 
-ChuteZones zones_of(const test::ChuteSynthetic& c) { return detect_chute_zones({c.z, c.phi, c.vx, c.vx_err}); }
+// Independent noise per bin (chute_synthetic's default) is judged with c = 1, so that its
+// 3 sigma checks are 3 sigma; kernel-correlated noise with the analysis' own c.
+ChuteZoneRules independent_bins() {
+  ChuteZoneRules r;
+  r.bin_correlation = 1.0;
+  return r;
+}
+
+ChuteZones zones_of(const test::ChuteSynthetic& c, const ChuteZoneRules& r = independent_bins()) {
+  return detect_chute_zones({c.z, c.phi, c.vx, c.vx_err}, r);
+}
 
 TEST(ChuteZones, RecoversTheKnownLimits) {
   const test::ChuteSynthetic c = test::chute_synthetic(11);
@@ -56,7 +66,7 @@ TEST(ChuteZones, LimitsAreStableOverNoiseSeeds) {
 TEST(ChuteZones, FitErrorsHoldOnKernelCorrelatedNoise) {
   std::vector<double> ell, z0;
   for (unsigned seed = 1; seed <= 200; ++seed) {
-    const ChuteZones z = zones_of(test::chute_synthetic(seed, true));
+    const ChuteZones z = zones_of(test::chute_synthetic(seed, true), ChuteZoneRules{});
     ASSERT_TRUE(z.flow_found && z.creep_found) << "seed " << seed;
     ell.push_back((z.creep_fit.length() - 2.0) / z.creep_fit.length_err());
     z0.push_back((z.b_bottom.value - 18.0) / z.b_bottom.err);
@@ -91,7 +101,7 @@ TEST(ChuteZones, CreepAtANoiseFloorIsFittedOnTheSignal) {
 TEST(ChuteZones, WholeHeightFlowHasItsInterceptAtTheBase) {
   const auto v = test::noisy(test::bin_centres(20.0, kH), [](double z) { return 0.5 + 0.4 * z; }, 0.005, 0.0, 3);
   std::vector<double> phi(v.x.size(), 0.55);
-  const ChuteZones z = detect_chute_zones({v.x, phi, v.y, v.sigma});
+  const ChuteZones z = detect_chute_zones({v.x, phi, v.y, v.sigma}, independent_bins());
   ASSERT_TRUE(z.flow_found);
   EXPECT_NEAR(z.b_bottom.value, -1.25, 3.0 * z.b_bottom.err);
   EXPECT_NEAR(z.a_bottom.value, 20.0, 1e-9);
@@ -108,7 +118,7 @@ TEST(ChuteZones, ABagnoldProfileHasNoFlowZoneUnderGas) {
                              0.002, 0.0, 7);
   std::vector<double> phi(v.x.size());
   for (std::size_t i = 0; i < phi.size(); ++i) phi[i] = v.x[i] < 57.0 ? 0.57 : 5e-4;
-  const ChuteZones z = detect_chute_zones({v.x, phi, v.y, v.sigma});
+  const ChuteZones z = detect_chute_zones({v.x, phi, v.y, v.sigma}, independent_bins());
   EXPECT_FALSE(z.flow_found);
   EXPECT_FALSE(z.creep_found);  // D lies below z0, and without B there is no z0
   EXPECT_TRUE(std::isnan(z.a_bottom.value));

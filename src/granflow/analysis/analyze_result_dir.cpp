@@ -38,7 +38,9 @@ json analyze_shear_cell(const ProfileZ& p, json& kappa) {
     kappa["shear_band"] = to_json(fit_zone_kappa(p, z.e_bottom.value, z.ef_break.value));
     kappa["creep"] = to_json(fit_zone_kappa(p, z.ef_break.value, z.top.value));
   } else if (z.regime != ShearRegime::undetermined) {
-    kappa["top_band"] = to_json(fit_zone_kappa(p, z.plug_top.value, z.top.value));
+    // Top localisation: kappa on the band's fitted bins, below those moving with the top wall.
+    const double band_top = std::isfinite(z.top_band_fit_top.value) ? z.top_band_fit_top.value : z.top.value;
+    kappa["top_band"] = to_json(fit_zone_kappa(p, z.plug_top.value, band_top));
     if (z.regime == ShearRegime::central_plug)
       kappa["bottom_band"] = to_json(fit_zone_kappa(p, z.bottom.value, z.plug_bottom.value));
   }
@@ -50,7 +52,8 @@ void write_kappa_z(const fs::path& file, const ProfileZ& p) {
   std::vector<double> points(k.points.begin(), k.points.end());
   write_csv_table(file,
                   {"granflow analyze: local exponent kappa = d ln T / d ln |gamma_dot|",
-                   "slope of a power-law fit over a centred window of 5 bins (points = bins used)",
+                   "slope of a power-law fit over a centred window of 5 bins (points = bins used); kappa_err "
+                   "scaled for bins that share grains (docs/analysis.md)",
                    "z in <d>, gamma_dot in sqrt(g/<d>), T in g<d>"},
                   {"z", "gamma_dot", "T", "kappa", "kappa_err", "points"},
                   {k.z, p.gamma_dot, p.t, k.kappa, k.kappa_err, points});

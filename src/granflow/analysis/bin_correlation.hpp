@@ -16,6 +16,10 @@ namespace granflow {
 // c for bins of width h, in <d> (lengths are in units of the mean diameter).
 double correlated_bins(double bin_width);
 
+// The c a detector uses: `set` if positive (a rule's override, e.g. 1 for profiles whose
+// bins are known to be independent), else correlated_bins(bin_width).
+double correlation_factor(double set, double bin_width);
+
 // The fit with its covariance scaled by c max(1, chi2/dof): the bins' correlation, and
 // the PDG scale factor of a fit worse than its errors (a dof of 0 counts as a good fit).
 // chi2 is left as computed, so chi2/dof still says how well the model fits.

@@ -45,7 +45,7 @@ void find_flow_zone(const ChuteProfileView& p, const ChuteZoneRules& r, std::siz
   const GrowthRule g{r.k_sigma, r.max_fail, true, true};
   const GrownRegion reg = grow_linear_region(p.z.first(end), p.vx.first(end), p.vx_err.first(end), tol, s,
                                              s + r.seed_bins - 1, g);
-  const LinearFit fit = with_correlated_bins(reg.fit, correlated_bins(h));
+  const LinearFit fit = with_correlated_bins(reg.fit, correlation_factor(r.bin_correlation, h));
   if (!fit.ok() || !(fit.slope > 0.0)) return;
   const ZoneLimit a_bottom{p.z[reg.hi] + 0.5 * h, 0.5 * h};
   const ZoneLimit b_bottom{fit.root(), fit.root_err()};
@@ -77,7 +77,7 @@ void find_creep_zone(const ChuteProfileView& p, const ChuteZoneRules& r, std::si
   // creep length biased long).
   std::size_t run_begin = idx.size() - 1;
   while (run_begin > 0 && idx[run_begin - 1] + 1 == idx[run_begin]) --run_begin;
-  if (idx.size() - run_begin < r.seed_bins) return;
+  if (idx.size() - run_begin < std::max<std::size_t>(r.seed_bins, 3)) return;
   idx.erase(idx.begin(), idx.begin() + static_cast<std::ptrdiff_t>(run_begin));
   const std::vector<double> z = gather(p.z, idx), v = gather(p.vx, idx), s = gather(p.vx_err, idx);
   std::vector<double> lnv(idx.size()), sl(idx.size()), tol(idx.size(), r.ln_tol);
@@ -87,7 +87,7 @@ void find_creep_zone(const ChuteProfileView& p, const ChuteZoneRules& r, std::si
   }
   const GrowthRule g{r.k_sigma, r.max_fail, true, true};
   const GrownRegion reg = grow_linear_region(z, lnv, sl, tol, 0, r.seed_bins - 1, g);
-  const ExponentialFit fit{with_correlated_bins(reg.fit, correlated_bins(h))};
+  const ExponentialFit fit{with_correlated_bins(reg.fit, correlation_factor(r.bin_correlation, h))};
   if (!(fit.ok() && fit.length() > 0.0)) return;  // no creep zone: its limits stay undetermined
   out.creep_fit = fit;
   out.d_bottom = {z[reg.lo] - 0.5 * h, 0.5 * h};

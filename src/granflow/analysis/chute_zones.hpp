@@ -47,6 +47,7 @@ struct ChuteZoneRules {
   double ln_tol = 0.01;
   double min_signal = 2.0;
   double a_reach = 5.0;  // <d>: B's top at most this far below the dense bins' top (rule 5)
+  double bin_correlation = 0.0;  // c of bin_correlation.hpp; 0: from the bin width (sphere kernel)
 };
 
 struct ChuteProfileView {

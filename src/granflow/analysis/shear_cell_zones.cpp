@@ -142,7 +142,7 @@ void two_exponentials(const ShearCellProfileView& p, std::span<const double> u, 
   const BreakScan scan = scan_breaks(z, v, s, r.min_segment);
   const std::size_t j = scan.best;
   if (j == 0) return;
-  const double c = correlated_bins(out.bin_width);
+  const double c = correlation_factor(r.bin_correlation, out.bin_width);
   const ExponentialFit e_fit = fit_band(std::span(z).first(j), std::span(v).first(j), std::span(s).first(j), c);
   const ExponentialFit f_fit = fit_band(std::span(z).subspan(j), std::span(v).subspan(j), std::span(s).subspan(j), c);
   // The scan always finds a least chi2; it is a break only if the two slopes differ.
@@ -178,6 +178,7 @@ void top_band(const ShearCellProfileView& p, std::span<const double> u, const Sh
   // bottom's bins would bend E's.
   std::size_t end = p.z.size();
   while (end > plug.hi + 1 && u[end - 1] < r.plug_eps) --end;
+  if (end > plug.hi + 1) out.top_band_fit_top = {p.z[end - 1] + 0.5 * h, 0.5 * h};
   std::vector<double> z, deficit, s;
   for (std::size_t i = plug.hi + 1; i < end; ++i) {
     z.push_back(p.z[i]);
@@ -186,7 +187,7 @@ void top_band(const ShearCellProfileView& p, std::span<const double> u, const Sh
   }
   const std::vector<std::size_t> idx = significant_positive(deficit, s, r.min_signal);
   if (idx.size() >= r.min_segment)
-    out.top_band_fit = fit_band(gather(z, idx), gather(deficit, idx), gather(s, idx), correlated_bins(h));
+    out.top_band_fit = fit_band(gather(z, idx), gather(deficit, idx), gather(s, idx), correlation_factor(r.bin_correlation, h));
 }
 
 void central(const ShearCellProfileView& p, Run run, ShearCellZones& out) {

@@ -52,6 +52,7 @@ struct ShearCellRules {
   double min_signal = 2.0;
   double break_sigmas = 3.0;   // E and F slopes must differ by this many standard errors
   double regime_margin = 1.0;  // <d>: z_half this close to mid-height decides no regime
+  double bin_correlation = 0.0;  // c of bin_correlation.hpp; 0: from the bin width (sphere kernel)
 };
 
 struct ShearCellProfileView {
@@ -60,7 +61,7 @@ struct ShearCellProfileView {
 
 struct ShearCellZones {
   ShearRegime regime = ShearRegime::undetermined;
-  double bin_width = std::numeric_limits<double>::quiet_NaN();  // NaN (null) when undetermined
+  double bin_width = std::numeric_limits<double>::quiet_NaN();  // NaN (null) with too few bins
   double z_half = std::numeric_limits<double>::quiet_NaN();     // where u = 1/2
   ZoneLimit bottom, top;  // edges of the profile (outer edges of the end bins)
   // Bottom localisation.
@@ -73,6 +74,7 @@ struct ShearCellZones {
   ZoneLimit plug_velocity;
   ZoneLimit bottom_band, top_band;  // thicknesses
   ExponentialFit top_band_fit;      // top localisation: v_plug - v_x = A exp(z / l)
+  ZoneLimit top_band_fit_top;       // upper edge of the band's fitted bins (the wall's lie above)
 };
 
 ShearCellZones detect_shear_cell_zones(const ShearCellProfileView& p, const ShearCellRules& rules = {});

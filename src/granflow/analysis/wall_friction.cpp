@@ -53,8 +53,8 @@ bool psi_determined(double mu_pw, const MuDagger& dagger) {
 PsiProfile rescaled_friction(std::span<const double> mu_x, std::span<const double> mu_x_err, double mu_pw,
                              const MuDagger& dagger) {
   PsiProfile out;
-  // Without mu_dagger, or with mu_pw = mu_dagger (frictionless walls, D = 0), Psi is
-  // undetermined: NaN in every bin, which psi_z.csv writes as nan and the summary says.
+  // Without mu_dagger, or with D = mu_pw - mu_dagger within 3 sigma of 0 (frictionless
+  // walls: D = 0), Psi is undetermined: NaN in every bin, which psi_z.csv writes as nan and the summary says.
   if (!psi_determined(mu_pw, dagger)) {
     out.psi.assign(mu_x.size(), std::nan(""));
     out.psi_err.assign(mu_x.size(), std::nan(""));

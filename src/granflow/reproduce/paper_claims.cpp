@@ -562,7 +562,7 @@ Claim shear_creep_length(const std::vector<RunResults>& all) {
 
 Claim shear_temperature_peak(const std::vector<RunResults>& all) {
   Claim c = claim("shear cell", "T peaks a few layers above the moving bottom and plateaus in the creep zone",
-                  "bottom-localised runs: the largest T lies 0.5–8⟨d⟩ above the bottom of zone E, and over zone F "
+                  "bottom-localised runs: the largest T lies 0.5–8⟨d⟩ above the moving bottom (the profile's lower edge), and over zone F "
                   "T varies by less than a factor 2");
   std::vector<bool> pass;
   for (const RunResults* r : select(all, "shear_cell", [](const RunResults& x) { return regime_of(x) == "bottom_localised"; })) {
@@ -575,7 +575,10 @@ Claim shear_temperature_peak(const std::vector<RunResults>& all) {
       if (r->z.t[i] > r->z.t[peak]) peak = i;
       if (r->z.z[i] >= f->first && r->z.z[i] <= f->second) t_lo = std::min(t_lo, r->z.t[i]), t_hi = std::max(t_hi, r->z.t[i]);
     }
-    const double height = r->z.z[peak] - e->first;
+    // Measured from the moving bottom (the profile's lower edge), the wall the paper's peak
+    // sits next to; E itself starts above the bins that move with the wall.
+    const Value bottom = summary_value(*r, {"zones", "bottom"});
+    const double height = r->z.z[peak] - (bottom.ok() ? bottom.v : e->first);
     add(c.measured, fmt::format("{}: peak {:.2g}⟨d⟩ above the bottom, T_max/T_min in F = {:.3g}", label(*r), height,
                                 t_hi / t_lo));
     pass.push_back(height >= 0.5 && height <= 8 && t_hi < 2 * t_lo);
