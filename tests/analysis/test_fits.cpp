@@ -140,6 +140,12 @@ TEST(ZoneKappa, UndeterminedLimitsOrTooFewBinsGiveNoFit) {
   EXPECT_FALSE(fit_zone_kappa(p, 0.0, std::nan("")).fit.ok());
   EXPECT_FALSE(fit_zone_kappa(p, 0.0, 2.0).fit.ok());  // two bins, z = 0.5 and 1.5
   EXPECT_TRUE(fit_zone_kappa(p, 0.0, 3.0).fit.ok());   // three
+  // The zones' c scales the kappa error as it scales the zone fits' (variance x c): bins of
+  // 1 <d> take c = 1 from their width, and c = 4 given by the zones doubles the error.
+  const double err1 = whole.fit.exponent_err();
+  EXPECT_DOUBLE_EQ(fit_zone_kappa(p, 0.0, 10.0, 1.0).fit.exponent_err(), err1);
+  EXPECT_NEAR(fit_zone_kappa(p, 0.0, 10.0, 4.0).fit.exponent_err(), 2.0 * err1, 1e-12 * err1);
+  EXPECT_DOUBLE_EQ(fit_zone_kappa(p, 0.0, 10.0, 4.0).fit.exponent(), whole.fit.exponent());
 }
 
 }  // namespace

@@ -26,8 +26,8 @@ fs::path measure_file(const fs::path& dir) {
 json analyze_chute(const ProfileZ& p, json& kappa) {
   const ChuteZoneRules rules;
   const ChuteZones z = detect_chute_zones({p.z, p.phi, p.vx, p.vx_err}, rules);
-  if (z.flow_found) kappa["flow"] = to_json(fit_zone_kappa(p, z.b_bottom.value, z.a_bottom.value));
-  if (z.creep_found) kappa["creep"] = to_json(fit_zone_kappa(p, z.d_bottom.value, z.d_top.value));
+  if (z.flow_found) kappa["flow"] = to_json(fit_zone_kappa(p, z.b_bottom.value, z.a_bottom.value, z.bin_correlation));
+  if (z.creep_found) kappa["creep"] = to_json(fit_zone_kappa(p, z.d_bottom.value, z.d_top.value, z.bin_correlation));
   return to_json(z, rules);
 }
 
@@ -35,14 +35,14 @@ json analyze_shear_cell(const ProfileZ& p, json& kappa) {
   const ShearCellRules rules;
   const ShearCellZones z = detect_shear_cell_zones({p.z, p.vx, p.vx_err}, rules);
   if (z.regime == ShearRegime::bottom_localised) {
-    kappa["shear_band"] = to_json(fit_zone_kappa(p, z.e_bottom.value, z.ef_break.value));
-    kappa["creep"] = to_json(fit_zone_kappa(p, z.ef_break.value, z.top.value));
+    kappa["shear_band"] = to_json(fit_zone_kappa(p, z.e_bottom.value, z.ef_break.value, z.bin_correlation));
+    kappa["creep"] = to_json(fit_zone_kappa(p, z.ef_break.value, z.top.value, z.bin_correlation));
   } else if (z.regime != ShearRegime::undetermined) {
     // Top localisation: kappa on the band's fitted bins, below those moving with the top wall.
     const double band_top = std::isfinite(z.top_band_fit_top.value) ? z.top_band_fit_top.value : z.top.value;
-    kappa["top_band"] = to_json(fit_zone_kappa(p, z.plug_top.value, band_top));
+    kappa["top_band"] = to_json(fit_zone_kappa(p, z.plug_top.value, band_top, z.bin_correlation));
     if (z.regime == ShearRegime::central_plug)
-      kappa["bottom_band"] = to_json(fit_zone_kappa(p, z.bottom.value, z.plug_bottom.value));
+      kappa["bottom_band"] = to_json(fit_zone_kappa(p, z.bottom.value, z.plug_bottom.value, z.bin_correlation));
   }
   return to_json(z, rules);
 }

@@ -45,7 +45,7 @@ void find_flow_zone(const ChuteProfileView& p, const ChuteZoneRules& r, std::siz
   const GrowthRule g{r.k_sigma, r.max_fail, true, true};
   const GrownRegion reg = grow_linear_region(p.z.first(end), p.vx.first(end), p.vx_err.first(end), tol, s,
                                              s + r.seed_bins - 1, g);
-  const LinearFit fit = with_correlated_bins(reg.fit, correlation_factor(r.bin_correlation, h));
+  const LinearFit fit = with_correlated_bins(reg.fit, out.bin_correlation);
   if (!fit.ok() || !(fit.slope > 0.0)) return;
   const ZoneLimit a_bottom{p.z[reg.hi] + 0.5 * h, 0.5 * h};
   const ZoneLimit b_bottom{fit.root(), fit.root_err()};
@@ -87,7 +87,7 @@ void find_creep_zone(const ChuteProfileView& p, const ChuteZoneRules& r, std::si
   }
   const GrowthRule g{r.k_sigma, r.max_fail, true, true};
   const GrownRegion reg = grow_linear_region(z, lnv, sl, tol, 0, r.seed_bins - 1, g);
-  const ExponentialFit fit{with_correlated_bins(reg.fit, correlation_factor(r.bin_correlation, h))};
+  const ExponentialFit fit{with_correlated_bins(reg.fit, out.bin_correlation)};
   if (!(fit.ok() && fit.length() > 0.0)) return;  // no creep zone: its limits stay undetermined
   out.creep_fit = fit;
   out.d_bottom = {z[reg.lo] - 0.5 * h, 0.5 * h};
@@ -103,6 +103,7 @@ ChuteZones detect_chute_zones(const ChuteProfileView& p, const ChuteZoneRules& r
   if (n < 2) return out;
   out.bin_width = median_spacing(p.z);
   const double h = out.bin_width;
+  out.bin_correlation = correlation_factor(rules.bin_correlation, h);
   std::optional<std::size_t> top;  // rule 1; no bin with grains: no surface
   for (std::size_t i = 0; i < n; ++i)
     if (p.phi[i] >= rules.phi_empty) top = i;

@@ -23,8 +23,8 @@
 //  6. D: the bins below z0 with v_x > min_signal sigma_v, kept to their unbroken run that
 //     reaches up towards z0 (deep creep at its noise floor passes the signal test in single
 //     bins by chance; such bins below a gap are upward noise, which would bias the length
-//     long). The seed is the lowest seed_bins of that run; the exponential (a line through ln v_x) is grown the same way
-//     with tolerance ln_tol on ln v_x. D spans the accepted bins' outer edges; its
+//     long). The seed is the lowest seed_bins of that run; the exponential (a line through
+//     ln v_x) is grown the same way with tolerance ln_tol on ln v_x. D spans the accepted bins' outer edges; its
 //     characteristic length l (v_x = A exp(z / l)) and error come from the fit.
 //  7. C: from the top of D to z0 (thickness clamped at 0 when they overlap).
 #include <cstddef>
@@ -56,6 +56,7 @@ struct ChuteProfileView {
 
 struct ChuteZones {
   double bin_width = std::numeric_limits<double>::quiet_NaN();  // NaN (null) with fewer than 2 bins
+  double bin_correlation = std::numeric_limits<double>::quiet_NaN();  // c the fits' errors carry (bin_correlation.hpp)
   bool flow_found = false;
   bool creep_found = false;
   ZoneLimit surface;   // top of A

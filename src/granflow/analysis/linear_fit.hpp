@@ -1,7 +1,8 @@
 #pragma once
 // Weighted least-squares straight line y = a + b x with the parameter covariance from the
 // data errors (not rescaled by the scatter here: chi2/dof says whether the errors and the
-// model are consistent; the zone fits rescale it, bin_correlation.hpp). Every fit of the analysis (exponential, power law, zones) reduces to it.
+// model are consistent; the zone fits rescale it, bin_correlation.hpp). Every fit of the
+// analysis (exponential, power law, zones) reduces to it.
 #include <cstddef>
 #include <span>
 

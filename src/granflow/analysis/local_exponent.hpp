@@ -3,8 +3,9 @@
 // difference of noisy logarithms is useless, so the derivative at bin i is the slope of the
 // power-law fit (power_law_fit.hpp) over the bins i - w .. i + w (a centred window of
 // 2w + 1 bins, w = half_window): a least-squares finite difference whose error comes from
-// the data errors, scaled for the bins' correlation (bin_correlation.hpp). Where |gamma| barely changes over the window (a linear velocity
-// profile) the slope is ill-conditioned and its error says so.
+// the data errors, scaled for the bins' correlation (bin_correlation.hpp). Where |gamma|
+// barely changes over the window (a linear velocity profile) the slope is ill-conditioned
+// and its error says so.
 #include <cstddef>
 #include <span>
 #include <vector>

@@ -142,7 +142,7 @@ void two_exponentials(const ShearCellProfileView& p, std::span<const double> u, 
   const BreakScan scan = scan_breaks(z, v, s, r.min_segment);
   const std::size_t j = scan.best;
   if (j == 0) return;
-  const double c = correlation_factor(r.bin_correlation, out.bin_width);
+  const double c = out.bin_correlation;
   const ExponentialFit e_fit = fit_band(std::span(z).first(j), std::span(v).first(j), std::span(s).first(j), c);
   const ExponentialFit f_fit = fit_band(std::span(z).subspan(j), std::span(v).subspan(j), std::span(s).subspan(j), c);
   // The scan always finds a least chi2; it is a break only if the two slopes differ.
@@ -187,7 +187,7 @@ void top_band(const ShearCellProfileView& p, std::span<const double> u, const Sh
   }
   const std::vector<std::size_t> idx = significant_positive(deficit, s, r.min_signal);
   if (idx.size() >= r.min_segment)
-    out.top_band_fit = fit_band(gather(z, idx), gather(deficit, idx), gather(s, idx), correlation_factor(r.bin_correlation, h));
+    out.top_band_fit = fit_band(gather(z, idx), gather(deficit, idx), gather(s, idx), out.bin_correlation);
 }
 
 void central(const ShearCellProfileView& p, Run run, ShearCellZones& out) {
@@ -207,6 +207,7 @@ ShearCellZones detect_shear_cell_zones(const ShearCellProfileView& p, const Shea
   if (n < 2 * rules.min_segment || p.vx.front() == p.vx.back()) return out;
   out.bin_width = median_spacing(p.z);
   const double h = out.bin_width;
+  out.bin_correlation = correlation_factor(rules.bin_correlation, h);
   out.bottom = {p.z.front() - 0.5 * h, 0.0};
   out.top = {p.z.back() + 0.5 * h, 0.0};
   const std::vector<double> u = normalised(p.vx);

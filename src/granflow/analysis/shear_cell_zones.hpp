@@ -13,16 +13,18 @@
 //     Within regime_margin of mid-height neither wall holds the shear: undetermined.
 //  3. Bottom localisation: E (shear band) and F (creep) are two exponentials of ln v_x on
 //     the bins with v_x > min_signal sigma above the moving wall (the lowest bins with
-//     u > 1 - plug_eps move with it and are skipped; E's thickness starts above them). Every break j (each side >= min_segment bins)
-//     is tried with independent line fits on both sides; the break minimises the total
+//     u > 1 - plug_eps move with it and are skipped; E's thickness starts above them).
+//     Every break j (each side >= min_segment bins) is tried with independent line fits on
+//     both sides; the break minimises the total
 //     chi2. It lies midway between the last E bin and the first F bin; its error is half
 //     the z-range of breaks with chi2(j) - chi2_min <= max(1, chi2_min/dof) (the Delta
 //     chi2 = 1 interval, scaled by the fit quality as the PDG scale factor does and by the
 //     bins' correlation c of bin_correlation.hpp; dof = n - 5: two lines and the break), and
-//     at least h/2. The least chi2 is a break only if the two
-//     slopes differ by more than break_sigmas standard errors (every fit's errors here are
-//     scaled by sqrt(c max(1, chi2/dof)), bin_correlation.hpp); a single exponential has no E/F limit, and E, F stay
-//     undetermined. Lengths l_E, l_F (signed: negative, v falls with z) from the two fits.
+//     at least h/2. The least chi2 is a break only if the two slopes differ by more than
+//     break_sigmas standard errors (every fit's errors here are scaled by
+//     sqrt(c max(1, chi2/dof)), bin_correlation.hpp); a single exponential has no E/F
+//     limit, and E, F stay undetermined. Lengths l_E, l_F (signed: negative, v falls with
+//     z) from the two fits.
 //     E runs from the lower edge of its first fitted bin (above the skipped wall bins).
 //  4. Top localisation: the plug is the flat run (as in 1) from the lowest bin; the band
 //     is above it. The plug speed is the weighted mean of v_x over the middle half of the
@@ -62,6 +64,7 @@ struct ShearCellProfileView {
 struct ShearCellZones {
   ShearRegime regime = ShearRegime::undetermined;
   double bin_width = std::numeric_limits<double>::quiet_NaN();  // NaN (null) with too few bins
+  double bin_correlation = std::numeric_limits<double>::quiet_NaN();  // c the fits' errors carry (bin_correlation.hpp)
   double z_half = std::numeric_limits<double>::quiet_NaN();     // where u = 1/2
   ZoneLimit bottom, top;  // edges of the profile (outer edges of the end bins)
   // Bottom localisation.

@@ -1,7 +1,5 @@
 #include "granflow/analysis/summary_json.hpp"
 
-#include "granflow/analysis/bin_correlation.hpp"
-
 namespace granflow {
 
 using nlohmann::json;
@@ -61,7 +59,7 @@ json to_json(const ChuteZones& z, const ChuteZoneRules& r) {
   j["rules"] = {{"phi_empty", r.phi_empty}, {"phi_gas", r.phi_gas},   {"seed_bins", r.seed_bins},
                 {"k_sigma", r.k_sigma},     {"max_fail", r.max_fail}, {"lin_tol", r.lin_tol},
                 {"ln_tol", r.ln_tol},       {"min_signal", r.min_signal}, {"a_reach", r.a_reach},
-                {"bin_correlation", correlation_factor(r.bin_correlation, z.bin_width)}};
+                {"bin_correlation", z.bin_correlation}};
   return j;
 }
 
@@ -83,7 +81,7 @@ json to_json(const ShearCellZones& z, const ShearCellRules& r) {
   j["rules"] = {{"plug_eps", r.plug_eps},       {"wall_eps", r.wall_eps},       {"plug_min_bins", r.plug_min_bins},
                 {"plug_min_fraction", r.plug_min_fraction}, {"min_segment", r.min_segment}, {"min_signal", r.min_signal},
                 {"break_sigmas", r.break_sigmas}, {"regime_margin", r.regime_margin},
-                {"bin_correlation", correlation_factor(r.bin_correlation, z.bin_width)}};
+                {"bin_correlation", z.bin_correlation}};
   return j;
 }
 

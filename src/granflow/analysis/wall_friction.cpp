@@ -54,7 +54,8 @@ PsiProfile rescaled_friction(std::span<const double> mu_x, std::span<const doubl
                              const MuDagger& dagger) {
   PsiProfile out;
   // Without mu_dagger, or with D = mu_pw - mu_dagger within 3 sigma of 0 (frictionless
-  // walls: D = 0), Psi is undetermined: NaN in every bin, which psi_z.csv writes as nan and the summary says.
+  // walls: D = 0), Psi is undetermined: NaN in every bin, which psi_z.csv writes as nan
+  // and the summary says.
   if (!psi_determined(mu_pw, dagger)) {
     out.psi.assign(mu_x.size(), std::nan(""));
     out.psi_err.assign(mu_x.size(), std::nan(""));

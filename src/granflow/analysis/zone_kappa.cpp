@@ -8,7 +8,7 @@
 
 namespace granflow {
 
-ZoneKappa fit_zone_kappa(const ProfileZ& p, double z_lo, double z_hi, double min_signal) {
+ZoneKappa fit_zone_kappa(const ProfileZ& p, double z_lo, double z_hi, double bin_correlation, double min_signal) {
   // An undetermined limit (NaN) would filter no bin: the zone, and its fit, are undetermined.
   if (!(std::isfinite(z_lo) && std::isfinite(z_hi) && z_lo < z_hi)) return {z_lo, z_hi, {}};
   std::vector<double> g, ge, t, te;
@@ -24,7 +24,7 @@ ZoneKappa fit_zone_kappa(const ProfileZ& p, double z_lo, double z_hi, double min
   // of kappa_z.csv asks as much).
   if (g.size() < kMinZoneKappaBins) return {z_lo, z_hi, {}};
   PowerLawFit fit = fit_power_law(g, ge, t, te);
-  fit.line = with_correlated_bins(fit.line, correlated_bins(median_spacing(p.z)));
+  fit.line = with_correlated_bins(fit.line, correlation_factor(bin_correlation, median_spacing(p.z)));
   return {z_lo, z_hi, fit};
 }
 

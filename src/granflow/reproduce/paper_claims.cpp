@@ -562,8 +562,8 @@ Claim shear_creep_length(const std::vector<RunResults>& all) {
 
 Claim shear_temperature_peak(const std::vector<RunResults>& all) {
   Claim c = claim("shear cell", "T peaks a few layers above the moving bottom and plateaus in the creep zone",
-                  "bottom-localised runs: the largest T lies 0.5–8⟨d⟩ above the moving bottom (the profile's lower edge), and over zone F "
-                  "T varies by less than a factor 2");
+                  "bottom-localised runs: the largest T lies 0.5–8⟨d⟩ above the moving bottom (the profile's lower "
+                  "edge), and over zone F T varies by less than a factor 2");
   std::vector<bool> pass;
   for (const RunResults* r : select(all, "shear_cell", [](const RunResults& x) { return regime_of(x) == "bottom_localised"; })) {
     const auto e = zone_span(*r, "E");
