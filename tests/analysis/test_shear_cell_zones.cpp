@@ -128,6 +128,46 @@ TEST(ShearCellZones, TheTopWallsBinsAreNotPartOfTheTopBand) {
   EXPECT_LT(std::abs(z.top_band_fit.length() - 2.0), 0.2) << z.top_band_fit.length() << " +- " << z.top_band_fit.length_err();
 }
 
+// F decays into the noise floor below the top wall (v = 3e-5 at z = 40 against a floor of
+// 1e-4): above the last signal bin, the bins that pass the 2 sigma test are the noise's
+// upward fluctuations, and F's fit must stop at the first gap, or they flatten it.
+TEST(ShearCellZones, TheCreepFitStopsAtTheNoiseFloor) {
+  const auto f = [](double z) { return z < 8.0 ? std::exp(-z / 2.0) : std::exp(-4.0) * std::exp(-(z - 8.0) / 5.0); };
+  std::vector<double> pulls;
+  double worst = 0.0;
+  for (unsigned seed = 1; seed <= 100; ++seed) {
+    const auto v = test::kernel_noisy(test::bin_centres(40.0, kH), kH, f, 0.01, 1e-4, seed);
+    const ShearCellZones z = detect_shear_cell_zones({v.x, v.y, v.sigma});
+    ASSERT_EQ(z.regime, ShearRegime::bottom_localised);
+    ASSERT_TRUE(z.f_fit.ok()) << "seed " << seed;
+    pulls.push_back((z.f_fit.length() + 5.0) / z.f_fit.length_err());
+    worst = std::max(worst, std::abs(z.f_fit.length() + 5.0));
+  }
+  // Pull mean -0.85 when the fit took every signal bin, -0.41 now (spread 0.93, 1.00); the
+  // rest is the 2 sigma test's selection at the run's end.
+  const auto [m, sd] = test::mean_std(pulls);
+  EXPECT_LT(std::abs(m), 0.5) << "pull mean " << m << " sd " << sd << " worst " << worst;
+  EXPECT_LT(sd, 1.3) << "pull mean " << m << " sd " << sd << " worst " << worst;
+}
+
+// A noisy plug (3 %): its flatness test ends it early, and the bins between its end and the
+// band are plug bins whose deficit is noise. The band's fit carries on from the top wall
+// down to the first bin without a deficit, and leaves them out.
+TEST(ShearCellZones, TheTopBandFitStopsAtThePlugsNoise) {
+  const auto f = [](double z) { return z < 30.0 ? 1.0 : std::max(0.0, 1.0 - 0.01 * std::exp((z - 30.0) / 2.0)); };
+  std::vector<double> pulls;
+  for (unsigned seed = 1; seed <= 100; ++seed) {
+    const auto v = test::kernel_noisy(test::bin_centres(42.0, kH), kH, f, 0.03, 1e-3, seed);
+    const ShearCellZones z = detect_shear_cell_zones({v.x, v.y, v.sigma});
+    if (z.regime != ShearRegime::top_localised || !z.top_band_fit.ok()) continue;
+    pulls.push_back((z.top_band_fit.length() - 2.0) / z.top_band_fit.length_err());
+  }
+  ASSERT_GE(pulls.size(), 90u);
+  const auto [m, sd] = test::mean_std(pulls);
+  // Pull mean 1.16 when the fit took every bin with a deficit, 0.42 now (spread 1.34).
+  EXPECT_LT(std::abs(m), 0.7) << "pull mean " << m << " sd " << sd << " n " << pulls.size();
+}
+
 // Bands at both walls around a plug at V/2.
 TEST(ShearCellZones, CentralPlug) {
   const auto f = [](double z) { return 0.5 + 0.5 * std::exp(-z / 2.0) - 0.5 * std::exp((z - 40.0) / 1.5); };

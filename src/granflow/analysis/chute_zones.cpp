@@ -70,15 +70,12 @@ void find_creep_zone(const ChuteProfileView& p, const ChuteZoneRules& r, std::si
   std::vector<std::size_t> idx;
   for (std::size_t i : significant_positive(p.vx.first(end), p.vx_err.first(end), r.min_signal))
     if (p.z[i] < out.b_bottom.value) idx.push_back(i);
-  if (idx.size() < std::max<std::size_t>(r.seed_bins, 3)) return;
   // The creep carries on from the buffer zone down: the fit keeps to the unbroken run of
   // signal bins that reaches up to z0. Below a bin without signal, the bins that pass the
   // test are the noise's upward fluctuations, and would flatten the fitted exponential (a
   // creep length biased long).
-  std::size_t run_begin = idx.size() - 1;
-  while (run_begin > 0 && idx[run_begin - 1] + 1 == idx[run_begin]) --run_begin;
-  if (idx.size() - run_begin < std::max<std::size_t>(r.seed_bins, 3)) return;
-  idx.erase(idx.begin(), idx.begin() + static_cast<std::ptrdiff_t>(run_begin));
+  idx = last_unbroken_run(std::move(idx));
+  if (idx.size() < std::max<std::size_t>(r.seed_bins, 3)) return;
   const std::vector<double> z = gather(p.z, idx), v = gather(p.vx, idx), s = gather(p.vx_err, idx);
   std::vector<double> lnv(idx.size()), sl(idx.size()), tol(idx.size(), r.ln_tol);
   for (std::size_t k = 0; k < idx.size(); ++k) {

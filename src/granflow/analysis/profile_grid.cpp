@@ -30,4 +30,18 @@ std::vector<std::size_t> significant_positive(std::span<const double> v, std::sp
   return out;
 }
 
+std::vector<std::size_t> first_unbroken_run(std::vector<std::size_t> idx) {
+  std::size_t end = idx.empty() ? 0 : 1;
+  while (end < idx.size() && idx[end - 1] + 1 == idx[end]) ++end;
+  idx.resize(end);
+  return idx;
+}
+
+std::vector<std::size_t> last_unbroken_run(std::vector<std::size_t> idx) {
+  std::size_t begin = idx.empty() ? 0 : idx.size() - 1;
+  while (begin > 0 && idx[begin - 1] + 1 == idx[begin]) --begin;
+  idx.erase(idx.begin(), idx.begin() + static_cast<std::ptrdiff_t>(begin));
+  return idx;
+}
+
 }  // namespace granflow

@@ -17,4 +17,10 @@ std::vector<double> gather(std::span<const double> v, std::span<const std::size_
 std::vector<std::size_t> significant_positive(std::span<const double> v, std::span<const double> sigma,
                                               double min_signal);
 
+// The first (last) unbroken run of consecutive indices in the ascending idx: the signal
+// that carries on from a wall. Past a bin without signal, the bins that pass
+// significant_positive are the noise's upward fluctuations.
+std::vector<std::size_t> first_unbroken_run(std::vector<std::size_t> idx);
+std::vector<std::size_t> last_unbroken_run(std::vector<std::size_t> idx);
+
 }  // namespace granflow

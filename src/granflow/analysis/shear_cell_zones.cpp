@@ -137,6 +137,9 @@ void two_exponentials(const ShearCellProfileView& p, std::span<const double> u, 
   std::vector<std::size_t> idx;
   for (std::size_t i : significant_positive(p.vx, p.vx_err, r.min_signal))
     if (i >= first) idx.push_back(i);
+  // E and F carry on from the moving wall up to the first bin without signal; above it the
+  // bins that pass are noise, and would flatten F (l_F biased long).
+  idx = first_unbroken_run(std::move(idx));
   if (idx.size() < 2 * r.min_segment) return;
   const std::vector<double> z = gather(p.z, idx), v = gather(p.vx, idx), s = gather(p.vx_err, idx);
   const BreakScan scan = scan_breaks(z, v, s, r.min_segment);
@@ -185,7 +188,8 @@ void top_band(const ShearCellProfileView& p, std::span<const double> u, const Sh
     deficit.push_back(out.plug_velocity.value - p.vx[i]);
     s.push_back(std::hypot(p.vx_err[i], out.plug_velocity.err));
   }
-  const std::vector<std::size_t> idx = significant_positive(deficit, s, r.min_signal);
+  // The band carries on from the top wall down to the first bin without a deficit.
+  const std::vector<std::size_t> idx = last_unbroken_run(significant_positive(deficit, s, r.min_signal));
   if (idx.size() >= r.min_segment)
     out.top_band_fit = fit_band(gather(z, idx), gather(deficit, idx), gather(s, idx), out.bin_correlation);
 }

@@ -13,7 +13,8 @@
 //     Within regime_margin of mid-height neither wall holds the shear: undetermined.
 //  3. Bottom localisation: E (shear band) and F (creep) are two exponentials of ln v_x on
 //     the bins with v_x > min_signal sigma above the moving wall (the lowest bins with
-//     u > 1 - plug_eps move with it and are skipped; E's thickness starts above them).
+//     u > 1 - plug_eps move with it and are skipped; E's thickness starts above them), up
+//     to the first bin without signal (above it, the bins that pass are noise).
 //     Every break j (each side >= min_segment bins) is tried with independent line fits on
 //     both sides; the break minimises the total
 //     chi2. It lies midway between the last E bin and the first F bin; its error is half
@@ -31,7 +32,8 @@
 //     plug (its edges lean towards the bands). The band's length is the exponential fit of
 //     v_plug - v_x (the deficit relative to the plug, growing towards the top wall), on
 //     the band's bins below those moving with the top wall (u < plug_eps: the deficit
-//     saturates at v_plug there).
+//     saturates at v_plug there), down to the first bin without a deficit > min_signal
+//     sigma.
 #include <cstddef>
 #include <limits>
 #include <span>
