@@ -184,5 +184,20 @@ TEST(PaperClaims, ShearCreepLengthBySize) {
   EXPECT_EQ(find(evaluate_paper_claims({s}), "Creep lengths of a few tens").verdict, Verdict::disagree);
 }
 
+// A bottom-localised cell whose analysis found no E/F limit counts against every claim
+// about E and F (it was skipped by the T-peak and sidewall claims while it failed the
+// creep-length and kappa ones); a top-localised cell is not what those claims are about.
+TEST(PaperClaims, ABottomLocalisedCellWithoutAnEFLimitCountsAgainst) {
+  for (const char* statement : {"T peaks a few layers", "Sidewalls are a heat source", "Creep lengths of a few tens",
+                                "κ reaches only"}) {
+    const Claim c = find(evaluate_paper_claims({shear_run("bottom_localised")}), statement);
+    EXPECT_EQ(c.verdict, Verdict::disagree) << statement;
+    EXPECT_EQ(find(evaluate_paper_claims({shear_run("top_localised")}), statement).verdict, Verdict::not_measured)
+        << statement;
+  }
+  EXPECT_EQ(find(evaluate_paper_claims({shear_run("bottom_localised")}), "T peaks a few layers").measured,
+            "M̃=2, μ_pw=0.5: no E/F limit");
+}
+
 }  // namespace
 }  // namespace granflow

@@ -420,6 +420,13 @@ Claim chute_psi(const std::vector<RunResults>& all) {
   return c;
 }
 
+std::string regime_of(const RunResults& r) {
+  const auto& z = r.summary.contains("zones") ? r.summary["zones"] : nlohmann::json();
+  return z.is_object() && z.contains("regime") && z["regime"].is_string() ? z["regime"].get<std::string>() : "";
+}
+
+bool bottom_localised(const RunResults& r) { return r.geometry == "shear_cell" && regime_of(r) == "bottom_localised"; }
+
 // Mean T(y,z)/<T(z)> of the (y, z) bins nearest a sidewall, over z in [lo, hi].
 Value wall_temperature_ratio(const RunResults& r, double lo, double hi) {
   const ProfileYZ& p = r.yz;
@@ -439,15 +446,25 @@ Value wall_temperature_ratio(const RunResults& r, double lo, double hi) {
 
 Claim sidewall_heat(const std::vector<RunResults>& all) {
   Claim c = claim("both", "Sidewalls are a heat source in the flowing / shear zone and a sink in the creep zone",
-                  "runs with μ_pw > 0 and both zones found: T(y,z)/⟨T(z)⟩ in the bins next to the sidewalls is > 1 "
-                  "in the flow zone (B; shear cell E) and < 1 in the creep zone (D; shear cell F)");
+                  "runs with μ_pw > 0 and both zones found (a bottom-localised shear cell without them counts "
+                  "against): T(y,z)/⟨T(z)⟩ in the bins next to the sidewalls is > 1 in the flow zone (B; shear cell "
+                  "E) and < 1 in the creep zone (D; shear cell F)");
   std::vector<bool> pass;
   for (const RunResults& r : all) {
     if (r.mu_pw <= 0 || r.unsteady) continue;  // a claim about steady flows (see select())
     const bool chute = r.geometry == "chute";
     const auto flow = zone_span(r, chute ? "B" : "E");
     const auto creep = zone_span(r, chute ? "D" : "F");
-    if (!flow || !creep) continue;
+    if (!flow || !creep) {
+      // A chute without both zones flows over its whole height, and a shear cell that is not
+      // bottom-localised has no E and F: the claim is not about them. A bottom-localised cell
+      // without an E/F limit counts against it, as in the creep-length and kappa claims.
+      if (!chute && bottom_localised(r)) {
+        add(c.measured, label(r) + ": no E/F limit");
+        pass.push_back(false);
+      }
+      continue;
+    }
     const Value hot = wall_temperature_ratio(r, flow->first, flow->second);
     const Value cold = wall_temperature_ratio(r, creep->first, creep->second);
     add(c.measured, fmt::format("{}: flow zone {}, creep zone {}", label(r), show(hot), show(cold)));
@@ -455,11 +472,6 @@ Claim sidewall_heat(const std::vector<RunResults>& all) {
   }
   decide(c, pass);
   return c;
-}
-
-std::string regime_of(const RunResults& r) {
-  const auto& z = r.summary.contains("zones") ? r.summary["zones"] : nlohmann::json();
-  return z.is_object() && z.contains("regime") && z["regime"].is_string() ? z["regime"].get<std::string>() : "";
 }
 
 Claim shear_regime(const std::vector<RunResults>& all, const char* statement, const char* rule, const char* regime,
@@ -538,9 +550,7 @@ Claim shear_creep_length(const std::vector<RunResults>& all) {
                   "bottom-localised runs: the F-zone length |ℓ_F| ≥ 5⟨d⟩ and, at one M̃, |ℓ_F| does not rise with "
                   "μ_pw (no step up beyond 2σ)");
   std::vector<bool> pass;
-  for (const auto& [m, group] : group_by(select(all, "shear_cell", [](const RunResults& r) {
-                                           return regime_of(r) == "bottom_localised";
-                                         }),
+  for (const auto& [m, group] : group_by(select(all, "shear_cell", bottom_localised),
                                          &RunResults::mass_tilde, &RunResults::mu_pw)) {
     std::vector<Value> lengths;
     for (const RunResults* r : group) {
@@ -563,12 +573,16 @@ Claim shear_creep_length(const std::vector<RunResults>& all) {
 Claim shear_temperature_peak(const std::vector<RunResults>& all) {
   Claim c = claim("shear cell", "T peaks a few layers above the moving bottom and plateaus in the creep zone",
                   "bottom-localised runs: the largest T lies 0.5–8⟨d⟩ above the moving bottom (the profile's lower "
-                  "edge), and over zone F T varies by less than a factor 2");
+                  "edge), and over zone F T varies by less than a factor 2 (no E/F limit: against)");
   std::vector<bool> pass;
-  for (const RunResults* r : select(all, "shear_cell", [](const RunResults& x) { return regime_of(x) == "bottom_localised"; })) {
+  for (const RunResults* r : select(all, "shear_cell", bottom_localised)) {
     const auto e = zone_span(*r, "E");
     const auto f = zone_span(*r, "F");
-    if (!e || !f) continue;
+    if (!e || !f) {  // no plateau in F to check: against the claim, as for l_F and kappa_E
+      add(c.measured, label(*r) + ": no E/F limit");
+      pass.push_back(false);
+      continue;
+    }
     std::size_t peak = 0;
     double t_lo = INFINITY, t_hi = 0;
     for (std::size_t i = 0; i < r->z.z.size(); ++i) {
@@ -591,7 +605,7 @@ Claim shear_kappa(const std::vector<RunResults>& all) {
   Claim c = claim("shear cell", "κ reaches only ≈ 5/4 in the shear zone",
                   "bottom-localised runs: the shear-band fit has |κ − 1.25| ≤ max(0.3, 2σ)");
   std::vector<bool> pass;
-  for (const RunResults* r : select(all, "shear_cell", [](const RunResults& x) { return regime_of(x) == "bottom_localised"; })) {
+  for (const RunResults* r : select(all, "shear_cell", bottom_localised)) {
     const Value k = summary_value(*r, {"kappa", "shear_band", "kappa"});
     add(c.measured, fmt::format("{}: κ_E = {}", label(*r), show(k)));
     pass.push_back(k.ok() && std::abs(k.v - 1.25) <= std::max(0.3, 2 * (std::isfinite(k.err) ? k.err : 0)));
