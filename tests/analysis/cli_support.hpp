@@ -3,10 +3,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
+
+#include "../support/read_text.hpp"
 
 namespace granflow::test {
 
@@ -19,14 +20,6 @@ inline fs::path fixture_copy(const std::string& fixture, const std::string& tag)
   fs::create_directories(dst.parent_path());
   fs::copy(fs::path(GRANFLOW_TEST_DATA_DIR) / fixture, dst, fs::copy_options::recursive);
   return dst;
-}
-
-// The whole of a text file ("" when it cannot be read).
-inline std::string read_text(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 // Replaces the first occurrence of `from` in `file` by `to` (a fixture's value changed).

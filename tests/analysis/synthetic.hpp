@@ -33,15 +33,16 @@ inline Noisy noisy(const std::vector<double>& x, const std::function<double(doub
 // (bin_correlation.hpp): white noise on a grid 16 times finer, smoothed per bin by the slab
 // profile of a grain of diameter 1, A(s) = 1 - (2s)^2 for |s| < 1/2 around the bin centre.
 inline std::vector<double> kernel_noise(std::size_t bins, double h, std::mt19937_64& rng) {
+  constexpr long per_bin = 16;  // fine grid points per bin
   std::normal_distribution<double> n01(0.0, 1.0);
-  const double step = h / 16.0;
+  const double step = h / static_cast<double>(per_bin);
   const auto reach = static_cast<long>(std::ceil(0.5 / step));
-  const auto fine = static_cast<long>(bins) * 16 + 2 * reach;
+  const auto fine = static_cast<long>(bins) * per_bin + 2 * reach;
   std::vector<double> xi(static_cast<std::size_t>(fine));
   for (double& v : xi) v = n01(rng);
   std::vector<double> out(bins);
   for (std::size_t i = 0; i < bins; ++i) {
-    const long centre = reach + static_cast<long>(i) * 16 + 8;
+    const long centre = reach + static_cast<long>(i) * per_bin + per_bin / 2;
     double sum = 0.0, norm = 0.0;
     for (long k = -reach; k <= reach; ++k) {
       const double s = static_cast<double>(k) * step;

@@ -9,18 +9,12 @@
 #include <sstream>
 
 #include "granflow/core/append_log.hpp"
+#include "../support/read_text.hpp"
 
 namespace granflow {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string slurp(const fs::path& f) {
-  std::ifstream in(f, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 fs::path scratch(const char* name) {
   const fs::path d = fs::temp_directory_path() / "granflow_append_log" / name;
@@ -33,15 +27,15 @@ TEST(AppendLog, RowsReachTheFileAtFlush) {
   const fs::path d = scratch("flush");
   AppendLog log;
   log.start(d / "a.csv", "x,y\n");
-  EXPECT_EQ(slurp(d / "a.csv"), "x,y\n");
+  EXPECT_EQ(test::read_text(d / "a.csv"), "x,y\n");
   log.add("1,2\n");
   log.add("3,4\n");
   EXPECT_EQ(log.length(), 12u);  // the header and both rows, though not yet written
-  EXPECT_EQ(slurp(d / "a.csv"), "x,y\n");
+  EXPECT_EQ(test::read_text(d / "a.csv"), "x,y\n");
   log.flush();
-  EXPECT_EQ(slurp(d / "a.csv"), "x,y\n1,2\n3,4\n");
+  EXPECT_EQ(test::read_text(d / "a.csv"), "x,y\n1,2\n3,4\n");
   log.flush();  // nothing waiting: the file stays as it is
-  EXPECT_EQ(slurp(d / "a.csv"), "x,y\n1,2\n3,4\n");
+  EXPECT_EQ(test::read_text(d / "a.csv"), "x,y\n1,2\n3,4\n");
 }
 
 TEST(AppendLog, ResumeInPlaceCutsWhatFollowsTheCheckpoint) {
@@ -55,10 +49,10 @@ TEST(AppendLog, ResumeInPlaceCutsWhatFollowsTheCheckpoint) {
   std::ofstream(d / "a.csv", std::ios::app) << "3";  // a crash left a partial line
   AppendLog again;
   ASSERT_TRUE(again.resume(d / "a.csv", d / "a.csv", at_checkpoint, "x\n"));
-  EXPECT_EQ(slurp(d / "a.csv"), "x\n1\n");
+  EXPECT_EQ(test::read_text(d / "a.csv"), "x\n1\n");
   again.add("2\n");
   again.flush();
-  EXPECT_EQ(slurp(d / "a.csv"), "x\n1\n2\n");
+  EXPECT_EQ(test::read_text(d / "a.csv"), "x\n1\n2\n");
   EXPECT_EQ(again.length(), 6u);
 }
 
@@ -71,8 +65,8 @@ TEST(AppendLog, ResumeElsewhereCopiesThePrefix) {
   log.flush();
   AppendLog moved;
   ASSERT_TRUE(moved.resume(d / "new" / "a.csv", d / "a.csv", 4, "x\n"));
-  EXPECT_EQ(slurp(d / "new" / "a.csv"), "x\n1\n");
-  EXPECT_EQ(slurp(d / "a.csv"), "x\n1\n2\n");  // the source is left alone
+  EXPECT_EQ(test::read_text(d / "new" / "a.csv"), "x\n1\n");
+  EXPECT_EQ(test::read_text(d / "a.csv"), "x\n1\n2\n");  // the source is left alone
 }
 
 TEST(AppendLog, AShortSourceStartsANewLogThatSaysSo) {
@@ -80,7 +74,7 @@ TEST(AppendLog, AShortSourceStartsANewLogThatSaysSo) {
   std::ofstream(d / "a.csv") << "x\n1\n";
   AppendLog log;
   EXPECT_FALSE(log.resume(d / "b.csv", d / "a.csv", 100, "x\n"));
-  const std::string text = slurp(d / "b.csv");
+  const std::string text = test::read_text(d / "b.csv");
   EXPECT_EQ(text.rfind("# the rows before this restart are not here", 0), 0u) << text;
   EXPECT_NE(text.find("held 4 of the checkpoint's 100 bytes"), std::string::npos) << text;
   EXPECT_TRUE(text.ends_with("\nx\n")) << text;
@@ -88,7 +82,7 @@ TEST(AppendLog, AShortSourceStartsANewLogThatSaysSo) {
   EXPECT_TRUE(fs::exists(d / "c.csv"));
   // short in place: the only copy of the earlier rows is kept aside
   EXPECT_FALSE(log.resume(d / "a.csv", d / "a.csv", 100, "x\n"));
-  EXPECT_EQ(slurp(d / "a.csv.orphan"), "x\n1\n");
+  EXPECT_EQ(test::read_text(d / "a.csv.orphan"), "x\n1\n");
 }
 
 TEST(AppendLog, OpenStartsAFreshRunAndResumesARestartSayingWhenRowsAreMissing) {
@@ -104,7 +98,7 @@ TEST(AppendLog, OpenStartsAFreshRunAndResumesARestartSayingWhenRowsAreMissing) {
 
   AppendLog resumed;  // from the first row only, in the run's own directory
   resumed.open(run, "t.csv", run, 4, "h\n", said);
-  EXPECT_EQ(slurp(run / "t.csv"), "h\n1\n");
+  EXPECT_EQ(test::read_text(run / "t.csv"), "h\n1\n");
   EXPECT_EQ(said.str(), "");
 
   AppendLog elsewhere;  // a restart directory without the log
@@ -112,7 +106,7 @@ TEST(AppendLog, OpenStartsAFreshRunAndResumesARestartSayingWhenRowsAreMissing) {
   EXPECT_NE(said.str().find("t.csv: the checkpoint's t.csv is missing, short or has other columns"),
             std::string::npos)
       << said.str();
-  EXPECT_NE(slurp(other / "t.csv").find("h\n"), std::string::npos);
+  EXPECT_NE(test::read_text(other / "t.csv").find("h\n"), std::string::npos);
 }
 
 // A run that writes other columns than the checkpoint's log (a shadow solve switched on)
@@ -126,13 +120,13 @@ TEST(AppendLog, ResumeWithOtherColumnsStartsANewLog) {
   log.flush();
   AppendLog same;  // the same columns under another comment: continued
   ASSERT_TRUE(same.resume(to / "a.csv", from / "a.csv", log.length(), "# other words\nx,y\n"));
-  EXPECT_EQ(slurp(to / "a.csv"), "# rows\nx,y\n1,2\n");
+  EXPECT_EQ(test::read_text(to / "a.csv"), "# rows\nx,y\n1,2\n");
   AppendLog wider;
   EXPECT_FALSE(wider.resume(to / "a.csv", from / "a.csv", log.length(), "# rows\nx,y,z\n"));
-  const std::string text = slurp(to / "a.csv");
+  const std::string text = test::read_text(to / "a.csv");
   EXPECT_NE(text.find("has other columns"), std::string::npos) << text;
   EXPECT_EQ(text.substr(text.size() - 13), "# rows\nx,y,z\n") << text;
-  EXPECT_EQ(slurp(fs::path(to / "a.csv") += ".orphan"), "# rows\nx,y\n1,2\n") << "the old copy is kept";
+  EXPECT_EQ(test::read_text(fs::path(to / "a.csv") += ".orphan"), "# rows\nx,y\n1,2\n") << "the old copy is kept";
 }
 
 }  // namespace

@@ -24,6 +24,7 @@
 #include "granflow/scene/shear_cell.hpp"
 #include "granflow/solver/soft_sphere/step.hpp"
 #include "granflow/solver/soft_sphere/time_step.hpp"
+#include "../support/read_text.hpp"
 
 namespace granflow {
 namespace {
@@ -127,11 +128,6 @@ std::string history_difference(const World& a, const World& b) {
   for (std::size_t k = 0; k < ha.size(); ++k)
     if (ha[k].key != hb[k].key || !same_bits(ha[k].xi, hb[k].xi)) return "history record " + std::to_string(k);
   return "";
-}
-
-std::string read_bytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 void write_bytes(const fs::path& path, const std::string& bytes) {
@@ -327,7 +323,7 @@ TEST_F(CheckpointTest, TruncatedOrFlippedFilesAreRejected) {
   const World w = warmed_world();
   const fs::path good = dir_ / "good.gfckpt";
   write_checkpoint(good, w, "blob");
-  const std::string bytes = read_bytes(good);
+  const std::string bytes = test::read_text(good);
   ASSERT_GT(bytes.size(), 1000u);
 
   const fs::path bad = dir_ / "bad.gfckpt";
@@ -365,7 +361,7 @@ TEST_F(CheckpointTest, CorruptCountsWithValidChecksumAreRejectedWithoutHugeAlloc
   const fs::path file = dir_ / "forged.gfckpt";
   const std::string blob = "abc";
   write_checkpoint(file, w, blob);
-  std::string bytes = read_bytes(file);
+  std::string bytes = test::read_text(file);
   // The blob is the last field: its u64 length sits before its bytes and the checksum.
   store_le64(bytes, bytes.size() - 8 - blob.size() - 8, std::uint64_t{1} << 62);
   reseal(bytes);

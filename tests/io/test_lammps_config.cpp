@@ -4,8 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <sstream>
 #include <string>
 
@@ -13,6 +11,7 @@
 #include "granflow/io/config.hpp"
 #include "granflow/io/lammps_dump.hpp"
 #include "granflow/run/simulation.hpp"
+#include "../support/read_text.hpp"
 
 namespace granflow {
 namespace {
@@ -78,8 +77,7 @@ TEST(LammpsConfig, RunFromADataFileWritesLammpsDumps) {
   std::size_t dumps = 0;
   for (const auto& entry : fs::directory_iterator(dir / "snapshots")) {
     ASSERT_EQ(entry.path().extension(), ".lammpstrj");
-    std::ifstream in(entry.path());
-    const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    const std::string text = test::read_text(entry.path());
     const auto frames = parse_lammps_dump(text, entry.path().string());
     ASSERT_EQ(frames.size(), 1u);
     EXPECT_EQ(frames[0].rows.size(), 5u);

@@ -1,11 +1,10 @@
 #include "granflow/io/vtu_writer.hpp"
+#include "../support/read_text.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <string>
 #include <vector>
 
@@ -129,12 +128,8 @@ TEST(Vtu, WritersWriteTheDocumentsAtomically) {
   write_vtu(dir / "snap.vtu", p);
   write_vtu(dir / "snap.vtu", p);
   write_pvd(dir / "run.pvd", {{0.0, "snap.vtu"}});
-  const auto read = [](const fs::path& f) {
-    std::ifstream in(f, std::ios::binary);
-    return std::string{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  };
-  EXPECT_EQ(read(dir / "snap.vtu"), vtu_document(p));
-  EXPECT_EQ(read(dir / "run.pvd"), pvd_document({{0.0, "snap.vtu"}}));
+  EXPECT_EQ(test::read_text(dir / "snap.vtu"), vtu_document(p));
+  EXPECT_EQ(test::read_text(dir / "run.pvd"), pvd_document({{0.0, "snap.vtu"}}));
   EXPECT_FALSE(fs::exists(dir / "snap.vtu.tmp"));
   EXPECT_FALSE(fs::exists(dir / "run.pvd.tmp"));
   fs::remove_all(dir);

@@ -2,7 +2,6 @@
 // profiles/ in their documented formats, and a run restarted from a checkpoint taken
 // during the averaging writes byte-identical profiles (the accumulators are checkpointed).
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <string>
 
@@ -11,6 +10,7 @@
 #include "granflow/core/error.hpp"
 #include "granflow/io/config.hpp"
 #include "granflow/run/simulation.hpp"
+#include "../support/read_text.hpp"
 
 namespace granflow {
 namespace {
@@ -25,13 +25,6 @@ std::string config(const fs::path& dir, double duration) {
          "\"\nsnapshot_interval = 0.0\ncheckpoint_interval = 0.0\nprogress = \"none\"\n"
          "[measure]\nenabled = true\nsfd_window = 1.0\nsfd_tolerance = 10.0\nsfd_sigmas = 100.0\n"
          "averaging_duration = 1.0\nsample_interval = 0.02\n";
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 // The first line that does not start with '#'.
@@ -50,7 +43,7 @@ TEST(MeasureRun, StopsAfterAveragingAndRestartsBitIdentically) {
   const RunOutcome whole = run_simulation(parse_config(config(root / "whole", 10.0), "whole"), std::nullopt, log);
   ASSERT_FALSE(whole.blew_up) << whole.message;
   const fs::path p = root / "whole" / "profiles";
-  const std::string json = slurp(p / "measure.json");
+  const std::string json = test::read_text(p / "measure.json");
   EXPECT_NE(json.find("\"sfd_reached\":true"), std::string::npos) << json;
   // SFD after the window (1), averaging 1: the run ends at t_SFD + 1, not at run.duration = 10
   const std::size_t at = log.str().find("reached at t = ");
@@ -60,16 +53,16 @@ TEST(MeasureRun, StopsAfterAveragingAndRestartsBitIdentically) {
   EXPECT_LT(t_sfd, 5.0);
   std::ostringstream().swap(log);
 
-  EXPECT_EQ(header_of(slurp(p / "profile_z.csv")),
+  EXPECT_EQ(header_of(test::read_text(p / "profile_z.csv")),
             "z,phi,phi_err,vx,vx_err,vy,vy_err,vz,vz_err,Txx,Txx_err,Tyy,Tyy_err,Tzz,Tzz_err,Txz,Txz_err,T,T_err,"
             "gamma_dot,gamma_dot_err");
-  EXPECT_EQ(header_of(slurp(p / "profile_yz.csv")),
+  EXPECT_EQ(header_of(test::read_text(p / "profile_yz.csv")),
             "y,z,phi,vx,vx_err,T,T_err,vx_over_mean,vx_over_mean_err,T_over_mean,T_over_mean_err");
-  EXPECT_EQ(header_of(slurp(p / "wall_z.csv")),
+  EXPECT_EQ(header_of(test::read_text(p / "wall_z.csv")),
             "z,side,sigma_yy,sigma_yy_err,sigma_yx,sigma_yx_err,sigma_yz,sigma_yz_err,mu_tau,mu_tau_err,mu_tau_x,"
             "mu_tau_x_err,vx_w,vx_w_err,Txx_w,Txx_w_err,slip,slip_err,samples");
-  EXPECT_EQ(slurp(p / "profile_z.csv").find("nan"), std::string::npos);
-  EXPECT_EQ(slurp(p / "wall_z.csv").find("nan"), std::string::npos);
+  EXPECT_EQ(test::read_text(p / "profile_z.csv").find("nan"), std::string::npos);
+  EXPECT_EQ(test::read_text(p / "wall_z.csv").find("nan"), std::string::npos);
   EXPECT_NEAR(static_cast<double>(whole.steps_taken) * 0.000319796, t_sfd + 1.0, 0.001);
 
   // the same run cut in the middle of the averaging, then restarted to the end
@@ -78,7 +71,7 @@ TEST(MeasureRun, StopsAfterAveragingAndRestartsBitIdentically) {
   const SimulationSpec rest = parse_config(config(root / "split", 10.0), "split");
   ASSERT_FALSE(run_simulation(rest, root / "split" / "checkpoint.gfc", log).blew_up);
   for (const char* f : {"profile_z.csv", "profile_yz.csv", "wall_z.csv", "measure.json"}) {
-    EXPECT_EQ(slurp(p / f), slurp(root / "split" / "profiles" / f)) << f;
+    EXPECT_EQ(test::read_text(p / f), test::read_text(root / "split" / "profiles" / f)) << f;
   }
   // a restart must keep the [measure] settings its accumulators were made with
   SimulationSpec changed = rest;
@@ -105,7 +98,7 @@ TEST(MeasureRun, StopsAfterAveragingAndRestartsBitIdentically) {
   const double t_sfd_again = std::stod(log.str().substr(again + 15));
   EXPECT_GE(t_sfd_again, t_restart + 1.0 - 1e-3);  // a whole window after the restart
   EXPECT_NEAR(static_cast<double>(afresh.steps_taken) * 0.000319796, t_sfd_again + 1.0 - t_restart, 0.001);
-  const std::string afresh_json = slurp(root / "afresh" / "profiles" / "measure.json");
+  const std::string afresh_json = test::read_text(root / "afresh" / "profiles" / "measure.json");
   EXPECT_NE(afresh_json.find("\"bin_width\":0.5"), std::string::npos) << afresh_json;
   // afresh with nothing to measure, or with an unsteady fallback that would average at once
   SimulationSpec at_end = changed;
@@ -136,7 +129,7 @@ TEST(MeasureRun, NeverSteadyReportsIt) {
   std::string c = config(root, 0.5);  // shorter than the SFD window
   std::ostringstream log;
   ASSERT_FALSE(run_simulation(parse_config(c, "never"), std::nullopt, log).blew_up);
-  const std::string json = slurp(root / "profiles" / "measure.json");
+  const std::string json = test::read_text(root / "profiles" / "measure.json");
   EXPECT_NE(json.find("\"sfd_reached\":false"), std::string::npos) << json;
   EXPECT_NE(log.str().find("never reached"), std::string::npos);
   EXPECT_FALSE(fs::exists(root / "profiles" / "profile_z.csv"));
@@ -155,13 +148,13 @@ TEST(MeasureRun, UnsteadyAveragingWhenAskedAndLabelled) {
   std::ostringstream log;
   const RunOutcome out = run_simulation(parse_config(c, "unsteady"), std::nullopt, log);
   ASSERT_FALSE(out.blew_up) << out.message;
-  const std::string json = slurp(root / "profiles" / "measure.json");
+  const std::string json = test::read_text(root / "profiles" / "measure.json");
   EXPECT_NE(json.find("\"sfd_reached\":false"), std::string::npos) << json;
   EXPECT_NE(json.find("\"unsteady\":true"), std::string::npos) << json;
   // one sample every 63 steps of 0.000319796 (0.02 rounded to whole steps) over 1.0: 49
   EXPECT_NE(json.find("\"samples\":49,"), std::string::npos) << json;
   EXPECT_NE(log.str().find("labelled unsteady"), std::string::npos) << log.str();
-  EXPECT_NE(slurp(root / "profiles" / "profile_z.csv").find("UNSTEADY"), std::string::npos);
+  EXPECT_NE(test::read_text(root / "profiles" / "profile_z.csv").find("UNSTEADY"), std::string::npos);
   // it ends after the averaging (t = 0.5 + 1.0), not at run.duration = 10
   EXPECT_NEAR(static_cast<double>(out.steps_taken) * 0.000319796, 1.5, 0.03);
   fs::remove_all(root);

@@ -3,7 +3,6 @@
 // height and force balance, and a measured run writes the shear-cell files and analysis.
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <string>
 
@@ -14,6 +13,7 @@
 #include "granflow/measure/force_balance.hpp"
 #include "granflow/measure/thermo.hpp"
 #include "granflow/run/simulation.hpp"
+#include "../support/read_text.hpp"
 
 namespace granflow {
 namespace {
@@ -80,13 +80,6 @@ TEST(ShearCellObservers, ThermoLogsTheTopWall) {
   EXPECT_EQ(thermo_csv_header().find("top_height"), std::string::npos);
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // A tiny shear cell measured with loose SFD settings: the files say "shear_cell", the
 // sidewalls (walls 1 and 2 of four) give stress rows on both sides, the summary holds the
 // shear-cell zones, and thermo.csv the top wall's columns.
@@ -105,16 +98,16 @@ TEST(ShearCellObservers, MeasuredRunWritesShearCellProfiles) {
   std::ostringstream log;
   const RunOutcome out = run_simulation(parse_config(toml, "shear.toml"), std::nullopt, log);
   ASSERT_FALSE(out.blew_up) << out.message;
-  const std::string json = slurp(dir / "profiles" / "measure.json");
+  const std::string json = test::read_text(dir / "profiles" / "measure.json");
   EXPECT_NE(json.find("\"geometry\":\"shear_cell\""), std::string::npos) << json;
   EXPECT_NE(json.find("\"M_tilde\":0.5"), std::string::npos) << json;
   EXPECT_NE(json.find("\"top_contact_z\":"), std::string::npos) << json;
   EXPECT_NE(log.str().find("top_height"), std::string::npos) << "the SFD detector watches the top: " << log.str();
-  const std::string wall = slurp(dir / "profiles" / "wall_z.csv");
+  const std::string wall = test::read_text(dir / "profiles" / "wall_z.csv");
   EXPECT_NE(wall.find(",low,"), std::string::npos);
   EXPECT_NE(wall.find(",high,"), std::string::npos);
-  EXPECT_NE(slurp(dir / "summary.json").find("\"geometry\": \"shear_cell\""), std::string::npos);
-  EXPECT_NE(slurp(dir / "thermo.csv").find(",top_height,top_velocity,top_contact_force,top_load"), std::string::npos);
+  EXPECT_NE(test::read_text(dir / "summary.json").find("\"geometry\": \"shear_cell\""), std::string::npos);
+  EXPECT_NE(test::read_text(dir / "thermo.csv").find(",top_height,top_velocity,top_contact_force,top_load"), std::string::npos);
   fs::remove_all(dir);
 }
 

@@ -24,13 +24,6 @@ namespace {
 namespace fs = std::filesystem;
 using test::run_granflow;
 
-std::string read(const fs::path& f) {
-  std::ifstream in(f);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // A chute small enough to reach SFD and average in about a second.
 std::string tiny_chute(double mu_pw) {
   std::ostringstream s;
@@ -71,10 +64,10 @@ TEST(ReproduceCli, RunsReportsSkipsAndResumes) {
   }
   // The quick overlay reached the runs: a's resolved config has the geometry overlay's
   // duration, b's that of its own overlay, set over the geometry's.
-  EXPECT_NE(read(out / "runs" / "a" / "input.toml").find("duration = 25"), std::string::npos);
-  EXPECT_NE(read(out / "runs" / "b" / "input.toml").find("duration = 24"), std::string::npos);
-  EXPECT_EQ(read(out / "runs" / "b" / "input.toml").find("duration = 25"), std::string::npos);
-  const std::string report = read(out / "report.md");
+  EXPECT_NE(test::read_text(out / "runs" / "a" / "input.toml").find("duration = 25"), std::string::npos);
+  EXPECT_NE(test::read_text(out / "runs" / "b" / "input.toml").find("duration = 24"), std::string::npos);
+  EXPECT_EQ(test::read_text(out / "runs" / "b" / "input.toml").find("duration = 25"), std::string::npos);
+  const std::string report = test::read_text(out / "report.md");
   EXPECT_NE(report.find("run b alone:\n```toml\n[run]\nduration = 24.0\n```"), std::string::npos) << report;
   EXPECT_NE(report.find("| chute | Flow localised near the free surface"), std::string::npos) << report;
   EXPECT_NE(report.find("quick sweep"), std::string::npos);
@@ -94,24 +87,24 @@ TEST(ReproduceCli, RunsReportsSkipsAndResumes) {
   ASSERT_EQ(only_a.code, 0) << only_a.output;
   EXPECT_NE(only_a.output.find("1 of its 2 runs"), std::string::npos) << only_a.output;
   EXPECT_EQ(only_a.output.find("b already finished"), std::string::npos) << only_a.output;
-  const std::string only_report = read(out / "report.md");
+  const std::string only_report = test::read_text(out / "report.md");
   EXPECT_NE(only_report.find("| b | chute θ = 38°, μ_pw = 0.3 | finished earlier (skipped) |"), std::string::npos)
       << only_report;
   EXPECT_EQ(only_report.find("b: not finished"), std::string::npos) << only_report;
 
   // A kill after the end-of-run checkpoint but before the marker: the run resumes from its
   // checkpoint (which is at its end) and gives the same summary.
-  const std::string summary_b = read(out / "runs" / "b" / "summary.json");
+  const std::string summary_b = test::read_text(out / "runs" / "b" / "summary.json");
   fs::remove(out / "runs" / "b" / "reproduce.done");
 
   // --report-only runs nothing and labels each run as it stands: a finished run with the wall
   // time it recorded, a run without its marker as unfinished.
   const auto report_only = run_granflow(again + " --report-only", dir / "log_report.txt");
   ASSERT_EQ(report_only.code, 0) << report_only.output;
-  const std::string labelled = read(out / "report.md");
+  const std::string labelled = test::read_text(out / "report.md");
   EXPECT_NE(labelled.find("| a | chute θ = 38°, μ_pw = 0.5 | finished earlier (skipped) |"), std::string::npos)
       << labelled;
-  std::istringstream done(read(out / "runs" / "a" / "reproduce.done"));
+  std::istringstream done(test::read_text(out / "runs" / "a" / "reproduce.done"));
   std::string checksum;
   double seconds = 0;
   done >> checksum >> seconds;
@@ -126,7 +119,7 @@ TEST(ReproduceCli, RunsReportsSkipsAndResumes) {
   const auto third = run_granflow(again, dir / "log3.txt");
   ASSERT_EQ(third.code, 0) << third.output;
   EXPECT_NE(third.output.find("b resumed from its checkpoint"), std::string::npos) << third.output;
-  EXPECT_EQ(read(out / "runs" / "b" / "summary.json"), summary_b);
+  EXPECT_EQ(test::read_text(out / "runs" / "b" / "summary.json"), summary_b);
 
   // A checkpoint the run would refuse (here: corrupted) is not called resumable: the run
   // starts afresh, says why, and being deterministic gives the same summary.
@@ -137,7 +130,7 @@ TEST(ReproduceCli, RunsReportsSkipsAndResumes) {
   EXPECT_NE(fourth.output.find("b started afresh (its checkpoint cannot be continued: "), std::string::npos)
       << fourth.output;
   EXPECT_NE(fourth.output.find("truncated"), std::string::npos) << fourth.output;
-  EXPECT_EQ(read(out / "runs" / "b" / "summary.json"), summary_b);
+  EXPECT_EQ(test::read_text(out / "runs" / "b" / "summary.json"), summary_b);
 }
 
 TEST(ReproduceCli, ABadSweepIsRejectedBeforeAnyRun) {
@@ -175,7 +168,7 @@ TEST(ReproduceCli, OverlayErrorsNameTheOverlayAndGeometryMustMatch) {
   EXPECT_NE(r.output.find("(at " + (dir / "quick_b.toml").string() + ":3:"), std::string::npos) << r.output;
 
   dir = make_sweep("overlay_geometry");
-  std::string sweep = read(dir / "sweep.toml");
+  std::string sweep = test::read_text(dir / "sweep.toml");
   sweep.replace(sweep.find("geometry = \"chute\""), 18, "geometry = \"shear_cell\"");
   std::ofstream(dir / "sweep.toml") << sweep;
   r = run_granflow("reproduce --quick --dry-run --sweep " + (dir / "sweep.toml").string(), dir / "log.txt");
@@ -192,12 +185,12 @@ TEST(ReproduceCli, LostResultsAreRedoneAndMisuseIsRefused) {
   const fs::path out = dir / "out";
   const std::string cmd = "reproduce --quick --jobs 1 --no-figures --sweep " + (dir / "sweep.toml").string();
   ASSERT_EQ(run_granflow(cmd + " -o " + out.string(), dir / "log1.txt").code, 0);
-  const std::string summary_a = read(out / "runs" / "a" / "summary.json");
+  const std::string summary_a = test::read_text(out / "runs" / "a" / "summary.json");
   fs::remove(out / "runs" / "a" / "summary.json");
   auto r = run_granflow(cmd + " -o " + out.string(), dir / "log2.txt");
   ASSERT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("a resumed from its checkpoint"), std::string::npos) << r.output;
-  EXPECT_EQ(read(out / "runs" / "a" / "summary.json"), summary_a);
+  EXPECT_EQ(test::read_text(out / "runs" / "a" / "summary.json"), summary_a);
 
   r = run_granflow(cmd + " -o " + out.string() + " --only a zzz", dir / "log3.txt");
   EXPECT_EQ(r.code, 2) << r.output;
@@ -218,7 +211,7 @@ TEST(ReproduceCli, LostResultsAreRedoneAndMisuseIsRefused) {
   r = run_granflow(with_figures + " -o " + out.string(), dir / "log6.txt");
   EXPECT_EQ(r.code, 1) << r.output;
   EXPECT_NE(r.output.find("figure both failed"), std::string::npos) << r.output;
-  EXPECT_NE(read(out / "report.md").find("(no figure: its plot failed, see figures/both.log)"), std::string::npos);
+  EXPECT_NE(test::read_text(out / "report.md").find("(no figure: its plot failed, see figures/both.log)"), std::string::npos);
 
   const int fd = ::open((out / "reproduce.lock").c_str(), O_CREAT | O_RDWR, 0644);  // a sweep holds out
   ASSERT_GE(fd, 0);
@@ -257,7 +250,7 @@ TEST(ReproduceCli, AnInterruptStopsTheRunsAtTheirCheckpoints) {
   EXPECT_NE(log.find("2 run(s) stopped, no report written"), std::string::npos) << log;
   for (const char* run : {"a", "b"}) {
     EXPECT_NE(log.find(std::string(run) + " stopped at its checkpoint (resumable)"), std::string::npos) << log;
-    EXPECT_NE(read(out / "runs" / run / "run.log").find("stopped by SIGTERM at step"), std::string::npos) << run;
+    EXPECT_NE(test::read_text(out / "runs" / run / "run.log").find("stopped by SIGTERM at step"), std::string::npos) << run;
     EXPECT_TRUE(fs::exists(out / "runs" / run / "checkpoint.gfc")) << run;
     EXPECT_FALSE(fs::exists(out / "runs" / run / "reproduce.done")) << run;
   }
@@ -288,7 +281,7 @@ TEST(ReproduceCli, ASweepKilledOutrightStopsItsRunsToo) {
   EXPECT_EQ(sweep.exit_code(), 128 + SIGKILL);
   for (const char* run : {"a", "b"}) {
     EXPECT_TRUE(test::wait_for_text(out / "runs" / run / "run.log", "stopped by SIGTERM at step", 120.0))
-        << read(out / "runs" / run / "run.log");
+        << test::read_text(out / "runs" / run / "run.log");
     EXPECT_TRUE(fs::exists(out / "runs" / run / "checkpoint.gfc")) << run;
   }
   for (int k = 0; k < 600 && test::processes_mentioning((out / "runs").string()) > 0; ++k)

@@ -6,7 +6,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <string>
 
 #include <fmt/format.h>
@@ -58,11 +57,6 @@ checkpoint_interval = 0
 
 void write(const fs::path& file, const std::string& text) { std::ofstream(file) << text; }
 
-std::string slurp(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
-
 test::Result granflow(const std::string& args, const fs::path& dir) { return test::run_granflow(args, dir / "log.txt"); }
 
 TEST(ContactDynamicsRun, ChuteRunsLogsEveryStepAndRestartsBitForBit) {
@@ -83,8 +77,8 @@ TEST(ContactDynamicsRun, ChuteRunsLogsEveryStepAndRestartsBitForBit) {
   const CsvTable log = read_csv_table(dir / "long" / "solver.csv");
   ASSERT_EQ(log.rows.size(), 100u);
   for (const double it : log.numbers("iterations")) EXPECT_GE(it, 0.0);
-  EXPECT_EQ(slurp(dir / "long" / "solver.csv"), slurp(dir / "resumed" / "solver.csv"));
-  EXPECT_EQ(slurp(dir / "long" / "thermo.csv"), slurp(dir / "resumed" / "thermo.csv"));
+  EXPECT_EQ(test::read_text(dir / "long" / "solver.csv"), test::read_text(dir / "resumed" / "solver.csv"));
+  EXPECT_EQ(test::read_text(dir / "long" / "thermo.csv"), test::read_text(dir / "resumed" / "thermo.csv"));
 
   const World a = read_checkpoint(dir / "long" / "checkpoint.gfc").world;
   const World b = read_checkpoint(dir / "resumed" / "checkpoint.gfc").world;
@@ -97,8 +91,8 @@ TEST(ContactDynamicsRun, ChuteRunsLogsEveryStepAndRestartsBitForBit) {
   // The checkpoint holds the logs' lengths, not their rows: its run record stays small.
   const std::string blob = read_checkpoint(dir / "long" / "checkpoint.gfc").run_blob;
   EXPECT_EQ(blob.find("\n1,0.002"), std::string::npos) << "a solver.csv row in the checkpoint";
-  EXPECT_NE(blob.find(fmt::format("logs {} {}\n", slurp(dir / "long" / "thermo.csv").size(),
-                                  slurp(dir / "long" / "solver.csv").size())),
+  EXPECT_NE(blob.find(fmt::format("logs {} {}\n", test::read_text(dir / "long" / "thermo.csv").size(),
+                                  test::read_text(dir / "long" / "solver.csv").size())),
             std::string::npos)
       << blob.substr(0, 200);
 }

@@ -8,7 +8,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <thread>
 
@@ -18,6 +17,7 @@
 
 #include "granflow/io/checkpoint.hpp"
 #include "../support/background_granflow.hpp"
+#include "../support/read_text.hpp"
 
 namespace granflow {
 namespace {
@@ -61,13 +61,6 @@ checkpoint_interval = 0
 
 void write(const fs::path& file, const std::string& text) { std::ofstream(file) << text; }
 
-std::string slurp(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 struct Result {
   int code;
   std::string output;
@@ -77,7 +70,7 @@ Result granflow(const std::string& args, const fs::path& dir) {
   const fs::path log = dir / "log.txt";
   const std::string cmd = fmt::format("{} {} > {} 2>&1", GRANFLOW_BINARY, args, log.string());
   const int status = std::system(cmd.c_str());
-  return {WEXITSTATUS(status), slurp(log)};
+  return {WEXITSTATUS(status), test::read_text(log)};
 }
 
 // The grain states of two runs' final checkpoints agree bit for bit, and so do their
@@ -98,7 +91,7 @@ void expect_same_state(const fs::path& dir_a, const fs::path& dir_b) {
   EXPECT_TRUE(same(a.particles.force, b.particles.force, n));
   EXPECT_TRUE(same(a.list.shear, b.list.shear, a.list.shear.size()));
   EXPECT_EQ(a.particles.id, b.particles.id);
-  EXPECT_EQ(slurp(dir_a / "thermo.csv"), slurp(dir_b / "thermo.csv"));
+  EXPECT_EQ(test::read_text(dir_a / "thermo.csv"), test::read_text(dir_b / "thermo.csv"));
 }
 
 TEST(RunCli, RestartIsBitIdentical) {
@@ -208,8 +201,8 @@ TEST(RunCli, RefusedRestartLeavesItsDirectoryAsItWas) {
   first.replace(first.find("checkpoint_interval = 0\n"), 24, measure);
   write(dir / "a.toml", first);
   ASSERT_EQ(granflow("run " + (dir / "a.toml").string(), dir).code, 0);
-  const std::string config_before = slurp(dir / "out" / "config.toml");
-  const std::string thermo_before = slurp(dir / "out" / "thermo.csv");
+  const std::string config_before = test::read_text(dir / "out" / "config.toml");
+  const std::string thermo_before = test::read_text(dir / "out" / "thermo.csv");
   std::string second = first;
   second.replace(second.find("sfd_window = 0.4"), 16, "sfd_window = 0.8");
   write(dir / "b.toml", second);
@@ -220,8 +213,8 @@ TEST(RunCli, RefusedRestartLeavesItsDirectoryAsItWas) {
                           (dir / "out" / "checkpoint.gfc").string()),
             std::string::npos)
       << r.output;
-  EXPECT_EQ(slurp(dir / "out" / "config.toml"), config_before);
-  EXPECT_EQ(slurp(dir / "out" / "thermo.csv"), thermo_before);
+  EXPECT_EQ(test::read_text(dir / "out" / "config.toml"), config_before);
+  EXPECT_EQ(test::read_text(dir / "out" / "thermo.csv"), thermo_before);
   r = granflow(fmt::format("run {} {} -o {}", (dir / "b.toml").string(), restart, (dir / "elsewhere").string()), dir);
   EXPECT_EQ(r.code, 2);
   EXPECT_FALSE(fs::exists(dir / "elsewhere"));
@@ -245,8 +238,8 @@ TEST(RunCli, FreshRunRemovesAnEarlierRunsProducts) {
   EXPECT_FALSE(fs::exists(out / "snapshots" / "grains_0000099999.vtu"));
   EXPECT_FALSE(fs::exists(out / "blowup_last_good.gfc"));
   EXPECT_FALSE(fs::exists(out / "solver.csv"));  // a soft-sphere run writes none of its own
-  EXPECT_EQ(slurp(out / "notes.txt"), "the user's");
-  EXPECT_EQ(slurp(out / "snapshots" / "camera.pvsm"), "the user's");
+  EXPECT_EQ(test::read_text(out / "notes.txt"), "the user's");
+  EXPECT_EQ(test::read_text(out / "snapshots" / "camera.pvsm"), "the user's");
   EXPECT_TRUE(fs::exists(out / "checkpoint.gfc"));
 }
 
@@ -277,7 +270,7 @@ TEST(RunCli, CommandLineMistakesAreInputErrors) {
     EXPECT_NE(r.output.find(c.fragment), std::string::npos) << r.output;
   }
   EXPECT_FALSE(fs::exists(dir / "out"));
-  EXPECT_EQ(slurp(dir / "a_file"), "not a directory");
+  EXPECT_EQ(test::read_text(dir / "a_file"), "not a directory");
 }
 
 // The exported granflow.toml writes the incline as the config gave it (30, not the
@@ -292,8 +285,8 @@ TEST(RunCli, ExportWritesTheInclineAsGiven) {
                                         (dir / "ex").string()),
                             dir);
   ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(slurp(dir / "ex" / "granflow.toml").find("theta_deg = 30.0 "), std::string::npos)
-      << slurp(dir / "ex" / "granflow.toml");
+  EXPECT_NE(test::read_text(dir / "ex" / "granflow.toml").find("theta_deg = 30.0 "), std::string::npos)
+      << test::read_text(dir / "ex" / "granflow.toml");
 }
 
 // A state without a granflow config of its own (a contact-dynamics chute: its dt is no
@@ -361,12 +354,12 @@ TEST(RunCli, LogFileShowsTheRunWhileItGoes) {
   quiet.replace(quiet.find("snapshot_interval = 0.25"), 24, "snapshot_interval = 0.0");
   write(dir / "quiet.toml", quiet);
   EXPECT_TRUE(appears_while_running(dir / "quiet.toml", dir / "quiet.log", "collision time t_c"))
-      << slurp(dir / "quiet.log");
+      << test::read_text(dir / "quiet.log");
   std::string lines = config(dir / "lines", 1.0e4);
   lines.replace(lines.find("snapshot_interval = 0.25"), 24, "snapshot_interval = 0.0");
   lines.replace(lines.find("progress = \"none\""), 17, "progress = \"lines\"\nprogress_interval = 0.2");
   write(dir / "lines.toml", lines);
-  EXPECT_TRUE(appears_while_running(dir / "lines.toml", dir / "lines.log", "  0%  step ")) << slurp(dir / "lines.log");
+  EXPECT_TRUE(appears_while_running(dir / "lines.toml", dir / "lines.log", "  0%  step ")) << test::read_text(dir / "lines.log");
 }
 
 // SIGTERM (from `kill`, a batch system's time limit or `timeout`) stops a run at the next

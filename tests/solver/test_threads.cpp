@@ -5,8 +5,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <string>
 
 #include <fmt/format.h>
@@ -21,6 +19,7 @@
 #include "granflow/solver/soft_sphere/time_step.hpp"
 #include "../support/dense_world.hpp"
 #include "../support/same_motion.hpp"
+#include "../support/read_text.hpp"
 
 namespace granflow {
 namespace {
@@ -148,11 +147,6 @@ TEST(Threads, TwoPassesMergedByIndexNameTheGrainOnePassNames) {
   EXPECT_EQ(merged_in_index_order(a, b).max_overlap_grain, 70u);
 }
 
-std::string bytes_of(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 // A team smaller than the ranges the forces were split into (OMP_THREAD_LIMIT below
 // OMP_NUM_THREADS): a thread then sums the forces of two ranges and the kick takes even
 // shares, which must wait until every range's forces are final. Run through the binary,
@@ -174,9 +168,9 @@ TEST(Threads, ASmallerTeamThanRangesMovesAsOneThreadDoes) {
                                         "--save-end {} > {} 2>&1",
                                         ranges, limit, GRANFLOW_BINARY, (dir / "start.gfc").string(), end.string(),
                                         log.string());
-    EXPECT_EQ(std::system(cmd.c_str()), 0) << bytes_of(log);
-    EXPECT_NE(bytes_of(log).find(fmt::format(" {} threads", ranges)), std::string::npos)
-        << "the split is not for " << ranges << " ranges: " << bytes_of(log);
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << test::read_text(log);
+    EXPECT_NE(test::read_text(log).find(fmt::format(" {} threads", ranges)), std::string::npos)
+        << "the split is not for " << ranges << " ranges: " << test::read_text(log);
     return read_checkpoint(end).world;
   };
   const World reference = run(1, "team_of_1");

@@ -7,7 +7,6 @@
 //    every contact, so for their sums) in every bin with at least 100 contact samples.
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <string>
 
@@ -15,6 +14,7 @@
 
 #include "granflow/io/config.hpp"
 #include "granflow/run/simulation.hpp"
+#include "../support/read_text.hpp"
 
 namespace granflow {
 namespace {
@@ -27,13 +27,6 @@ double json_number(const std::string& json, const std::string& key) {
   return std::stod(json.substr(at + key.size() + 3));
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 TEST(MeasureChute, SteadyFlowBalancesMomentumAndRespectsCoulomb) {
   const fs::path dir = fs::temp_directory_path() / "granflow_validation_measure_chute";
   fs::remove_all(dir);
@@ -44,7 +37,7 @@ TEST(MeasureChute, SteadyFlowBalancesMomentumAndRespectsCoulomb) {
                            "[measure]\nenabled = true\nsfd_window = 4.0\naveraging_duration = 20.0\n";
   std::ostringstream log;
   ASSERT_FALSE(run_simulation(parse_config(toml, "validation"), std::nullopt, log).blew_up);
-  const std::string json = slurp(dir / "profiles" / "measure.json");
+  const std::string json = test::read_text(dir / "profiles" / "measure.json");
   ASSERT_NE(json.find("\"sfd_reached\":true"), std::string::npos) << json << log.str();
   const double base = json_number(json, "base_x"), side = json_number(json, "sidewalls_x");
   const double gravity = json_number(json, "gravity_x");
@@ -55,7 +48,7 @@ TEST(MeasureChute, SteadyFlowBalancesMomentumAndRespectsCoulomb) {
   RecordProperty("net_x", std::to_string(base + side + gravity));
   RecordProperty("net_x_err", std::to_string(err));
 
-  std::istringstream wall(slurp(dir / "profiles" / "wall_z.csv"));
+  std::istringstream wall(test::read_text(dir / "profiles" / "wall_z.csv"));
   std::string line;
   int rows = 0;
   while (std::getline(wall, line)) {
