@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <utility>
 #include <vector>
 
@@ -95,14 +96,40 @@ TEST(PaperClaims, FlowThicknessTrendWithTheta) {
   EXPECT_EQ(find(flat, "Flow-zone (B) thickness grows").verdict, Verdict::disagree);
 }
 
-TEST(PaperClaims, MuDaggerNearPoint17) {
-  RunResults run = chute(40, 0.5, 9, 0.18, 0);
-  for (std::size_t k = 0; k < run.wall.z.size(); ++k)
-    if (run.wall.z[k] <= 15.0) run.wall.mu_tau[k] = 0.21;  // zone D is 0.5-15
+// The paper's 0.17 is μ_τ itself over the creep zone, not μ† (μ_τ,x at vanishing slip):
+// μ_τ = 0.17 over D with μ† = 0.05 agrees (it disagreed when the rule read μ†), and two
+// values at one θ apart by more than 0.05 are not independent of μ_pw.
+TEST(PaperClaims, MuTauOverTheCreepZoneNearPoint17) {
+  RunResults run = chute(40, 0.5, 9, 0.17, 0);
+  run.summary["wall"]["mu_dagger"] = value(0.05, 0.005);
   const Claim near = find(evaluate_paper_claims({run}), "μ_τ weakens");
-  EXPECT_EQ(near.verdict, Verdict::agree);  // the rule reads μ† = 0.18 only
-  EXPECT_NE(near.measured.find("μ_τ over zone D: 0.21"), std::string::npos) << near.measured;
+  EXPECT_EQ(near.verdict, Verdict::agree) << near.measured;
+  EXPECT_NE(near.measured.find("μ_τ over zone D = 0.17"), std::string::npos) << near.measured;
   EXPECT_EQ(find(evaluate_paper_claims({chute(40, 0.5, 9, 0.30, 0)}), "μ_τ weakens").verdict, Verdict::disagree);
+  // 0.14 and 0.20 are each within 0.05 of 0.17, but 0.06 apart.
+  EXPECT_EQ(find(evaluate_paper_claims({chute(40, 0.3, 10, 0.14, 0), chute(40, 0.5, 9, 0.20, 0)}), "μ_τ weakens").verdict,
+            Verdict::disagree);
+  EXPECT_EQ(find(evaluate_paper_claims({chute(40, 0.3, 10, 0.16, 0), chute(40, 0.5, 9, 0.19, 0)}), "μ_τ weakens").verdict,
+            Verdict::agree);
+}
+
+// The chute's μ† plateau must stand apart from the shear cell's "tends to 0" (< 0.2 μ_pw):
+// μ† = 0.05 ± 0.005 at μ_pw = 0.5 is 10σ above 0 but no plateau of the chute's kind.
+TEST(PaperClaims, ChutePlateauIsNotTheShearCellsZero) {
+  RunResults run = chute(40, 0.5, 9, 0.17, 0);
+  run.dir = fs::temp_directory_path() / "granflow_claims_psi";
+  fs::create_directories(run.dir / "profiles");
+  {
+    std::ofstream out(run.dir / "profiles" / "psi_z.csv");
+    out << "z,slip,psi\n";
+    for (int k = 0; k < 10; ++k) out << k << ',' << 0.05 * k << ',' << 0.1 * k << '\n';  // Ψ rises with the slip
+  }
+  run.summary["wall"]["mu_dagger"] = value(0.15, 0.005);
+  EXPECT_EQ(find(evaluate_paper_claims({run}), "Ψ against").verdict, Verdict::agree);
+  run.summary["wall"]["mu_dagger"] = value(0.05, 0.005);
+  const Claim c = find(evaluate_paper_claims({run}), "Ψ against");
+  EXPECT_EQ(c.verdict, Verdict::disagree);
+  EXPECT_NE(c.measured.find("μ†/μ_pw = 0.1 "), std::string::npos) << c.measured;
 }
 
 TEST(PaperClaims, KappaAndSurfaceFriction) {
@@ -197,6 +224,135 @@ TEST(PaperClaims, ABottomLocalisedCellWithoutAnEFLimitCountsAgainst) {
   }
   EXPECT_EQ(find(evaluate_paper_claims({shear_run("bottom_localised")}), "T peaks a few layers").measured,
             "M̃=2, μ_pw=0.5: no E/F limit");
+}
+
+// A bottom-localised cell: E from 1 to 10 over F to 30, T peaking at z = 3. The sidewall
+// bins are hotter than the row (1.2) from E's bottom up to the peak, colder (0.9) above it,
+// and 0.8 in F; wall friction mu_x_low at every wall bin, all of |slip| < 0.1.
+RunResults bottom_cell(double mu_x_low) {
+  RunResults s = shear_run("bottom_localised");
+  s.velocity_tilde = 1;
+  s.summary["zones"]["E"] = zone(1.0, 10.0);
+  s.summary["zones"]["F"] = zone(10.0, 30.0);
+  s.summary["zones"]["F"]["fit"] = {{"length", value(-20.0, 0.5)}};
+  s.summary["kappa"] = {{"shear_band", {{"kappa", value(1.2, 0.05)}}}};
+  s.summary["wall"]["mu_dagger"] = {{"value", mu_x_low}, {"err", 0.002}, {"threshold_reached", true}};
+  for (double z = 0.25; z < 30; z += 0.5) {
+    s.z.z.push_back(z);
+    s.z.vx.push_back(std::exp(-z / 3.0));
+    s.z.vx_err.push_back(1e-4);
+    s.z.t.push_back(z < 3 ? 0.1 * z : 0.3 * std::exp(-(z - 3) / 50.0));
+    for (double y : {-4.5, 0.0, 4.5}) {
+      s.yz.y.push_back(y);
+      s.yz.z.push_back(z);
+      const bool wall = std::abs(y) > 4;
+      s.yz.t_over_mean.push_back(!wall ? 1.0 : z < 3 ? 1.2 : z < 10 ? 0.9 : 0.8);
+      s.yz.t_over_mean_err.push_back(0.01);
+      s.yz.vx_over_mean.push_back(1.0);
+      s.yz.vx_over_mean_err.push_back(0.01);
+    }
+    s.wall.z.push_back(z);
+    s.wall.slip.push_back(0.05);
+    s.wall.mu_tau_x.push_back(mu_x_low);
+    s.wall.mu_tau_x_err.push_back(0.01);
+    s.wall.mu_tau.push_back(0.4);
+    s.wall.mu_tau_err.push_back(0.01);
+  }
+  return s;
+}
+
+// The paper's sidewalls heat "the lowest part of the shear zone", where T rises: E from its
+// bottom up to T's peak. Over all of E (the rule until 2026-12-25) this cell read 0.97, a
+// failure.
+TEST(PaperClaims, SidewallHeatInTheLowestPartOfTheShearZone) {
+  const Claim c = find(evaluate_paper_claims({bottom_cell(0.01)}), "Sidewalls are a heat source");
+  EXPECT_EQ(c.verdict, Verdict::agree) << c.measured;
+  EXPECT_NE(c.measured.find("flow zone 1.14 "), std::string::npos) << c.measured;  // four bins at 1.2, the peak's at 0.9
+}
+
+// Psi tends to 0 "when shear is localized at the bottom": a top-localised cell is not what
+// the claim is about, and a cell whose wall bins never reach |slip| < 0.1 is named, not
+// counted (both failed before).
+TEST(PaperClaims, ShearPsiOnBottomLocalisedCellsAtLowSlip) {
+  EXPECT_EQ(find(evaluate_paper_claims({bottom_cell(0.02)}), "Ψ ≈ μ_τ,x/μ_pw").verdict, Verdict::agree);
+  EXPECT_EQ(find(evaluate_paper_claims({bottom_cell(0.2)}), "Ψ ≈ μ_τ,x/μ_pw").verdict, Verdict::disagree);
+  EXPECT_EQ(find(evaluate_paper_claims({shear_run("top_localised")}), "Ψ ≈ μ_τ,x/μ_pw").verdict, Verdict::not_measured);
+  RunResults fast = bottom_cell(0.02);
+  fast.summary["wall"]["mu_dagger"]["threshold_reached"] = false;
+  const Claim c = find(evaluate_paper_claims({fast}), "Ψ ≈ μ_τ,x/μ_pw");
+  EXPECT_EQ(c.verdict, Verdict::not_measured);
+  EXPECT_NE(c.measured.find("no wall bin with |slip| < 0.1, not counted"), std::string::npos) << c.measured;
+}
+
+// "A few tens of grain sizes": at least 10 (8 passed the old bound of 5); and the length
+// must grow as mu_pw falls, beyond the errors (a flat pair passed before).
+TEST(PaperClaims, ShearCreepLengthsOfTensGrowingAsMuPwFalls) {
+  const auto verdict = [](double l_low_mu, double l_high_mu) {
+    RunResults a = bottom_cell(0.01), b = bottom_cell(0.01);
+    a.name = "a", a.mu_pw = 0.3;
+    b.name = "b", b.mu_pw = 0.5;
+    a.summary["zones"]["F"]["fit"]["length"] = value(-l_low_mu, 0.5);
+    b.summary["zones"]["F"]["fit"]["length"] = value(-l_high_mu, 0.5);
+    return find(evaluate_paper_claims({a, b}), "Creep lengths of a few tens").verdict;
+  };
+  EXPECT_EQ(verdict(20, 12), Verdict::agree);
+  EXPECT_EQ(verdict(12, 20), Verdict::disagree);
+  EXPECT_EQ(verdict(15, 15), Verdict::disagree);
+  EXPECT_EQ(verdict(9, 8), Verdict::disagree);
+}
+
+// A kappa fit that says nothing (0 +- 0.7) is no agreement with 5/4.
+TEST(PaperClaims, UninformativeKappaDoesNotAgree) {
+  RunResults s = bottom_cell(0.01);
+  EXPECT_EQ(find(evaluate_paper_claims({s}), "κ reaches only").verdict, Verdict::agree);
+  s.summary["kappa"]["shear_band"]["kappa"] = value(0.0, 0.7);
+  EXPECT_EQ(find(evaluate_paper_claims({s}), "κ reaches only").verdict, Verdict::disagree);
+}
+
+// A plug moves with the sidewall friction fully mobilised, the band below it.
+TEST(PaperClaims, FrictionMobilisedInThePlugNotInTheBand) {
+  RunResults s = bottom_cell(0.01);
+  s.summary["zones"] = {{"regime", "top_localised"}, {"plug", zone(0.0, 24.0)}, {"top_band", zone(24.0, 30.0)}};
+  for (std::size_t k = 0; k < s.wall.z.size(); ++k) s.wall.mu_tau[k] = s.wall.z[k] < 24 ? 0.5 : 0.3;
+  EXPECT_EQ(find(evaluate_paper_claims({s}), "μ_τ ≈ μ_pw in a plug").verdict, Verdict::agree);
+  for (std::size_t k = 0; k < s.wall.z.size(); ++k) s.wall.mu_tau[k] = 0.5;
+  EXPECT_EQ(find(evaluate_paper_claims({s}), "μ_τ ≈ μ_pw in a plug").verdict, Verdict::disagree);
+  EXPECT_EQ(find(evaluate_paper_claims({bottom_cell(0.01)}), "μ_τ ≈ μ_pw in a plug").verdict, Verdict::not_measured);
+}
+
+// Profiles at two wall speeds collapse when v_x scales with V.
+TEST(PaperClaims, ProfilesScaledByTheWallSpeedCollapse) {
+  RunResults slow = bottom_cell(0.01), fast = bottom_cell(0.01);
+  slow.name = "slow", fast.name = "fast";
+  fast.velocity_tilde = 2;
+  for (double& v : fast.z.vx) v *= 2;
+  EXPECT_EQ(find(evaluate_paper_claims({slow, fast}), "Velocity profiles scaled by V").verdict, Verdict::agree);
+  for (double& v : fast.z.vx) v *= 1.2;  // 20 % faster than V scaling: 0.2 v/V off near the bottom
+  EXPECT_EQ(find(evaluate_paper_claims({slow, fast}), "Velocity profiles scaled by V").verdict, Verdict::disagree);
+  EXPECT_EQ(find(evaluate_paper_claims({slow}), "Velocity profiles scaled by V").verdict, Verdict::not_measured);
+}
+
+// The chute's transverse variation is taken beyond the noise: one bin at 1.9 +- 0.5 in the
+// deep creep (the plain maximum, 90 %, failed the 50 % bound) does not outweigh bins at
+// 1.3 +- 0.02; and an unsteady run left out of a claim is named there.
+TEST(PaperClaims, TransverseVariationBeyondTheNoise) {
+  RunResults run = chute(40, 0.5, 10, 0.17, 0);
+  for (double z = 0.25; z < 30; z += 0.5)
+    for (double y : {-4.5, 0.0, 4.5}) {
+      const bool wall = std::abs(y) > 4;
+      run.yz.y.push_back(y);
+      run.yz.z.push_back(z);
+      const bool noisy = wall && std::abs(z - 0.75) < 1e-9;
+      run.yz.vx_over_mean.push_back(!wall ? 1.0 : noisy ? 1.9 : z < 15 ? 1.3 : 1.05);
+      run.yz.vx_over_mean_err.push_back(noisy ? 0.5 : 0.02);
+      run.yz.t_over_mean.push_back(1.0);
+      run.yz.t_over_mean_err.push_back(0.01);
+    }
+  EXPECT_EQ(find(evaluate_paper_claims({run}), "Transverse v_x").verdict, Verdict::agree);
+  RunResults unsteady = chute(40, 0.1, 10, 0.17, 0);
+  unsteady.unsteady = true;
+  const Claim c = find(evaluate_paper_claims({run, unsteady}), "Transverse v_x");
+  EXPECT_NE(c.measured.find("θ=40°, μ_pw=0.1: unsteady (no SFD state), not counted"), std::string::npos) << c.measured;
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <optional>
 
 #include <fmt/format.h>
 
@@ -41,22 +42,19 @@ std::string label(const RunResults& r) {
   return fmt::format("M̃={:g}, μ_pw={:g}", r.mass_tilde, r.mu_pw);
 }
 
-// The runs of one geometry that pass `keep`. The claims are about steady flows, so a run
-// averaged without an SFD state is left out unless `with_unsteady`.
-Runs select(const std::vector<RunResults>& all, const std::string& geometry,
-            const std::function<bool(const RunResults&)>& keep = {}, bool with_unsteady = false) {
-  Runs out;
-  for (const RunResults& r : all)
-    if (r.geometry == geometry && (!keep || keep(r)) && (with_unsteady || !r.unsteady)) out.push_back(&r);
-  return out;
+// The entry of summary.json at the path `keys`, or nullptr.
+const nlohmann::json* summary_at(const RunResults& r, std::initializer_list<const char*> keys) {
+  const nlohmann::json* at = &r.summary;
+  for (const char* key : keys) {
+    if (!at->is_object() || !at->contains(key)) return nullptr;
+    at = &(*at)[key];
+  }
+  return at;
 }
 
 Value summary_value(const RunResults& r, std::initializer_list<const char*> keys) {
-  const nlohmann::json* at = &r.summary;
-  for (const char* key : keys) {
-    if (!at->is_object() || !at->contains(key)) return {};
-    at = &(*at)[key];
-  }
+  const nlohmann::json* at = summary_at(r, keys);
+  if (!at) return {};
   if (at->is_number()) return {at->get<double>(), NAN};
   if (!at->is_object() || !at->contains("value") || !(*at)["value"].is_number()) return {};
   const double err = at->contains("err") && (*at)["err"].is_number() ? (*at)["err"].get<double>() : NAN;
@@ -130,6 +128,22 @@ void decide(Claim& c, const std::vector<bool>& passes) {
 
 void add(std::string& text, const std::string& more) { text += (text.empty() ? "" : "; ") + more; }
 
+// The runs of one geometry that pass `keep`. The claims are about steady flows, so a run
+// averaged without an SFD state is left out unless `with_unsteady`, and named in the claim's
+// measured column, so that no run drops out of a claim unseen.
+Runs select(Claim& c, const std::vector<RunResults>& all, const std::string& geometry,
+            const std::function<bool(const RunResults&)>& keep = {}, bool with_unsteady = false) {
+  Runs out;
+  for (const RunResults& r : all) {
+    if (r.geometry != geometry || (keep && !keep(r))) continue;
+    if (r.unsteady && !with_unsteady)
+      add(c.measured, label(r) + ": unsteady (no SFD state), not counted");
+    else
+      out.push_back(&r);
+  }
+  return out;
+}
+
 // Where localised and whole-height chute flows part: ⟨v_x⟩ over the first 2⟨d⟩ of dense
 // grains as a fraction of the largest ⟨v_x⟩. A Bagnold profile of depth h,
 // v ∝ 1 − (1 − z/h)^(3/2), gives ≈ 1.5/h there (2.6 % at the paper's h ≈ 57⟨d⟩), so 1 %
@@ -143,7 +157,7 @@ Claim chute_localised(const std::vector<RunResults>& all) {
                   "every chute run with μ_pw > 0 has ⟨v_x⟩ over the first 2⟨d⟩ of dense grains (φ > 0.3) "
                   "below 1 % of the largest ⟨v_x⟩");
   std::vector<bool> pass;
-  for (const RunResults* r : select(all, "chute", [](const RunResults& x) { return x.mu_pw > 0; })) {
+  for (const RunResults* r : select(c, all, "chute", [](const RunResults& x) { return x.mu_pw > 0; })) {
     const Value ratio = base_over_surface(*r);
     add(c.measured, fmt::format("{}: v_base/v_max = {}", label(*r), show(ratio)));
     pass.push_back(ratio.ok() && ratio.v < kBaseFraction);
@@ -161,7 +175,7 @@ Claim chute_whole_height(const std::vector<RunResults>& all) {
                   "the largest ⟨v_x⟩ (the negation of the localisation rule)");
   std::vector<bool> pass;
   const auto frictionless = [](const RunResults& x) { return x.mu_pw == 0; };
-  for (const RunResults* r : select(all, "chute", frictionless, true)) {
+  for (const RunResults* r : select(c, all, "chute", frictionless, true)) {
     const Value ratio = base_over_surface(*r);
     add(c.measured, fmt::format("{}: v_base/v_max = {}{}", label(*r), show(ratio),
                                 r->unsteady ? " (unsteady: no SFD state, averaged while it accelerates)" : ""));
@@ -204,7 +218,7 @@ Claim trend_claim(const std::vector<RunResults>& all, const char* statement, con
                   const std::function<bool(const RunResults&)>& keep) {
   Claim c = claim("chute", statement, rule);
   std::vector<bool> pass;
-  for (const auto& [value, group] : group_by(select(all, "chute", keep), fixed, varied)) {
+  for (const auto& [value, group] : group_by(select(c, all, "chute", keep), fixed, varied)) {
     if (group.size() < 2) continue;
     std::vector<Value> thickness;
     std::string list;
@@ -237,7 +251,7 @@ Claim chute_creep_length(const std::vector<RunResults>& all) {
                   "every chute run with μ_pw > 0 has a D zone with 0.3 ≤ ℓ ≤ 10 ⟨d⟩, and at one θ the largest ℓ is "
                   "at most twice the smallest");
   std::vector<bool> pass;
-  for (const auto& [theta, group] : group_by(select(all, "chute", [](const RunResults& r) { return r.mu_pw > 0; }),
+  for (const auto& [theta, group] : group_by(select(c, all, "chute", [](const RunResults& r) { return r.mu_pw > 0; }),
                                              &RunResults::theta_deg, &RunResults::mu_pw)) {
     double lo = INFINITY, hi = 0;
     for (const RunResults* r : group) {
@@ -252,11 +266,16 @@ Claim chute_creep_length(const std::vector<RunResults>& all) {
   return c;
 }
 
-// Largest |v_x(y,z)/<v_x(z)> - 1| over the (y, z) bins with z in [lo, hi].
-double transverse_spread(const ProfileYZ& p, const std::vector<double>& ratio, double lo, double hi) {
+// Largest |v_x(y,z)/<v_x(z)> - 1| - 2 sigma over the (y, z) bins with z in [lo, hi]: the
+// variation that noise cannot account for (the plain maximum over noisy bins grows with
+// their noise; the deepest creep bins carry errors of 25-80 %).
+double transverse_spread(const ProfileYZ& p, double lo, double hi) {
   double m = 0;
-  for (std::size_t i = 0; i < p.z.size(); ++i)
-    if (p.z[i] >= lo && p.z[i] <= hi && std::isfinite(ratio[i])) m = std::max(m, std::abs(ratio[i] - 1));
+  for (std::size_t i = 0; i < p.z.size(); ++i) {
+    if (p.z[i] < lo || p.z[i] > hi || !std::isfinite(p.vx_over_mean[i])) continue;
+    const double err = std::isfinite(p.vx_over_mean_err[i]) ? p.vx_over_mean_err[i] : 0.0;
+    m = std::max(m, std::abs(p.vx_over_mean[i] - 1) - 2 * err);
+  }
   return m;
 }
 
@@ -266,7 +285,7 @@ using Span = std::pair<double, double>;
 // them fails the claim. `check` adds its numbers to c.measured and returns the run's pass.
 void check_chutes_with_zones(const std::vector<RunResults>& all, Claim& c, std::vector<bool>& pass,
                              const std::function<bool(const RunResults&, Span b, Span d)>& check) {
-  for (const RunResults* r : select(all, "chute", [](const RunResults& x) { return x.mu_pw > 0; })) {
+  for (const RunResults* r : select(c, all, "chute", [](const RunResults& x) { return x.mu_pw > 0; })) {
     const auto d = zone_span(*r, "D");
     const auto b = zone_span(*r, "B");
     if (!d || !b) {
@@ -280,12 +299,12 @@ void check_chutes_with_zones(const std::vector<RunResults>& all, Claim& c, std::
 
 Claim chute_transverse(const std::vector<RunResults>& all) {
   Claim c = claim("chute", "Transverse v_x variations up to ~25 % in the creep zone, a near plug at the top",
-                  "in every chute run with μ_pw > 0: the largest |v_x(y,z)/⟨v_x(z)⟩ − 1| in zone D lies in "
+                  "in every chute run with μ_pw > 0: the largest |v_x(y,z)/⟨v_x(z)⟩ − 1| − 2σ in zone D lies in "
                   "[0.1, 0.5] and exceeds the one in the upper half of zone B");
   std::vector<bool> pass;
   check_chutes_with_zones(all, c, pass, [&](const RunResults& r, Span b, Span d) {
-    const double in_d = transverse_spread(r.yz, r.yz.vx_over_mean, d.first, d.second);
-    const double top = transverse_spread(r.yz, r.yz.vx_over_mean, 0.5 * (b.first + b.second), b.second);
+    const double in_d = transverse_spread(r.yz, d.first, d.second);
+    const double top = transverse_spread(r.yz, 0.5 * (b.first + b.second), b.second);
     add(c.measured, fmt::format("{}: D {:.0f} %, top of B {:.0f} %", label(r), 100 * in_d, 100 * top));
     return in_d >= 0.1 && in_d <= 0.5 && in_d > top;
   });
@@ -316,18 +335,22 @@ Claim chute_temperature_rises(const std::vector<RunResults>& all) {
   return c;
 }
 
+// κ within max(tol, 2σ) of target, from a fit that says something: σ ≤ tol (a κ of 0 ± 0.7
+// is within 2σ of anything).
+bool kappa_near(const Value& k, double target, double tol) {
+  return k.ok() && std::isfinite(k.err) && k.err <= tol && std::abs(k.v - target) <= std::max(tol, 2 * k.err);
+}
+
 Claim chute_kappa(const std::vector<RunResults>& all) {
   Claim c = claim("chute", "T ∝ γ̇^κ with κ ≈ 1 in the creep zone and ≈ 2 in the flow zone",
-                  "every chute run with μ_pw > 0: |κ_D − 1| ≤ max(0.35, 2σ) and |κ_B − 2| ≤ max(0.5, 2σ)");
+                  "every chute run with μ_pw > 0: |κ_D − 1| ≤ max(0.35, 2σ) and |κ_B − 2| ≤ max(0.5, 2σ), each "
+                  "fit with σ at most its tolerance");
   std::vector<bool> pass;
-  for (const RunResults* r : select(all, "chute", [](const RunResults& x) { return x.mu_pw > 0; })) {
+  for (const RunResults* r : select(c, all, "chute", [](const RunResults& x) { return x.mu_pw > 0; })) {
     const Value kd = summary_value(*r, {"kappa", "creep", "kappa"});
     const Value kb = summary_value(*r, {"kappa", "flow", "kappa"});
     add(c.measured, fmt::format("{}: κ_D = {}, κ_B = {}", label(*r), show(kd), show(kb)));
-    const auto near = [](const Value& k, double target, double tol) {
-      return k.ok() && std::abs(k.v - target) <= std::max(tol, 2 * (std::isfinite(k.err) ? k.err : 0));
-    };
-    pass.push_back(near(kd, 1.0, 0.35) && near(kb, 2.0, 0.5));
+    pass.push_back(kappa_near(kd, 1.0, 0.35) && kappa_near(kb, 2.0, 0.5));
   }
   decide(c, pass);
   return c;
@@ -337,7 +360,7 @@ Claim chute_mu_surface(const std::vector<RunResults>& all) {
   Claim c = claim("chute", "μ_τ ≈ μ_pw near the free surface",
                   "every chute run with μ_pw > 0: μ_τ averaged over the top 2⟨d⟩ of zone B is ≥ 0.7 μ_pw");
   std::vector<bool> pass;
-  for (const RunResults* r : select(all, "chute", [](const RunResults& x) { return x.mu_pw > 0; })) {
+  for (const RunResults* r : select(c, all, "chute", [](const RunResults& x) { return x.mu_pw > 0; })) {
     const auto b = zone_span(*r, "B");
     if (!b) {
       add(c.measured, label(*r) + ": zone B not found");
@@ -352,25 +375,47 @@ Claim chute_mu_surface(const std::vector<RunResults>& all) {
   return c;
 }
 
-Claim chute_mu_dagger(const std::vector<RunResults>& all) {
+// The paper's 0.17 is μ_τ = |τ_w|/σ_yy itself, the whole of the sidewall's effective
+// friction, in the creep zone (§5: "Deeper in the flow, the effective friction weakens and
+// tends towards a constant value (≈ 0.17) in the creep zone. This value is independent of
+// the grain-sidewall friction coefficient"). Until 2026-12-25 the rule tested μ†, the x
+// component at vanishing slip, another quantity (docs/reproduce.md). Runs with μ_pw < 0.3
+// are left out: Coulomb caps μ_τ at μ_pw, so below ~0.2 it cannot reach 0.17.
+constexpr double kCreepFriction = 0.17, kCreepFrictionTol = 0.05;
+
+Claim chute_mu_creep(const std::vector<RunResults>& all) {
   Claim c = claim("chute", "μ_τ weakens to a constant ≈ 0.17 in the creep zone, independent of μ_pw",
-                  "every chute run with μ_pw ≥ 0.3: |μ† − 0.17| ≤ max(0.05, 2σ), μ† = μ_τ,x at vanishing slip");
+                  "every chute run with μ_pw ≥ 0.3: μ_τ averaged over zone D is within max(0.05, 2σ) of 0.17, and "
+                  "at one θ the runs' values lie within 0.05 of each other");
   std::vector<bool> pass;
-  for (const RunResults* r : select(all, "chute", [](const RunResults& x) { return x.mu_pw >= 0.3; })) {
-    const Value m = summary_value(*r, {"wall", "mu_dagger"});
-    // Not part of the rule (fixed before any sweep ran), shown beside it: μ_τ over zone D
-    // itself. The slip < slip_max bins of μ† can lie below zone D, in a quasi-static base
-    // whose sidewall friction is not mobilised.
-    std::string in_d;
-    if (const auto d = zone_span(*r, "D"))
-      in_d = fmt::format(" (μ_τ over zone D: {})", show(mean_over(r->wall.z, r->wall.mu_tau, r->wall.mu_tau_err,
-                                                                   d->first, d->second)));
-    add(c.measured, fmt::format("{}: μ† = {}{}", label(*r), show(m), in_d));
-    pass.push_back(m.ok() && std::abs(m.v - 0.17) <= std::max(0.05, 2 * (std::isfinite(m.err) ? m.err : 0)));
+  for (const auto& [theta, group] : group_by(select(c, all, "chute", [](const RunResults& x) { return x.mu_pw >= 0.3; }),
+                                             &RunResults::theta_deg, &RunResults::mu_pw)) {
+    double lo = INFINITY, hi = -INFINITY;
+    for (const RunResults* r : group) {
+      const auto d = zone_span(*r, "D");
+      if (!d) {
+        add(c.measured, label(*r) + ": zone D not found");
+        pass.push_back(false);
+        continue;
+      }
+      const Value mu = mean_over(r->wall.z, r->wall.mu_tau, r->wall.mu_tau_err, d->first, d->second);
+      add(c.measured, fmt::format("{}: μ_τ over zone D = {} (μ† = {})", label(*r), show(mu),
+                                  show(summary_value(*r, {"wall", "mu_dagger"}))));
+      pass.push_back(mu.ok() && std::abs(mu.v - kCreepFriction) <=
+                                    std::max(kCreepFrictionTol, 2 * (std::isfinite(mu.err) ? mu.err : 0)));
+      if (mu.ok()) lo = std::min(lo, mu.v), hi = std::max(hi, mu.v);
+    }
+    if (group.size() >= 2) pass.push_back(hi - lo <= kCreepFrictionTol);
   }
   decide(c, pass);
   return c;
 }
+
+// The line between "tends to 0" (shear cell) and "a plateau that is not zero" (chute) for
+// μ† at low slip, as a fraction of μ_pw (paper §5: "Sidewall friction coefficient indeed
+// tends towards zero at low v/√T for shear-driven flows (when shear is localized at the
+// bottom) whereas for gravity-driven flows, it reaches a plateau whose value is not zero").
+constexpr double kLowSlipFraction = 0.2;
 
 // Spearman rank correlation of two equally long columns (finite pairs only).
 double rank_correlation(std::vector<double> a, std::vector<double> b) {
@@ -408,13 +453,15 @@ double psi_slip_correlation(const RunResults& r) {
 
 Claim chute_psi(const std::vector<RunResults>& all) {
   Claim c = claim("chute", "Ψ against v_x,w/√T_xx,w: an S-shaped master curve with a non-zero μ† plateau at low slip",
-                  "every chute run with μ_pw ≥ 0.3: μ† > 3σ above 0 and Ψ rises with the slip (rank correlation > 0.5)");
+                  "every chute run with μ_pw ≥ 0.3: μ†/μ_pw ≥ 0.2 with μ† > 3σ above 0 (the shear cell's μ† "
+                  "tends to 0: below 0.2 μ_pw), and Ψ rises with the slip (rank correlation > 0.5)");
   std::vector<bool> pass;
-  for (const RunResults* r : select(all, "chute", [](const RunResults& x) { return x.mu_pw >= 0.3; })) {
+  for (const RunResults* r : select(c, all, "chute", [](const RunResults& x) { return x.mu_pw >= 0.3; })) {
     const Value m = summary_value(*r, {"wall", "mu_dagger"});
     const double rho = psi_slip_correlation(*r);
-    add(c.measured, fmt::format("{}: μ† = {}, rank corr(Ψ, slip) = {:.2f}", label(*r), show(m), rho));
-    pass.push_back(m.ok() && m.v > 3 * m.err && rho > 0.5);
+    add(c.measured, fmt::format("{}: μ†/μ_pw = {}, rank corr(Ψ, slip) = {:.2f}", label(*r),
+                                show({m.v / r->mu_pw, m.err / r->mu_pw}), rho));
+    pass.push_back(m.ok() && m.v >= kLowSlipFraction * r->mu_pw && m.v > 3 * m.err && rho > 0.5);
   }
   decide(c, pass);
   return c;
@@ -444,31 +491,50 @@ Value wall_temperature_ratio(const RunResults& r, double lo, double hi) {
   return {s / n, std::sqrt(e2) / n};
 }
 
+// The bin of the largest T (the T peak of a bottom-localised shear cell).
+std::size_t temperature_peak(const ProfileZ& p) {
+  std::size_t peak = 0;
+  for (std::size_t i = 0; i < p.t.size(); ++i)
+    if (p.t[i] > p.t[peak]) peak = i;
+  return peak;
+}
+
+// The paper (§4): "In the lowest part of the shear zone (for shear-driven flows) and in the
+// flow zone (for gravity-driven flows) this quantity is greatest at the sidewalls ... It
+// corresponds to the part of the vertical profile of the temperature for which the
+// temperature increases." So the shear cell's hot region is E from its bottom up to T's
+// peak, not all of E (until 2026-12-25 all of E, where the upper part, above the peak,
+// pulled the ratio below 1).
+std::optional<Span> heated_zone(const RunResults& r) {
+  if (r.geometry == "chute") return zone_span(r, "B");
+  const auto e = zone_span(r, "E");
+  if (!e || r.z.z.empty()) return std::nullopt;
+  const double peak = r.z.z[temperature_peak(r.z)];
+  if (peak <= e->first) return std::nullopt;
+  return Span{e->first, peak};
+}
+
 Claim sidewall_heat(const std::vector<RunResults>& all) {
   Claim c = claim("both", "Sidewalls are a heat source in the flowing / shear zone and a sink in the creep zone",
-                  "runs with μ_pw > 0 and both zones found (a bottom-localised shear cell without them counts "
-                  "against): T(y,z)/⟨T(z)⟩ in the bins next to the sidewalls is > 1 in the flow zone (B; shear cell "
-                  "E) and < 1 in the creep zone (D; shear cell F)");
+                  "chute runs with μ_pw > 0 and bottom-localised shear cells: T(y,z)/⟨T(z)⟩ in the bins next to the "
+                  "sidewalls is > 1 in the flow zone (chute: B; shear cell: from E's bottom up to T's peak, where T "
+                  "rises) and < 1 in the creep zone (D; F); a run without those zones counts against");
   std::vector<bool> pass;
-  for (const RunResults& r : all) {
-    if (r.mu_pw <= 0 || r.unsteady) continue;  // a claim about steady flows (see select())
-    const bool chute = r.geometry == "chute";
-    const auto flow = zone_span(r, chute ? "B" : "E");
-    const auto creep = zone_span(r, chute ? "D" : "F");
-    if (!flow || !creep) {
-      // A chute without both zones flows over its whole height, and a shear cell that is not
-      // bottom-localised has no E and F: the claim is not about them. A bottom-localised cell
-      // without an E/F limit counts against it, as in the creep-length and kappa claims.
-      if (!chute && bottom_localised(r)) {
-        add(c.measured, label(r) + ": no E/F limit");
+  const auto keep = [](const RunResults& r) { return r.mu_pw > 0 && (r.geometry == "chute" || bottom_localised(r)); };
+  for (const char* geometry : {"chute", "shear_cell"}) {
+    for (const RunResults* r : select(c, all, geometry, keep)) {
+      const auto flow = heated_zone(*r);
+      const auto creep = zone_span(*r, r->geometry == "chute" ? "D" : "F");
+      if (!flow || !creep) {
+        add(c.measured, label(*r) + (r->geometry == "chute" ? ": zones B/D not found" : ": no E/F limit, or T peaks in the wall's bins"));
         pass.push_back(false);
+        continue;
       }
-      continue;
+      const Value hot = wall_temperature_ratio(*r, flow->first, flow->second);
+      const Value cold = wall_temperature_ratio(*r, creep->first, creep->second);
+      add(c.measured, fmt::format("{}: flow zone {}, creep zone {}", label(*r), show(hot), show(cold)));
+      pass.push_back(hot.ok() && cold.ok() && hot.v > 1 && cold.v < 1);
     }
-    const Value hot = wall_temperature_ratio(r, flow->first, flow->second);
-    const Value cold = wall_temperature_ratio(r, creep->first, creep->second);
-    add(c.measured, fmt::format("{}: flow zone {}, creep zone {}", label(r), show(hot), show(cold)));
-    pass.push_back(hot.ok() && cold.ok() && hot.v > 1 && cold.v < 1);
   }
   decide(c, pass);
   return c;
@@ -478,7 +544,7 @@ Claim shear_regime(const std::vector<RunResults>& all, const char* statement, co
                    const std::function<bool(const RunResults&)>& applies) {
   Claim c = claim("shear cell", statement, rule);
   std::vector<bool> pass;
-  for (const RunResults* r : select(all, "shear_cell", applies)) {
+  for (const RunResults* r : select(c, all, "shear_cell", applies)) {
     const std::string got = regime_of(*r);
     add(c.measured, fmt::format("{}: {}", label(*r), got.empty() ? "no regime" : got));
     pass.push_back(got == regime);
@@ -505,7 +571,7 @@ Claim light_top_order(const std::vector<RunResults>& all, const char* statement,
   Claim c = claim("shear cell", statement, rule);
   std::vector<bool> pass;
   const auto light = [](const RunResults& r) { return r.mass_tilde < 1; };
-  for (const auto& [m, group] : group_by(select(all, "shear_cell", light), &RunResults::mass_tilde, &RunResults::mu_pw)) {
+  for (const auto& [m, group] : group_by(select(c, all, "shear_cell", light), &RunResults::mass_tilde, &RunResults::mu_pw)) {
     if (group.size() < 2) continue;
     std::vector<int> ranks;
     std::string list;
@@ -517,7 +583,7 @@ Claim light_top_order(const std::vector<RunResults>& all, const char* statement,
     add(c.measured, fmt::format("M̃={:g}: {}", m, list));
     pass.push_back(passes(ranks));
   }
-  if (pass.empty()) c.measured = "no M̃ < 1 with runs at two or more μ_pw";
+  if (pass.empty()) add(c.measured, "no M̃ < 1 with runs at two or more μ_pw");
   decide(c, pass);
   return c;
 }
@@ -545,12 +611,16 @@ Claim shear_central_plug(const std::vector<RunResults>& all) {
                          });
 }
 
+// "A few tens of grain sizes" (paper §3, against "a few grain sizes" in the chute): at
+// least 10, where the chute's rule ends (it was 5 until 2026-12-25, inside the chute's range).
+constexpr double kShearCreepMin = 10.0;
+
 Claim shear_creep_length(const std::vector<RunResults>& all) {
   Claim c = claim("shear cell", "Creep lengths of a few tens of ⟨d⟩, growing as μ_pw falls",
-                  "bottom-localised runs: the F-zone length |ℓ_F| ≥ 5⟨d⟩ and, at one M̃, |ℓ_F| does not rise with "
-                  "μ_pw (no step up beyond 2σ)");
+                  "bottom-localised runs: the F-zone length |ℓ_F| ≥ 10⟨d⟩ (the chute's rule ends at 10), and at "
+                  "each M̃ with ≥ 2 μ_pw, |ℓ_F| falls as μ_pw rises (no step up beyond 2σ, ends apart by > 2σ)");
   std::vector<bool> pass;
-  for (const auto& [m, group] : group_by(select(all, "shear_cell", bottom_localised),
+  for (const auto& [m, group] : group_by(select(c, all, "shear_cell", bottom_localised),
                                          &RunResults::mass_tilde, &RunResults::mu_pw)) {
     std::vector<Value> lengths;
     for (const RunResults* r : group) {
@@ -560,11 +630,9 @@ Claim shear_creep_length(const std::vector<RunResults>& all) {
       l.v = std::abs(l.v);
       lengths.push_back(l);
       add(c.measured, fmt::format("{}: ℓ_F = {}", label(*r), show(lengths.back())));
-      pass.push_back(lengths.back().ok() && lengths.back().v >= 5);
+      pass.push_back(lengths.back().ok() && lengths.back().v >= kShearCreepMin);
     }
-    for (std::size_t k = 0; k + 1 < lengths.size(); ++k)
-      pass.push_back(lengths[k].ok() && lengths[k + 1].ok() &&
-                     lengths[k + 1].v - lengths[k].v <= 2 * std::hypot(lengths[k].err, lengths[k + 1].err));
+    if (lengths.size() >= 2) pass.push_back(monotone(lengths, -1));
   }
   decide(c, pass);
   return c;
@@ -575,7 +643,7 @@ Claim shear_temperature_peak(const std::vector<RunResults>& all) {
                   "bottom-localised runs: the largest T lies 0.5–8⟨d⟩ above the moving bottom (the profile's lower "
                   "edge), and over zone F T varies by less than a factor 2 (no E/F limit: against)");
   std::vector<bool> pass;
-  for (const RunResults* r : select(all, "shear_cell", bottom_localised)) {
+  for (const RunResults* r : select(c, all, "shear_cell", bottom_localised)) {
     const auto e = zone_span(*r, "E");
     const auto f = zone_span(*r, "F");
     if (!e || !f) {  // no plateau in F to check: against the claim, as for l_F and kappa_E
@@ -583,12 +651,10 @@ Claim shear_temperature_peak(const std::vector<RunResults>& all) {
       pass.push_back(false);
       continue;
     }
-    std::size_t peak = 0;
+    const std::size_t peak = temperature_peak(r->z);
     double t_lo = INFINITY, t_hi = 0;
-    for (std::size_t i = 0; i < r->z.z.size(); ++i) {
-      if (r->z.t[i] > r->z.t[peak]) peak = i;
+    for (std::size_t i = 0; i < r->z.z.size(); ++i)
       if (r->z.z[i] >= f->first && r->z.z[i] <= f->second) t_lo = std::min(t_lo, r->z.t[i]), t_hi = std::max(t_hi, r->z.t[i]);
-    }
     // Measured from the moving bottom (the profile's lower edge), the wall the paper's peak
     // sits next to; E itself starts above the bins that move with the wall.
     const Value bottom = summary_value(*r, {"zones", "bottom"});
@@ -603,35 +669,121 @@ Claim shear_temperature_peak(const std::vector<RunResults>& all) {
 
 Claim shear_kappa(const std::vector<RunResults>& all) {
   Claim c = claim("shear cell", "κ reaches only ≈ 5/4 in the shear zone",
-                  "bottom-localised runs: the shear-band fit has |κ − 1.25| ≤ max(0.3, 2σ)");
+                  "bottom-localised runs: the shear-band fit has |κ − 1.25| ≤ max(0.3, 2σ), with σ ≤ 0.3");
   std::vector<bool> pass;
-  for (const RunResults* r : select(all, "shear_cell", bottom_localised)) {
+  for (const RunResults* r : select(c, all, "shear_cell", bottom_localised)) {
     const Value k = summary_value(*r, {"kappa", "shear_band", "kappa"});
     add(c.measured, fmt::format("{}: κ_E = {}", label(*r), show(k)));
-    pass.push_back(k.ok() && std::abs(k.v - 1.25) <= std::max(0.3, 2 * (std::isfinite(k.err) ? k.err : 0)));
+    pass.push_back(kappa_near(k, 1.25, 0.3));
   }
   decide(c, pass);
   return c;
 }
 
+bool summary_flag(const RunResults& r, std::initializer_list<const char*> keys) {
+  const nlohmann::json* at = summary_at(r, keys);
+  return at && at->is_boolean() && at->get<bool>();
+}
+
+// The paper: "tends towards zero at low v/√T for shear-driven flows (when shear is localized
+// at the bottom)". μ† is the analysis' weighted mean of μ_τ,x over the wall bins with
+// |slip| < 0.1 (until 2026-12-25 the rule took every regime, the signed slip, and a plain
+// mean of the bins).
 Claim shear_psi(const std::vector<RunResults>& all) {
   Claim c = claim("shear cell", "Ψ ≈ μ_τ,x/μ_pw tends to 0 at low slip",
-                  "every shear-cell run with μ_pw > 0: μ_τ,x/μ_pw averaged over the wall bins of lowest slip "
-                  "(slip < 0.1) is below 0.2");
+                  "bottom-localised shear-cell runs with μ_pw > 0: μ†/μ_pw < 0.2, μ† the weighted mean of μ_τ,x over "
+                  "the wall bins with |slip| < 0.1; a run without such bins is named and not counted");
   std::vector<bool> pass;
-  for (const RunResults* r : select(all, "shear_cell", [](const RunResults& x) { return x.mu_pw > 0; })) {
-    double s = 0;
-    int n = 0;
-    for (std::size_t i = 0; i < r->wall.slip.size(); ++i)
-      if (r->wall.slip[i] < 0.1 && std::isfinite(r->wall.mu_tau_x[i])) s += r->wall.mu_tau_x[i], ++n;
-    if (n == 0) {
-      add(c.measured, label(*r) + ": no wall bin with slip < 0.1");
+  const auto keep = [](const RunResults& x) { return x.mu_pw > 0 && bottom_localised(x); };
+  for (const RunResults* r : select(c, all, "shear_cell", keep)) {
+    const Value m = summary_value(*r, {"wall", "mu_dagger"});
+    if (!m.ok() || !summary_flag(*r, {"wall", "mu_dagger", "threshold_reached"})) {
+      add(c.measured, label(*r) + ": no wall bin with |slip| < 0.1, not counted");
+      continue;
+    }
+    add(c.measured, fmt::format("{}: μ†/μ_pw = {}", label(*r), show({m.v / r->mu_pw, m.err / r->mu_pw})));
+    pass.push_back(m.v < kLowSlipFraction * r->mu_pw);
+  }
+  decide(c, pass);
+  return c;
+}
+
+// The paper (§5): the sidewall friction is "close to the grain-sidewall friction
+// coefficient" in the plug and lower in the shear zone. The plug's middle half (its edges
+// lean towards the bands), against each band beside it.
+Claim shear_mu_plug(const std::vector<RunResults>& all) {
+  Claim c = claim("shear cell", "μ_τ ≈ μ_pw in a plug, lower in the shear band",
+                  "shear-cell runs with a plug (top-localised or central plug) and μ_pw > 0: μ_τ over the plug's "
+                  "middle half is ≥ 0.7 μ_pw, and μ_τ over each band beside it lies below that by more than 2σ");
+  std::vector<bool> pass;
+  const auto keep = [](const RunResults& x) {
+    const std::string regime = regime_of(x);
+    return x.mu_pw > 0 && (regime == "top_localised" || regime == "central_plug");
+  };
+  for (const RunResults* r : select(c, all, "shear_cell", keep)) {
+    const auto plug = zone_span(*r, "plug");
+    if (!plug) {
+      add(c.measured, label(*r) + ": no plug limits");
       pass.push_back(false);
       continue;
     }
-    add(c.measured, fmt::format("{}: μ_τ,x/μ_pw = {:.3g} over {} bins", label(*r), s / n / r->mu_pw, n));
-    pass.push_back(s / n / r->mu_pw < 0.2);
+    const double quarter = 0.25 * (plug->second - plug->first);
+    const Value in_plug = mean_over(r->wall.z, r->wall.mu_tau, r->wall.mu_tau_err, plug->first + quarter, plug->second - quarter);
+    std::string text = fmt::format("{}: μ_τ/μ_pw in the plug {}", label(*r), show({in_plug.v / r->mu_pw, in_plug.err / r->mu_pw}));
+    bool ok = in_plug.ok() && in_plug.v >= 0.7 * r->mu_pw;
+    bool any_band = false;
+    for (const char* band : {"bottom_band", "top_band"}) {
+      const auto span = zone_span(*r, band);
+      if (!span) continue;
+      any_band = true;
+      const Value b = mean_over(r->wall.z, r->wall.mu_tau, r->wall.mu_tau_err, span->first, span->second);
+      text += fmt::format(", {} {}", band == std::string("top_band") ? "top band" : "bottom band",
+                          show({b.v / r->mu_pw, b.err / r->mu_pw}));
+      const double sigma = std::hypot(std::isfinite(in_plug.err) ? in_plug.err : 0.0, std::isfinite(b.err) ? b.err : 0.0);
+      ok = ok && b.ok() && in_plug.v - b.v > 2 * sigma;
+    }
+    add(c.measured, text);
+    pass.push_back(ok && any_band);
   }
+  decide(c, pass);
+  return c;
+}
+
+// The v_x/V profiles of two runs on their common bins: the largest |u_a - u_b| - 2 sigma.
+double profile_mismatch(const RunResults& a, const RunResults& b) {
+  double worst = 0;
+  for (std::size_t i = 0; i < a.z.z.size(); ++i)
+    for (std::size_t k = 0; k < b.z.z.size(); ++k) {
+      if (std::abs(a.z.z[i] - b.z.z[k]) > 1e-9) continue;
+      const double ua = a.z.vx[i] / a.velocity_tilde, ub = b.z.vx[k] / b.velocity_tilde;
+      const double sigma = std::hypot(a.z.vx_err[i] / a.velocity_tilde, b.z.vx_err[k] / b.velocity_tilde);
+      if (std::isfinite(ua) && std::isfinite(ub)) worst = std::max(worst, std::abs(ua - ub) - 2 * (std::isfinite(sigma) ? sigma : 0));
+    }
+  return worst;
+}
+
+Claim shear_collapse(const std::vector<RunResults>& all) {
+  Claim c = claim("shear cell", "Velocity profiles scaled by V collapse",
+                  "at each (M̃, μ_pw) with runs at ≥ 2 wall speeds Ṽ: on their common bins |v_x/V − v_x'/V'| − 2σ ≤ "
+                  "0.05 against the lowest Ṽ's run");
+  std::vector<bool> pass;
+  std::map<std::pair<double, double>, std::vector<const RunResults*>> groups;
+  for (const RunResults* r : select(c, all, "shear_cell", [](const RunResults& x) { return x.velocity_tilde > 0; }))
+    groups[{r->mass_tilde, r->mu_pw}].push_back(r);
+  for (auto& [key, group] : groups) {
+    std::sort(group.begin(), group.end(), [](const RunResults* a, const RunResults* b) {
+      return a->velocity_tilde != b->velocity_tilde ? a->velocity_tilde < b->velocity_tilde : a->name < b->name;
+    });
+    if (group.front()->velocity_tilde == group.back()->velocity_tilde) continue;
+    for (std::size_t k = 1; k < group.size(); ++k) {
+      if (group[k]->velocity_tilde == group.front()->velocity_tilde) continue;
+      const double worst = profile_mismatch(*group.front(), *group[k]);
+      add(c.measured, fmt::format("{}: Ṽ {:g} against {:g}: largest |Δ(v_x/V)| − 2σ = {:.3g}", label(*group[k]),
+                                  group[k]->velocity_tilde, group.front()->velocity_tilde, worst));
+      pass.push_back(worst <= 0.05);
+    }
+  }
+  if (pass.empty()) add(c.measured, "no M̃, μ_pw with runs at two or more Ṽ");
   decide(c, pass);
   return c;
 }
@@ -642,7 +794,8 @@ std::vector<Claim> evaluate_paper_claims(const std::vector<RunResults>& runs) {
   std::vector<Claim> out{chute_localised(runs),     chute_whole_height(runs),   chute_thickness_theta(runs),
                          chute_thickness_mu(runs),  chute_creep_length(runs),   chute_transverse(runs),
                          chute_temperature_rises(runs), chute_kappa(runs),      chute_mu_surface(runs),
-                         chute_mu_dagger(runs),     chute_psi(runs)};
+                         chute_mu_creep(runs),     chute_psi(runs)};
+  out.push_back(shear_collapse(runs));
   out.push_back(shear_regime(runs, "Bottom localisation for high M̃ and/or high μ_pw",
                              "every shear-cell run with M̃ ≥ 1 or μ_pw ≥ 0.5 is bottom-localised", "bottom_localised",
                              [](const RunResults& r) { return r.mass_tilde >= 1 || r.mu_pw >= 0.5; }));
@@ -651,6 +804,7 @@ std::vector<Claim> evaluate_paper_claims(const std::vector<RunResults>& runs) {
   out.push_back(shear_creep_length(runs));
   out.push_back(shear_temperature_peak(runs));
   out.push_back(shear_kappa(runs));
+  out.push_back(shear_mu_plug(runs));
   out.push_back(shear_psi(runs));
   out.push_back(sidewall_heat(runs));
   return out;

@@ -77,8 +77,9 @@ void claims_table(std::string& out, const ReportInput& in) {
     none += c.verdict == Verdict::not_measured;
   }
   out += fmt::format("## The paper's claims\n\n{} agree, {} disagree, {} not measured. The rule of each verdict was "
-                     "fixed before the runs (docs/reproduce.md); a disagreement is reported as measured, not tuned "
-                     "away.\n\n| geometry | the paper found | granflow measured | rule | verdict |\n|---|---|---|---|---|\n",
+                     "fixed before the runs, or corrected later where it misread the paper, with the verdicts before "
+                     "and after (docs/reproduce.md, \"Rules corrected\"); a disagreement is reported as measured, not "
+                     "tuned away.\n\n| geometry | the paper found | granflow measured | rule | verdict |\n|---|---|---|---|---|\n",
                      agree, disagree, none);
   for (const Claim& c : in.claims)
     out += fmt::format("| {} | {} | {} | {} | **{}** |\n", c.geometry, cell(c.statement), cell(c.measured), cell(c.rule),
