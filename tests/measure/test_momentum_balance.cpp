@@ -3,6 +3,7 @@
 // validation run): after a transient of 12 time units, sampled every 0.005 over 4,
 // the time-averaged x-forces of the base (glued grains + base plane) and of the sidewalls
 // on the mobile grains balance N m g sin(theta) within 3 standard errors (blocking).
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -12,6 +13,7 @@
 #include "granflow/measure/trigger.hpp"
 #include "granflow/run/run_spec.hpp"
 #include "granflow/scene/chute.hpp"
+#include "granflow/solver/contact_dynamics/cd_step.hpp"
 #include "granflow/solver/soft_sphere/step.hpp"
 
 namespace granflow {
@@ -55,6 +57,37 @@ TEST(MomentumBalance, SidewallsPlusBaseBalanceGravityInAShortFlow) {
   RecordProperty("gravity_x", std::to_string(gravity));
   RecordProperty("net", std::to_string(balance.net()));
   RecordProperty("net_err", std::to_string(balance.net_error()));
+}
+
+// Contact dynamics: a step changes the mobile grains' momentum by exactly dt times the
+// forces sample_forces reports (gravity, the base through its plane and its glued grains,
+// the sidewalls), since the impulses are those forces times dt. The glued grains' share
+// was missing (their force was never written by the solver): the base's x force of a
+// contact-dynamics shear cell came out at -172 against the sidewalls' -5 467.
+TEST(MomentumBalance, ContactDynamicsStepMovesMomentumByTheReportedForces) {
+  const SimulationSpec spec = small_chute();
+  World w = build_chute(spec);
+  ContactDynamicsState st;
+  ContactDynamicsSettings s;
+  cd_prepare(w, st);
+  for (int k = 0; k < 3000; ++k) cd_step(w, st, s);  // the grains fall onto the base and flow
+  const Particles& p = w.particles;
+  const auto mobile_momentum_x = [&] {
+    double m = 0.0;
+    for (std::size_t i = 0; i < p.n_real; ++i) m += p.glued[i] ? 0.0 : p.mass[i] * p.vel[i].x;
+    return m;
+  };
+  double base = 0.0, scale = 0.0;
+  for (int k = 0; k < 50; ++k) {
+    const double before = mobile_momentum_x();
+    cd_step(w, st, s);
+    const ForceSample f = sample_forces(w);
+    const double change = (mobile_momentum_x() - before) / s.dt;
+    scale = std::max(scale, std::abs(f.gravity_x));
+    EXPECT_NEAR(change, f.gravity_x + f.base_x + f.sidewalls_x + f.top_x, 1e-9 * f.gravity_x) << "step " << k;
+    base += f.base_x;
+  }
+  EXPECT_LT(base / 50, -0.2 * scale);  // the base really holds the grains back
 }
 
 }  // namespace

@@ -84,18 +84,22 @@ void integrate(World& w, const ContactDynamicsSettings& s, const ContactDynamics
   }
 }
 
-// Contact forces over the step (r/dt) into the world: bodies, walls, statistics.
+// Contact forces over the step (r/dt) into the world: bodies, walls, statistics, and every
+// real grain's force, m g plus its contacts' r/dt, as the soft-sphere step leaves it (the
+// force balance reads the glued grains' share of the base's load from it).
 void record_forces(World& w, const ContactSet& set, CdStepReport& report) {
-  const Particles& p = w.particles;
+  Particles& p = w.particles;
   const std::size_t nw = w.walls.size();
   w.wall_force.assign(nw, Vec3{});
   w.wall_contact_force.assign(p.n_real * nw, Vec3{});
+  for (std::size_t i = 0; i < p.n_real; ++i) p.force[i] = p.mass[i] * w.gravity;
   for (LoadedBody& b : w.bodies) b.contact_force = 0.0;
   const double inv_dt = 1.0 / w.dt;
   for (std::size_t k = 0; k < set.size(); ++k) {
     const CdContact& c = set.hot[k];
     if (c.rn > 0.0) ++report.active;
     const Vec3 f = inv_dt * (c.rn * c.n + c.rt);
+    p.force[c.i] += f;
     if (c.body >= 0) {
       LoadedBody& b = w.bodies[static_cast<std::size_t>(c.body)];
       b.contact_force -= dot(b.axis, f);
@@ -104,6 +108,8 @@ void record_forces(World& w, const ContactSet& set, CdStepReport& report) {
       const std::size_t q = set.cold[k].particle_j;
       w.wall_force[q] -= f;
       w.wall_contact_force[c.i * nw + q] = f;
+    } else {
+      p.force[c.j] -= f;  // Newton's third law on j (a real grain: images are solved as their owners)
     }
   }
 }
