@@ -49,6 +49,9 @@ TEST(AnalyzeCli, ChuteSummaryHasTheKnownZones) {
   const json& dagger = s["wall"]["mu_dagger"];
   EXPECT_NEAR(val(dagger), 0.17, 3.0 * err(dagger));
   EXPECT_TRUE(dagger["threshold_reached"].get<bool>());
+  // The fixture has no thermo.csv: stationarity unknown, and why.
+  EXPECT_TRUE(s["averaging_stationarity"]["stationary"].is_null());
+  EXPECT_EQ(s["averaging_stationarity"]["reason"], "no thermo.csv beside profiles/");
   // The per-bin tables it writes.
   const CsvTable k = read_csv_table(dir / "profiles" / "kappa_z.csv");
   EXPECT_EQ(k.rows.size(), 80u);

@@ -15,6 +15,8 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+
 #include "../analysis/cli_support.hpp"
 #include "../support/background_granflow.hpp"
 
@@ -71,6 +73,10 @@ TEST(ReproduceCli, RunsReportsSkipsAndResumes) {
   EXPECT_NE(report.find("run b alone:\n```toml\n[run]\nduration = 24.0\n```"), std::string::npos) << report;
   EXPECT_NE(report.find("| chute | Flow localised near the free surface"), std::string::npos) << report;
   EXPECT_NE(report.find("quick sweep"), std::string::npos);
+  // Each run's averaging window judged from its own thermo.csv, in the runs table.
+  EXPECT_NE(report.find("| steady over the averaging |"), std::string::npos) << report;
+  const auto summary_a = nlohmann::json::parse(test::read_text(out / "runs" / "a" / "summary.json"));
+  ASSERT_TRUE(summary_a["averaging_stationarity"]["stationary"].is_boolean()) << summary_a["averaging_stationarity"];
   EXPECT_FALSE(fs::exists(out / "report.md.tmp"));
   EXPECT_TRUE(fs::exists(out / "figures" / "both" / "vx_z.png"));
   EXPECT_NE(report.find("](figures/both/vx_z.png)"), std::string::npos);

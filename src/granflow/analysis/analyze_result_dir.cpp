@@ -4,10 +4,13 @@
 
 #include <fmt/format.h>
 
+#include "granflow/analysis/averaging_stationarity.hpp"
 #include "granflow/analysis/local_exponent.hpp"
 #include "granflow/analysis/summary_json.hpp"
 #include "granflow/core/atomic_file.hpp"
 #include "granflow/core/error.hpp"
+#include "granflow/io/config.hpp"
+#include "granflow/measure/steady_state.hpp"
 #include "granflow/io/profile_csv.hpp"
 
 namespace granflow {
@@ -74,6 +77,33 @@ json analyze_wall(const fs::path& file, const WallProfile& w, double mu_pw) {
           {"psi_determined", psi_determined(mu_pw, dagger)}};
 }
 
+// The averaging window's stationarity from the run's thermo.csv (averaging_stationarity.hpp),
+// or null with the reason when there is no thermo.csv or too few rows in the window.
+json analyze_stationarity(const fs::path& dir, const json& measure) {
+  const fs::path thermo = dir / "thermo.csv";
+  const auto number = [&](const char* key, double fallback) {
+    return measure.contains(key) && measure[key].is_number() ? measure[key].get<double>() : fallback;
+  };
+  const double start = number("averaging_start", NAN), end = number("averaging_end", NAN);
+  if (!fs::exists(thermo)) return {{"stationary", nullptr}, {"reason", "no thermo.csv beside profiles/"}};
+  if (!(end > start)) return {{"stationary", nullptr}, {"reason", "no averaging window in measure.json"}};
+  // Runs before 2026-12-25 wrote no SFD settings into measure.json: their resolved config.
+  SteadyStateSpec sfd{MeasureSpec{}.sfd_window, MeasureSpec{}.sfd_tolerance, MeasureSpec{}.sfd_sigmas};
+  if (!measure.contains("sfd_window") && fs::exists(dir / "config.toml")) {
+    const MeasureSpec m = load_config(dir / "config.toml").measure;
+    sfd = {m.sfd_window, m.sfd_tolerance, m.sfd_sigmas};
+  }
+  const auto s = averaging_stationarity(thermo, start, end, number("sfd_window", sfd.window),
+                                        number("sfd_tolerance", sfd.tolerance));
+  if (!s) return {{"stationary", nullptr}, {"reason", "fewer than 16 thermo rows in the averaging window"}};
+  json signals = json::object();
+  for (const SignalDrift& d : s->signals)
+    signals[d.name] = {{"change", d.change}, {"spread", d.spread}, {"slope_sigmas", d.slope_sigmas},
+                       {"samples", d.samples}, {"stationary", d.stationary}};
+  return {{"stationary", s->stationary}, {"tolerance", s->tolerance}, {"sfd_window", s->sfd_window},
+          {"window", {start, end}}, {"signals", signals}};
+}
+
 // Bookkeeping copied from measure.json to the summary's top level.
 void copy_run_fields(const json& measure, json& summary) {
   for (const char* key : {"sfd_reached", "sfd_time", "unsteady", "averaging_start", "averaging_end", "samples",
@@ -108,6 +138,7 @@ void analyze_result_dir(const fs::path& dir) {
   kappa["local"] = {{"file", "profiles/kappa_z.csv"}, {"window_bins", 2 * kKappaHalfWindow + 1}};
   summary["kappa"] = kappa;
   summary["wall"] = analyze_wall(profiles / "psi_z.csv", w, info.mu_pw);
+  summary["averaging_stationarity"] = analyze_stationarity(dir, measure);
   write_file_atomic(dir / "summary.json", summary.dump(2) + "\n");
 }
 

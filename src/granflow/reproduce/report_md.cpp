@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 namespace granflow {
 
@@ -41,14 +42,36 @@ void header(std::string& out, const ReportInput& in) {
   }
 }
 
+// summary.json's averaging_stationarity as a cell: "yes", or the signal that varied most
+// beyond the SFD tolerance, or why it is not known.
+std::string stationarity_text(const RunResults& r) {
+  const auto it = r.summary.find("averaging_stationarity");
+  if (it == r.summary.end() || !it->is_object()) return "—";
+  const nlohmann::json& s = *it;
+  if (!s.contains("stationary") || !s["stationary"].is_boolean())
+    return s.contains("reason") && s["reason"].is_string() ? s["reason"].get<std::string>() : "—";
+  if (s["stationary"].get<bool>()) return "yes";
+  std::string worst;
+  double largest = -1;
+  if (s.contains("signals") && s["signals"].is_object())
+    for (const auto& [name, d] : s["signals"].items()) {
+      if (!d.is_object() || !d.contains("spread") || !d.contains("change")) continue;
+      const double spread = d["spread"].get<double>(), change = d["change"].get<double>();
+      if (d.value("stationary", true) || std::max(spread, change) <= largest) continue;
+      largest = std::max(spread, change);
+      worst = fmt::format("{}: a quarter {:.0f} % from the mean, change {:.0f} %", name, 100 * spread, 100 * change);
+    }
+  return "no (" + worst + ")";
+}
+
 void runs_table(std::string& out, const ReportInput& in) {
   out += "## Runs\n\n| run | parameters | state | wall time (s; of the invocation that finished it) | SFD at t | samples "
-         "|\n|---|---|---|---|---|---|\n";
+         "| steady over the averaging |\n|---|---|---|---|---|---|---|\n";
   for (const JobResult& j : in.jobs) {
     const RunResults* r = nullptr;
     for (const RunResults& x : in.results)
       if (x.name == j.name) r = &x;
-    std::string params = "—", sfd = "—", samples = "—";
+    std::string params = "—", sfd = "—", samples = "—", steady = "—";
     if (r != nullptr) {
       params = r->geometry == "chute" ? fmt::format("chute θ = {:g}°, μ_pw = {:g}", r->theta_deg, r->mu_pw)
                                       : fmt::format("shear cell M̃ = {:g}, Ṽ = {:g}, μ_pw = {:g}", r->mass_tilde,
@@ -57,8 +80,10 @@ void runs_table(std::string& out, const ReportInput& in) {
             : r->unsteady  ? fmt::format("not reached; unsteady average from t = {:.4g}", r->averaging_start)
                            : "not reached";
       samples = fmt::format("{:g}", r->samples);
+      steady = stationarity_text(*r);
     }
-    out += fmt::format("| {} | {} | {} | {:.0f} | {} | {} |\n", j.name, params, state_text(j), j.seconds, sfd, samples);
+    out += fmt::format("| {} | {} | {} | {:.0f} | {} | {} | {} |\n", j.name, params, state_text(j), j.seconds, sfd,
+                       samples, cell(steady));
   }
   double total = 0;
   for (const JobResult& j : in.jobs) total += j.seconds;
@@ -81,6 +106,14 @@ void claims_table(std::string& out, const ReportInput& in) {
                      "and after (docs/reproduce.md, \"Rules corrected\"); a disagreement is reported as measured, not "
                      "tuned away.\n\n| geometry | the paper found | granflow measured | rule | verdict |\n|---|---|---|---|---|\n",
                      agree, disagree, none);
+  std::vector<std::string> drifting;
+  for (const RunResults& r : in.results)
+    if (!r.unsteady && stationarity_text(r).starts_with("no")) drifting.push_back(r.name);
+  if (!drifting.empty())
+    out.insert(out.rfind("| geometry |"),
+               fmt::format("Reached SFD but did not stay steady over the averaging (its signals varied beyond the "
+                           "SFD tolerance; the profiles average over states; the runs table says how): {}.\n\n",
+                           fmt::join(drifting, ", ")));
   for (const Claim& c : in.claims)
     out += fmt::format("| {} | {} | {} | {} | **{}** |\n", c.geometry, cell(c.statement), cell(c.measured), cell(c.rule),
                        to_string(c.verdict));
