@@ -148,5 +148,29 @@ TEST(ZoneKappa, UndeterminedLimitsOrTooFewBinsGiveNoFit) {
   EXPECT_DOUBLE_EQ(fit_zone_kappa(p, 0.0, 10.0, 4.0).fit.exponent(), whole.fit.exponent());
 }
 
+// Next to the moving wall T rises while |gamma_dot| falls; above T's peak (z = 3) T =
+// 0.01 gamma_dot^1.25. The shear band's kappa is fitted above the peak and finds 1.25;
+// over the whole band the fit takes in the wall layer and misses it.
+TEST(ZoneKappa, ShearBandKappaFromTsPeakUp) {
+  ProfileZ p;
+  for (int i = 0; i < 40; ++i) {
+    const double z = 0.125 + 0.25 * i;
+    const double g = std::exp(-z / 2.0);
+    p.z.push_back(z);
+    p.gamma_dot.push_back(g);
+    p.gamma_dot_err.push_back(1e-3 * g);
+    const double above = 0.01 * std::pow(g, 1.25);
+    const double at_peak = 0.01 * std::pow(std::exp(-3.0 / 2.0), 1.25);
+    p.t.push_back(z < 3.0 ? at_peak * (0.5 + 0.5 * z / 3.0) : above);
+    p.t_err.push_back(1e-3 * p.t.back());
+  }
+  const ZoneKappa band = fit_shear_band_kappa(p, 0.0, 10.0);
+  ASSERT_TRUE(band.fit.ok());
+  EXPECT_NEAR(band.fit.exponent(), 1.25, 1e-3);
+  EXPECT_NEAR(band.z_lo, 3.0, 0.25);
+  EXPECT_GT(std::abs(fit_zone_kappa(p, 0.0, 10.0).fit.exponent() - 1.25), 0.1);
+  EXPECT_FALSE(fit_shear_band_kappa(p, std::nan(""), 10.0).fit.ok());
+}
+
 }  // namespace
 }  // namespace granflow

@@ -38,7 +38,7 @@ json analyze_shear_cell(const ProfileZ& p, json& kappa) {
   const ShearCellRules rules;
   const ShearCellZones z = detect_shear_cell_zones({p.z, p.vx, p.vx_err}, rules);
   if (z.regime == ShearRegime::bottom_localised) {
-    kappa["shear_band"] = to_json(fit_zone_kappa(p, z.e_bottom.value, z.ef_break.value, z.bin_correlation));
+    kappa["shear_band"] = to_json(fit_shear_band_kappa(p, z.e_bottom.value, z.ef_break.value, z.bin_correlation));
     kappa["creep"] = to_json(fit_zone_kappa(p, z.ef_break.value, z.top.value, z.bin_correlation));
   } else if (z.regime != ShearRegime::undetermined) {
     // Top localisation: kappa on the band's fitted bins, below those moving with the top wall.

@@ -1,5 +1,6 @@
 #include "granflow/analysis/zone_kappa.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -26,6 +27,16 @@ ZoneKappa fit_zone_kappa(const ProfileZ& p, double z_lo, double z_hi, double bin
   PowerLawFit fit = fit_power_law(g, ge, t, te);
   fit.line = with_correlated_bins(fit.line, correlation_factor(bin_correlation, median_spacing(p.z)));
   return {z_lo, z_hi, fit};
+}
+
+ZoneKappa fit_shear_band_kappa(const ProfileZ& p, double e_bottom, double e_top, double bin_correlation) {
+  if (!(std::isfinite(e_bottom) && std::isfinite(e_top) && e_bottom < e_top)) return {e_bottom, e_top, {}};
+  std::size_t peak = p.z.size();
+  for (std::size_t i = 0; i < p.z.size(); ++i)
+    if (p.z[i] >= e_bottom && p.z[i] <= e_top && (peak == p.z.size() || p.t[i] > p.t[peak])) peak = i;
+  if (peak == p.z.size()) return {e_bottom, e_top, {}};
+  const double lo = p.z[peak] + 0.5 * median_spacing(p.z);  // the peak bin is the turn, on neither side
+  return fit_zone_kappa(p, lo, e_top, bin_correlation);
 }
 
 }  // namespace granflow

@@ -23,4 +23,12 @@ constexpr std::size_t kMinZoneKappaBins = 3;
 ZoneKappa fit_zone_kappa(const ProfileZ& p, double z_lo, double z_hi, double bin_correlation = 0.0,
                          double min_signal = 2.0);
 
+// The shear band's kappa (paper §4, "κ ≈ 5/4 for the fastest part of the shear zone"),
+// fitted above T's peak in [e_bottom, e_top]. Below the peak, next to the moving bumpy
+// wall, T rises with z while |gamma_dot| falls (the wall heats the grains), so no power law
+// T ∝ |gamma_dot|^kappa holds there; fitted over all of E, the quick cells gave
+// kappa_E = 0.91-1.03 with chi2/dof up to 15. The fit's z_lo is the peak bin's upper edge
+// (the peak bin is the turn, on neither side).
+ZoneKappa fit_shear_band_kappa(const ProfileZ& p, double e_bottom, double e_top, double bin_correlation = 0.0);
+
 }  // namespace granflow

@@ -5,7 +5,13 @@
 // the grain goes whole into the bin of its centre (ny bins across [-W/2, W/2]; a centre
 // pressed a little beyond a sidewall counts in the edge bin). Summed over y, the bins give
 // exactly the z-profile sums at that bin height, which is what <.(z)> is: a separate
-// row accumulator, so <v_x(z)> and <T(z)> are the y-averaged values of the paper.
+// row accumulator, so <v_x(z)> and <T(z)> are the y-averaged values of the paper. The
+// paper (§4) defines T_ij = <u_i u_j> - <u_i><u_j> with <...> averaged "over time, along
+// the x-direction and, unless specified, along the y-direction", which is what the row
+// does: its T includes the spread of the mean v_x across y, Var_y(v_x)/3 (up to 10-18 %
+// of T near the chute's surface, 4-7 % in the shear cell's band, from a review), and is
+// not the mean over y of T(y, z). So the mass-weighted mean of T(y, z)/<T(z)> over a row
+// is below 1 where the mean flow varies across y.
 // T is the trace of T_ij / 3 with the mean flow removed to first order in z (fluctuations.hpp).
 // Errors of the ratios combine the relative errors of numerator and row as if
 // independent; they are positively correlated, so this overestimates the error.
