@@ -242,6 +242,7 @@ RunResults bottom_cell(double mu_x_low) {
     s.z.vx.push_back(std::exp(-z / 3.0));
     s.z.vx_err.push_back(1e-4);
     s.z.t.push_back(z < 3 ? 0.1 * z : 0.3 * std::exp(-(z - 3) / 50.0));
+    s.z.phi.push_back(0.58);
     for (double y : {-4.5, 0.0, 4.5}) {
       s.yz.y.push_back(y);
       s.yz.z.push_back(z);
@@ -353,6 +354,18 @@ TEST(PaperClaims, TransverseVariationBeyondTheNoise) {
   unsteady.unsteady = true;
   const Claim c = find(evaluate_paper_claims({run, unsteady}), "Transverse v_x");
   EXPECT_NE(c.measured.find("θ=40°, μ_pw=0.1: unsteady (no SFD state), not counted"), std::string::npos) << c.measured;
+}
+
+// T's plateau in F is judged on F's dense bins: the nearly empty bin at the top wall
+// (φ = 0.01, a few grains in the gap of its bumps, T 20x lower) is not the creep zone.
+TEST(PaperClaims, TemperaturePlateauOnTheDenseBinsOfF) {
+  RunResults s = bottom_cell(0.01);
+  EXPECT_EQ(find(evaluate_paper_claims({s}), "T peaks a few layers").verdict, Verdict::agree);
+  s.z.phi.back() = 0.01;
+  s.z.t.back() = 0.01;
+  EXPECT_EQ(find(evaluate_paper_claims({s}), "T peaks a few layers").verdict, Verdict::agree);
+  s.z.phi.back() = 0.58;
+  EXPECT_EQ(find(evaluate_paper_claims({s}), "T peaks a few layers").verdict, Verdict::disagree);
 }
 
 }  // namespace

@@ -8,6 +8,8 @@
 
 #include <fmt/format.h>
 
+#include "granflow/analysis/bin_correlation.hpp"
+#include "granflow/analysis/profile_grid.hpp"
 #include "granflow/core/error.hpp"
 #include "granflow/io/profile_csv.hpp"
 
@@ -69,10 +71,12 @@ std::optional<std::pair<double, double>> zone_span(const RunResults& r, const ch
   return std::make_pair(lo.v, hi.v);
 }
 
-// Mean of a column over the bins with z in [lo, hi], with the error of a mean of
-// independent bins (sqrt(sum err^2) / n).
+// Mean of a column over the bins with z in [lo, hi], with the error of a mean of bins
+// that share grains: sqrt(c sum err^2) / n, c of analysis/bin_correlation.hpp for the
+// column's bin width (3.3 at 0.25 <d>; 1 for bins of 1 <d> or wider).
 Value mean_over(const std::vector<double>& z, const std::vector<double>& v, const std::vector<double>& err, double lo,
                 double hi) {
+  const double c = z.size() >= 2 ? correlated_bins(median_spacing(z)) : 1.0;
   double s = 0, e2 = 0;
   int n = 0;
   for (std::size_t i = 0; i < z.size(); ++i) {
@@ -82,7 +86,7 @@ Value mean_over(const std::vector<double>& z, const std::vector<double>& v, cons
     ++n;
   }
   if (n == 0) return {};
-  return {s / n, std::sqrt(e2) / n};
+  return {s / n, std::sqrt(c * e2) / n};
 }
 
 double max_of(const std::vector<double>& v) {
@@ -92,12 +96,15 @@ double max_of(const std::vector<double>& v) {
   return m;
 }
 
+// Packing fraction above which a bin holds dense grains, not a gap or a gas.
+constexpr double kDensePhi = 0.3;
+
 // Chute: <v_x> of the first 2 <d> of dense material above the base, over the largest <v_x>.
 Value base_over_surface(const RunResults& r) {
   const ProfileZ& p = r.z;
   double z0 = NAN;
   for (std::size_t i = 0; i < p.z.size(); ++i) {
-    if (p.phi[i] > 0.3) {
+    if (p.phi[i] > kDensePhi) {
       z0 = p.z[i];
       break;
     }
@@ -213,6 +220,13 @@ std::map<double, std::vector<const RunResults*>> group_by(const Runs& runs, doub
   return g;
 }
 
+// The parameter a trend holds fixed, as a label ("μ_pw=0.5" for a series in θ).
+std::string fixed_label(const RunResults& r, double RunResults::*fixed) {
+  if (fixed == &RunResults::theta_deg) return fmt::format("θ={:g}°", r.theta_deg);
+  if (fixed == &RunResults::mu_pw) return fmt::format("μ_pw={:g}", r.mu_pw);
+  return label(r);
+}
+
 Claim trend_claim(const std::vector<RunResults>& all, const char* statement, const char* rule, double RunResults::*fixed,
                   double RunResults::*varied, const char* varied_name, int sign,
                   const std::function<bool(const RunResults&)>& keep) {
@@ -226,7 +240,7 @@ Claim trend_claim(const std::vector<RunResults>& all, const char* statement, con
       thickness.push_back(summary_value(*r, {"zones", "B", "thickness"}));
       add(list, fmt::format("{}={:g}: {}", varied_name, r->*varied, show(thickness.back())));
     }
-    add(c.measured, fmt::format("[{}] h_B: {}", label(*group.front()), list));
+    add(c.measured, fmt::format("[{}] h_B: {}", fixed_label(*group.front(), fixed), list));
     pass.push_back(monotone(thickness, sign));
   }
   decide(c, pass);
@@ -474,9 +488,14 @@ std::string regime_of(const RunResults& r) {
 
 bool bottom_localised(const RunResults& r) { return r.geometry == "shear_cell" && regime_of(r) == "bottom_localised"; }
 
-// Mean T(y,z)/<T(z)> of the (y, z) bins nearest a sidewall, over z in [lo, hi].
+// Mean T(y,z)/<T(z)> of the (y, z) bins nearest a sidewall, over z in [lo, hi]; its error
+// scaled for bins that share grains in z as mean_over's is.
 Value wall_temperature_ratio(const RunResults& r, double lo, double hi) {
   const ProfileYZ& p = r.yz;
+  std::vector<double> rows(p.z);
+  std::sort(rows.begin(), rows.end());
+  rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+  const double c = rows.size() >= 2 ? correlated_bins(median_spacing(rows)) : 1.0;
   double y_max = 0;
   for (double y : p.y) y_max = std::max(y_max, std::abs(y));
   double s = 0, e2 = 0;
@@ -488,7 +507,7 @@ Value wall_temperature_ratio(const RunResults& r, double lo, double hi) {
     ++n;
   }
   if (n == 0) return {};
-  return {s / n, std::sqrt(e2) / n};
+  return {s / n, std::sqrt(c * e2) / n};
 }
 
 // The bin of the largest T (the T peak of a bottom-localised shear cell).
@@ -641,7 +660,8 @@ Claim shear_creep_length(const std::vector<RunResults>& all) {
 Claim shear_temperature_peak(const std::vector<RunResults>& all) {
   Claim c = claim("shear cell", "T peaks a few layers above the moving bottom and plateaus in the creep zone",
                   "bottom-localised runs: the largest T lies 0.5–8⟨d⟩ above the moving bottom (the profile's lower "
-                  "edge), and over zone F T varies by less than a factor 2 (no E/F limit: against)");
+                  "edge), and over zone F's dense bins (φ ≥ 0.3) T varies by less than a factor 2 (no E/F limit: "
+                  "against)");
   std::vector<bool> pass;
   for (const RunResults* r : select(c, all, "shear_cell", bottom_localised)) {
     const auto e = zone_span(*r, "E");
@@ -653,8 +673,13 @@ Claim shear_temperature_peak(const std::vector<RunResults>& all) {
     }
     const std::size_t peak = temperature_peak(r->z);
     double t_lo = INFINITY, t_hi = 0;
-    for (std::size_t i = 0; i < r->z.z.size(); ++i)
-      if (r->z.z[i] >= f->first && r->z.z[i] <= f->second) t_lo = std::min(t_lo, r->z.t[i]), t_hi = std::max(t_hi, r->z.t[i]);
+    // F's grains: the nearly empty bins at the top wall (φ ~ 0.01, the gap at its bumps)
+    // hold a few grains' fluctuations, not the creep zone's temperature.
+    for (std::size_t i = 0; i < r->z.z.size(); ++i) {
+      const bool dense = i >= r->z.phi.size() || r->z.phi[i] >= kDensePhi;
+      if (dense && r->z.z[i] >= f->first && r->z.z[i] <= f->second)
+        t_lo = std::min(t_lo, r->z.t[i]), t_hi = std::max(t_hi, r->z.t[i]);
+    }
     // Measured from the moving bottom (the profile's lower edge), the wall the paper's peak
     // sits next to; E itself starts above the bins that move with the wall.
     const Value bottom = summary_value(*r, {"zones", "bottom"});
