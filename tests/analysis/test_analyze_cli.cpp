@@ -169,5 +169,29 @@ TEST(AnalyzeCli, ProfilesWithoutBinsOrWithARepeatedBinAreRejected) {
   }
 }
 
+// The stationarity check reads the run's thermo.csv and, for a run older than the SFD keys
+// of measure.json, the SFD window of its config.toml; a thermo.csv it cannot read leaves it
+// undetermined with the reason, and the summary is written all the same.
+TEST(AnalyzeCli, AveragingStationarityFromThermoAndConfig) {
+  const auto dir = fixture_copy("analysis_chute", "stationarity");
+  {
+    std::ofstream thermo(dir / "thermo.csv");
+    thermo << "# units\nstep,time,kinetic_translational,flow_rate\n";
+    for (int k = 0; k <= 4000; ++k) thermo << k << ',' << 0.1 * k << ',' << 100.0 + (k % 7) << ',' << 10.0 << '\n';
+  }
+  std::ofstream(dir / "config.toml") << "[measure]\nsfd_window = 40.0\nsfd_tolerance = 0.1\n";
+  ASSERT_EQ(run_granflow("analyze " + dir.string(), dir / "log.txt").code, 0);
+  const json s = summary_of(dir)["averaging_stationarity"];
+  EXPECT_TRUE(s["stationary"].get<bool>()) << s;
+  EXPECT_DOUBLE_EQ(s["sfd_window"].get<double>(), 40.0);
+  EXPECT_DOUBLE_EQ(s["tolerance"].get<double>(), 0.1);
+  std::ofstream(dir / "thermo.csv") << "step,time,kinetic_translational\n0,0,1\n";
+  const auto r = run_granflow("analyze " + dir.string(), dir / "log2.txt");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const json bad = summary_of(dir)["averaging_stationarity"];
+  EXPECT_TRUE(bad["stationary"].is_null());
+  EXPECT_NE(bad["reason"].get<std::string>().find("thermo.csv"), std::string::npos) << bad;
+}
+
 }  // namespace
 }  // namespace granflow

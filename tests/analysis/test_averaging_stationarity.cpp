@@ -1,7 +1,7 @@
 // The averaging window's stationarity, from a thermo.csv written here: a steady noisy flow
 // passes; a flow that switches state inside the window (the quick central-plug cell's
 // kinetic energy doubled and halved over 60 time units) and one drifting faster than the
-// SFD test allows do not; rows a restart wrote again are taken once.
+// SFD test allows do not.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,6 +11,7 @@
 #include <random>
 
 #include "granflow/analysis/averaging_stationarity.hpp"
+#include "granflow/core/error.hpp"
 
 namespace granflow {
 namespace {
@@ -18,7 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 
 // thermo.csv over t in [0, 100] every 0.05: kinetic energy f(t) with 2 % noise, flow rate 10.
-fs::path thermo(const std::string& name, const std::function<double(double)>& f, bool restart_overlap = false) {
+fs::path thermo(const std::string& name, const std::function<double(double)>& f) {
   const fs::path file = fs::temp_directory_path() / ("granflow_stationarity_" + name + ".csv");
   std::ofstream out(file);
   out << "# units\nstep,time,kinetic_translational,flow_rate\n";
@@ -30,9 +31,7 @@ fs::path thermo(const std::string& name, const std::function<double(double)>& f,
       out << k << ',' << t << ',' << f(t) * (1.0 + 0.02 * n01(rng)) << ',' << 10.0 * (1.0 + 0.02 * n01(rng)) << '\n';
     }
   };
-  rows(0, 1400);
-  if (restart_overlap) rows(1200, 2000);  // a restart from t = 60 writes t = 60-70 again
-  else rows(1401, 2000);
+  rows(0, 2000);
   return file;
 }
 
@@ -70,11 +69,25 @@ TEST(AveragingStationarity, DriftAgainstTheSfdRate) {
   EXPECT_NEAR(fast->signals[0].change, 0.18 / 1.21, 0.02);  // 18 of a mean level 121
 }
 
-TEST(AveragingStationarity, RowsWrittenAgainByARestartCountOnce) {
-  const auto s = averaging_stationarity(thermo("restart", [](double) { return 100.0; }, true), 40.0, 100.0, 20.0, 0.05);
+// An average one SFD window long: a linear drift of 10 % over it has a spread of 3.75 %,
+// inside the tolerance, and fails on its change alone (5 % allowed over one window).
+TEST(AveragingStationarity, OverOneWindowTheChangeDecides) {
+  const auto s = averaging_stationarity(thermo("one_window", [](double t) { return 100.0 * (1.0 + 0.005 * (t - 80)); }),
+                                        80.0, 100.0, 20.0, 0.05);
   ASSERT_TRUE(s);
-  EXPECT_EQ(s->signals[0].samples, 1201u);
+  EXPECT_LT(s->signals[0].spread, 0.05);
+  EXPECT_GT(s->signals[0].change, 0.05);
+  EXPECT_FALSE(s->stationary);
+  EXPECT_TRUE(averaging_stationarity(thermo("one_window_slow", [](double t) { return 100.0 * (1.0 + 0.001 * (t - 80)); }),
+                                     80.0, 100.0, 20.0, 0.05)
+                  ->stationary);
+}
+
+TEST(AveragingStationarity, TooFewRowsOrAMissingColumn) {
   EXPECT_FALSE(averaging_stationarity(thermo("short", [](double) { return 100.0; }), 99.5, 100.0, 20.0, 0.05));
+  const fs::path bad = fs::temp_directory_path() / "granflow_stationarity_no_flow_rate.csv";
+  std::ofstream(bad) << "step,time,kinetic_translational\n0,0,1\n";
+  EXPECT_THROW(averaging_stationarity(bad, 0.0, 1.0, 20.0, 0.05), InputError);
 }
 
 }  // namespace

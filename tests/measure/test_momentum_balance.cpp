@@ -84,7 +84,7 @@ TEST(MomentumBalance, ContactDynamicsStepMovesMomentumByTheReportedForces) {
     const ForceSample f = sample_forces(w);
     const double change = (mobile_momentum_x() - before) / s.dt;
     scale = std::max(scale, std::abs(f.gravity_x));
-    EXPECT_NEAR(change, f.gravity_x + f.base_x + f.sidewalls_x + f.top_x, 1e-9 * f.gravity_x) << "step " << k;
+    EXPECT_NEAR(change, f.gravity_x + f.base_x + f.sidewalls_x + f.top_x, 1e-9 * std::abs(f.gravity_x)) << "step " << k;
     base += f.base_x;
   }
   EXPECT_LT(base / 50, -0.2 * scale);  // the base really holds the grains back

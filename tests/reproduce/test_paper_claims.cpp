@@ -282,7 +282,7 @@ TEST(PaperClaims, ShearPsiOnBottomLocalisedCellsAtLowSlip) {
   fast.summary["wall"]["mu_dagger"]["threshold_reached"] = false;
   const Claim c = find(evaluate_paper_claims({fast}), "Ψ ≈ μ_τ,x/μ_pw");
   EXPECT_EQ(c.verdict, Verdict::not_measured);
-  EXPECT_NE(c.measured.find("no wall bin with |slip| < 0.1, not counted"), std::string::npos) << c.measured;
+  EXPECT_NE(c.measured.find("fewer than 3 wall bins with |slip| < 0.1, not counted"), std::string::npos) << c.measured;
 }
 
 // "A few tens of grain sizes": at least 10 (8 passed the old bound of 5); and the length
@@ -300,6 +300,13 @@ TEST(PaperClaims, ShearCreepLengthsOfTensGrowingAsMuPwFalls) {
   EXPECT_EQ(verdict(12, 20), Verdict::disagree);
   EXPECT_EQ(verdict(15, 15), Verdict::disagree);
   EXPECT_EQ(verdict(9, 8), Verdict::disagree);
+  // Two wall speeds at one mu_pw are no series in mu_pw.
+  RunResults slow = bottom_cell(0.01), fast = bottom_cell(0.01);
+  slow.name = "slow", fast.name = "fast";
+  fast.velocity_tilde = 2;
+  slow.summary["zones"]["F"]["fit"]["length"] = value(-12.0, 0.5);
+  fast.summary["zones"]["F"]["fit"]["length"] = value(-15.0, 0.5);
+  EXPECT_EQ(find(evaluate_paper_claims({slow, fast}), "Creep lengths of a few tens").verdict, Verdict::agree);
 }
 
 // A kappa fit that says nothing (0 +- 0.7) is no agreement with 5/4.
@@ -315,10 +322,14 @@ TEST(PaperClaims, FrictionMobilisedInThePlugNotInTheBand) {
   RunResults s = bottom_cell(0.01);
   s.summary["zones"] = {{"regime", "top_localised"}, {"plug", zone(0.0, 24.0)}, {"top_band", zone(24.0, 30.0)}};
   for (std::size_t k = 0; k < s.wall.z.size(); ++k) s.wall.mu_tau[k] = s.wall.z[k] < 24 ? 0.5 : 0.3;
+  EXPECT_NE(find(evaluate_paper_claims({s}), "μ_τ ≈ μ_pw in a plug").measured.find("in the plug 1 ± "), std::string::npos);
   EXPECT_EQ(find(evaluate_paper_claims({s}), "μ_τ ≈ μ_pw in a plug").verdict, Verdict::agree);
   for (std::size_t k = 0; k < s.wall.z.size(); ++k) s.wall.mu_tau[k] = 0.5;
   EXPECT_EQ(find(evaluate_paper_claims({s}), "μ_τ ≈ μ_pw in a plug").verdict, Verdict::disagree);
   EXPECT_EQ(find(evaluate_paper_claims({bottom_cell(0.01)}), "μ_τ ≈ μ_pw in a plug").verdict, Verdict::not_measured);
+  // The paper says it of top localisation; a central plug is not counted.
+  s.summary["zones"]["regime"] = "central_plug";
+  EXPECT_EQ(find(evaluate_paper_claims({s}), "μ_τ ≈ μ_pw in a plug").verdict, Verdict::not_measured);
 }
 
 // Profiles at two wall speeds collapse when v_x scales with V.
@@ -365,6 +376,11 @@ TEST(PaperClaims, TemperaturePlateauOnTheDenseBinsOfF) {
   s.z.t.back() = 0.01;
   EXPECT_EQ(find(evaluate_paper_claims({s}), "T peaks a few layers").verdict, Verdict::agree);
   s.z.phi.back() = 0.58;
+  EXPECT_EQ(find(evaluate_paper_claims({s}), "T peaks a few layers").verdict, Verdict::disagree);
+  // No dense bin in F at all: nothing to judge the plateau by, against.
+  s = bottom_cell(0.01);
+  for (std::size_t i = 0; i < s.z.z.size(); ++i)
+    if (s.z.z[i] >= 10) s.z.phi[i] = 0.01;
   EXPECT_EQ(find(evaluate_paper_claims({s}), "T peaks a few layers").verdict, Verdict::disagree);
 }
 

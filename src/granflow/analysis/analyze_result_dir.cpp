@@ -10,8 +10,8 @@
 #include "granflow/core/atomic_file.hpp"
 #include "granflow/core/error.hpp"
 #include "granflow/io/config.hpp"
-#include "granflow/measure/steady_state.hpp"
 #include "granflow/io/profile_csv.hpp"
+#include "granflow/measure/steady_state.hpp"
 
 namespace granflow {
 
@@ -87,15 +87,21 @@ json analyze_stationarity(const fs::path& dir, const json& measure) {
   const double start = number("averaging_start", NAN), end = number("averaging_end", NAN);
   if (!fs::exists(thermo)) return {{"stationary", nullptr}, {"reason", "no thermo.csv beside profiles/"}};
   if (!(end > start)) return {{"stationary", nullptr}, {"reason", "no averaging window in measure.json"}};
-  // Runs before 2026-12-25 wrote no SFD settings into measure.json: their resolved config.
-  SteadyStateSpec sfd{MeasureSpec{}.sfd_window, MeasureSpec{}.sfd_tolerance, MeasureSpec{}.sfd_sigmas};
-  if (!measure.contains("sfd_window") && fs::exists(dir / "config.toml")) {
-    const MeasureSpec m = load_config(dir / "config.toml").measure;
-    sfd = {m.sfd_window, m.sfd_tolerance, m.sfd_sigmas};
+  // A check beside the analysis: a thermo.csv or config.toml it cannot read leaves it
+  // undetermined, with the reason, and the rest of the summary is written.
+  std::optional<AveragingStationarity> s;
+  try {
+    // Runs before 2026-12-25 wrote no SFD settings into measure.json: their resolved config.
+    MeasureSpec sfd;
+    if (!measure.contains("sfd_window") && fs::exists(dir / "config.toml")) sfd = load_config(dir / "config.toml").measure;
+    s = averaging_stationarity(thermo, start, end, number("sfd_window", sfd.sfd_window),
+                               number("sfd_tolerance", sfd.sfd_tolerance));
+  } catch (const InputError& e) {
+    return {{"stationary", nullptr}, {"reason", e.what()}};
   }
-  const auto s = averaging_stationarity(thermo, start, end, number("sfd_window", sfd.window),
-                                        number("sfd_tolerance", sfd.tolerance));
-  if (!s) return {{"stationary", nullptr}, {"reason", "fewer than 16 thermo rows in the averaging window"}};
+  if (!s)
+    return {{"stationary", nullptr},
+            {"reason", fmt::format("fewer than {} thermo rows in the averaging window", SteadyStateDetector::min_samples)}};
   json signals = json::object();
   for (const SignalDrift& d : s->signals)
     signals[d.name] = {{"change", d.change}, {"spread", d.spread}, {"slope_sigmas", d.slope_sigmas},

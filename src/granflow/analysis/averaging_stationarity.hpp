@@ -10,9 +10,11 @@
 // both relative to max(|mean|, s) as in the SFD test. Stationary when, for every signal,
 // the change is at most tolerance (end - start) / sfd_window (the drift rate the SFD test
 // allows) and the spread at most tolerance (no quarter of the average further from its
-// mean than the test allows over one window). The slope's significance (b / SE_b,
-// autocorrelation-corrected) is reported too; over a long window a drift far inside the
-// tolerance is significant, so it takes no part in the verdict.
+// mean than the test allows over one window). For a linear drift the spread is 3/8 of the
+// change, so over an average longer than 8/3 SFD windows the spread decides; the change
+// decides for shorter ones. The slope's significance (b / SE_b, autocorrelation-corrected)
+// is reported too; over a long window a drift far inside the tolerance is significant, so
+// it takes no part in the verdict.
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -36,9 +38,10 @@ struct AveragingStationarity {
   bool stationary = false;
 };
 
-// The SFD signals of a thermo.csv (kinetic_translational, flow_rate, and top_height when
-// the file has it) over [start, end]. Rows that a restart wrote again (times not rising)
-// replace the earlier ones. Nothing when the file has fewer than 16 rows in the window.
+// The SFD signals of a thermo.csv (sfd_signal_names; the top's height when the file has
+// it) over [start, end]. Nothing when the file has fewer than
+// SteadyStateDetector::min_samples rows in the window; InputError (naming the file and
+// line) when it cannot be read or lacks a signal's column.
 std::optional<AveragingStationarity> averaging_stationarity(const std::filesystem::path& thermo_csv, double start,
                                                             double end, double sfd_window, double tolerance);
 

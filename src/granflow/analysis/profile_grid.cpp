@@ -30,6 +30,13 @@ std::vector<std::size_t> significant_positive(std::span<const double> v, std::sp
   return out;
 }
 
+std::size_t index_of_max(std::span<const double> z, std::span<const double> v, double lo, double hi) {
+  std::size_t best = z.size();
+  for (std::size_t i = 0; i < z.size(); ++i)
+    if (z[i] >= lo && z[i] <= hi && (best == z.size() || v[i] > v[best])) best = i;
+  return best;
+}
+
 std::vector<std::size_t> first_unbroken_run(std::vector<std::size_t> idx) {
   std::size_t end = idx.empty() ? 0 : 1;
   while (end < idx.size() && idx[end - 1] + 1 == idx[end]) ++end;

@@ -17,6 +17,10 @@ std::vector<double> gather(std::span<const double> v, std::span<const std::size_
 std::vector<std::size_t> significant_positive(std::span<const double> v, std::span<const double> sigma,
                                               double min_signal);
 
+// Index of the largest v among the bins with z in [lo, hi] (the first of equals); z.size()
+// when no bin lies there.
+std::size_t index_of_max(std::span<const double> z, std::span<const double> v, double lo, double hi);
+
 // The first (last) unbroken run of consecutive indices in the ascending idx: the signal
 // that carries on from a wall. Past a bin without signal, the bins that pass
 // significant_positive are the noise's upward fluctuations.

@@ -31,9 +31,7 @@ ZoneKappa fit_zone_kappa(const ProfileZ& p, double z_lo, double z_hi, double bin
 
 ZoneKappa fit_shear_band_kappa(const ProfileZ& p, double e_bottom, double e_top, double bin_correlation) {
   if (!(std::isfinite(e_bottom) && std::isfinite(e_top) && e_bottom < e_top)) return {e_bottom, e_top, {}};
-  std::size_t peak = p.z.size();
-  for (std::size_t i = 0; i < p.z.size(); ++i)
-    if (p.z[i] >= e_bottom && p.z[i] <= e_top && (peak == p.z.size() || p.t[i] > p.t[peak])) peak = i;
+  const std::size_t peak = index_of_max(p.z, p.t, e_bottom, e_top);
   if (peak == p.z.size()) return {e_bottom, e_top, {}};
   const double lo = p.z[peak] + 0.5 * median_spacing(p.z);  // the peak bin is the turn, on neither side
   return fit_zone_kappa(p, lo, e_top, bin_correlation);

@@ -23,12 +23,6 @@ std::vector<double> signature(const MeasureSpec& s) {
 
 std::string json_number(double x) { return std::isfinite(x) ? fmt::format("{:.10g}", x) : "null"; }
 
-std::vector<std::string> sfd_signals(const MeasureContext& c) {
-  std::vector<std::string> names{"kinetic_translational", "flow_rate"};
-  if (c.geometry == "shear_cell") names.emplace_back("top_height");
-  return names;
-}
-
 // The sidewalls are found by name, so any scene's wall list is measured alike.
 std::size_t wall_named(const World& w, std::string_view name) {
   for (std::size_t q = 0; q < w.walls.size(); ++q)
@@ -43,7 +37,7 @@ Measurement::Measurement(const MeasureSpec& spec, const MeasureContext& context,
       context_(context),
       dt_(dt),
       trigger_(PeriodicTrigger::from_interval(spec.sample_interval, dt)),
-      detector_(sfd_signals(context),
+      detector_(sfd_signal_names(context.geometry == "shear_cell"),
                 SteadyStateSpec{spec.sfd_window, spec.sfd_tolerance, spec.sfd_sigmas}),
       z_grid_{spec.bin_width},
       wall_grid_{spec.wall_bin_height},

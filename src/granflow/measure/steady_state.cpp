@@ -63,6 +63,12 @@ DriftTest drift_test(std::span<const double> t, std::span<const double> y, const
   return r;
 }
 
+std::vector<std::string> sfd_signal_names(bool with_top) {
+  std::vector<std::string> names{"kinetic_translational", "flow_rate"};
+  if (with_top) names.emplace_back("top_height");
+  return names;
+}
+
 SteadyStateDetector::SteadyStateDetector(std::vector<std::string> names, SteadyStateSpec spec)
     : names_(std::move(names)), spec_(spec), values_(names_.size()), last_(names_.size()) {}
 

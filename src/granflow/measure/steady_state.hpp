@@ -43,6 +43,10 @@ struct DriftTest {
 
 DriftTest drift_test(std::span<const double> t, std::span<const double> y, const SteadyStateSpec& spec);
 
+// The signals a run's SFD test watches, by their thermo.csv names: the kinetic energy and
+// the flow rate, and the top wall's height when there is one (shear cell).
+std::vector<std::string> sfd_signal_names(bool with_top);
+
 class SteadyStateDetector {
  public:
   static constexpr std::size_t min_samples = 16;

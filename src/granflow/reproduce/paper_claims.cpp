@@ -71,12 +71,15 @@ std::optional<std::pair<double, double>> zone_span(const RunResults& r, const ch
   return std::make_pair(lo.v, hi.v);
 }
 
+// c of bins that share grains through the sphere kernel (profile_z; profile_yz rows),
+// analysis/bin_correlation.hpp: 3.3 at 0.25 <d>, 1 for bins of 1 <d> or wider. The wall
+// bins take each contact by its grain's centre, so they are independent (c = 1).
+double kernel_c(const std::vector<double>& z) { return z.size() >= 2 ? correlated_bins(median_spacing(z)) : 1.0; }
+
 // Mean of a column over the bins with z in [lo, hi], with the error of a mean of bins
-// that share grains: sqrt(c sum err^2) / n, c of analysis/bin_correlation.hpp for the
-// column's bin width (3.3 at 0.25 <d>; 1 for bins of 1 <d> or wider).
+// whose correlation is c: sqrt(c sum err^2) / n.
 Value mean_over(const std::vector<double>& z, const std::vector<double>& v, const std::vector<double>& err, double lo,
-                double hi) {
-  const double c = z.size() >= 2 ? correlated_bins(median_spacing(z)) : 1.0;
+                double hi, double c) {
   double s = 0, e2 = 0;
   int n = 0;
   for (std::size_t i = 0; i < z.size(); ++i) {
@@ -111,7 +114,7 @@ Value base_over_surface(const RunResults& r) {
   }
   const double top = max_of(p.vx);
   if (!std::isfinite(z0) || !(top > 0)) return {};
-  const Value base = mean_over(p.z, p.vx, p.vx_err, z0, z0 + 2.0);
+  const Value base = mean_over(p.z, p.vx, p.vx_err, z0, z0 + 2.0, kernel_c(p.z));
   return {base.v / top, base.err / top};
 }
 
@@ -334,14 +337,14 @@ Claim chute_temperature_rises(const std::vector<RunResults>& all) {
   check_chutes_with_zones(all, c, pass, [&](const RunResults& r, Span b, Span d) {
     const ProfileZ& p = r.z;
     int up = 0, steps = 0;
-    Value prev = mean_over(p.z, p.t, p.t_err, d.first, d.first + 1);
+    Value prev = mean_over(p.z, p.t, p.t_err, d.first, d.first + 1, kernel_c(p.z));
     for (double z = d.first + 1; z + 1 <= b.second + 1e-9; z += 1) {
-      const Value next = mean_over(p.z, p.t, p.t_err, z, z + 1);
+      const Value next = mean_over(p.z, p.t, p.t_err, z, z + 1, kernel_c(p.z));
       if (prev.ok() && next.ok()) up += next.v > prev.v ? 1 : 0, ++steps;
       prev = next;
     }
-    const Value t_d = mean_over(p.z, p.t, p.t_err, d.first, d.second);
-    const Value t_b = mean_over(p.z, p.t, p.t_err, b.second - 1, b.second);
+    const Value t_d = mean_over(p.z, p.t, p.t_err, d.first, d.second, kernel_c(p.z));
+    const Value t_b = mean_over(p.z, p.t, p.t_err, b.second - 1, b.second, kernel_c(p.z));
     add(c.measured, fmt::format("{}: rises in {}/{} steps, T(top of B)/T(D) = {:.3g}", label(r), up, steps, t_b.v / t_d.v));
     return steps > 0 && up >= 0.8 * steps && t_b.v > t_d.v;
   });
@@ -381,7 +384,7 @@ Claim chute_mu_surface(const std::vector<RunResults>& all) {
       pass.push_back(false);
       continue;
     }
-    const Value mu = mean_over(r->wall.z, r->wall.mu_tau, r->wall.mu_tau_err, b->second - 2, b->second);
+    const Value mu = mean_over(r->wall.z, r->wall.mu_tau, r->wall.mu_tau_err, b->second - 2, b->second, 1.0);
     add(c.measured, fmt::format("{}: μ_τ/μ_pw = {}", label(*r), show({mu.v / r->mu_pw, mu.err / r->mu_pw})));
     pass.push_back(mu.ok() && mu.v >= 0.7 * r->mu_pw);
   }
@@ -412,7 +415,7 @@ Claim chute_mu_creep(const std::vector<RunResults>& all) {
         pass.push_back(false);
         continue;
       }
-      const Value mu = mean_over(r->wall.z, r->wall.mu_tau, r->wall.mu_tau_err, d->first, d->second);
+      const Value mu = mean_over(r->wall.z, r->wall.mu_tau, r->wall.mu_tau_err, d->first, d->second, 1.0);
       add(c.measured, fmt::format("{}: μ_τ over zone D = {} (μ† = {})", label(*r), show(mu),
                                   show(summary_value(*r, {"wall", "mu_dagger"}))));
       pass.push_back(mu.ok() && std::abs(mu.v - kCreepFriction) <=
@@ -495,7 +498,7 @@ Value wall_temperature_ratio(const RunResults& r, double lo, double hi) {
   std::vector<double> rows(p.z);
   std::sort(rows.begin(), rows.end());
   rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
-  const double c = rows.size() >= 2 ? correlated_bins(median_spacing(rows)) : 1.0;
+  const double c = kernel_c(rows);
   double y_max = 0;
   for (double y : p.y) y_max = std::max(y_max, std::abs(y));
   double s = 0, e2 = 0;
@@ -510,13 +513,6 @@ Value wall_temperature_ratio(const RunResults& r, double lo, double hi) {
   return {s / n, std::sqrt(c * e2) / n};
 }
 
-// The bin of the largest T (the T peak of a bottom-localised shear cell).
-std::size_t temperature_peak(const ProfileZ& p) {
-  std::size_t peak = 0;
-  for (std::size_t i = 0; i < p.t.size(); ++i)
-    if (p.t[i] > p.t[peak]) peak = i;
-  return peak;
-}
 
 // The paper (§4): "In the lowest part of the shear zone (for shear-driven flows) and in the
 // flow zone (for gravity-driven flows) this quantity is greatest at the sidewalls ... It
@@ -527,10 +523,10 @@ std::size_t temperature_peak(const ProfileZ& p) {
 std::optional<Span> heated_zone(const RunResults& r) {
   if (r.geometry == "chute") return zone_span(r, "B");
   const auto e = zone_span(r, "E");
-  if (!e || r.z.z.empty()) return std::nullopt;
-  const double peak = r.z.z[temperature_peak(r.z)];
-  if (peak <= e->first) return std::nullopt;
-  return Span{e->first, peak};
+  if (!e) return std::nullopt;
+  const std::size_t peak = index_of_max(r.z.z, r.z.t, e->first, e->second);  // as κ_E's fit takes it
+  if (peak == r.z.z.size() || r.z.z[peak] <= e->first) return std::nullopt;
+  return Span{e->first, r.z.z[peak]};
 }
 
 Claim sidewall_heat(const std::vector<RunResults>& all) {
@@ -637,10 +633,16 @@ constexpr double kShearCreepMin = 10.0;
 Claim shear_creep_length(const std::vector<RunResults>& all) {
   Claim c = claim("shear cell", "Creep lengths of a few tens of ⟨d⟩, growing as μ_pw falls",
                   "bottom-localised runs: the F-zone length |ℓ_F| ≥ 10⟨d⟩ (the chute's rule ends at 10), and at "
-                  "each M̃ with ≥ 2 μ_pw, |ℓ_F| falls as μ_pw rises (no step up beyond 2σ, ends apart by > 2σ)");
+                  "each M̃ and Ṽ with ≥ 2 μ_pw, |ℓ_F| falls as μ_pw rises (no step up beyond 2σ, ends apart by > 2σ)");
   std::vector<bool> pass;
-  for (const auto& [m, group] : group_by(select(c, all, "shear_cell", bottom_localised),
-                                         &RunResults::mass_tilde, &RunResults::mu_pw)) {
+  // Series along μ_pw at one M̃ and one wall speed (two speeds, or two seeds at one μ_pw,
+  // are no series in μ_pw).
+  std::map<std::pair<double, double>, std::vector<const RunResults*>> series;
+  for (const RunResults* r : select(c, all, "shear_cell", bottom_localised)) series[{r->mass_tilde, r->velocity_tilde}].push_back(r);
+  for (auto& [key, group] : series) {
+    std::sort(group.begin(), group.end(), [](const RunResults* a, const RunResults* b) {
+      return a->mu_pw != b->mu_pw ? a->mu_pw < b->mu_pw : a->name < b->name;
+    });
     std::vector<Value> lengths;
     for (const RunResults* r : group) {
       // The fit's length is signed (v ∝ exp(z/ℓ): negative where v falls away from the
@@ -651,7 +653,7 @@ Claim shear_creep_length(const std::vector<RunResults>& all) {
       add(c.measured, fmt::format("{}: ℓ_F = {}", label(*r), show(lengths.back())));
       pass.push_back(lengths.back().ok() && lengths.back().v >= kShearCreepMin);
     }
-    if (lengths.size() >= 2) pass.push_back(monotone(lengths, -1));
+    if (group.front()->mu_pw != group.back()->mu_pw) pass.push_back(monotone(lengths, -1));
   }
   decide(c, pass);
   return c;
@@ -671,7 +673,12 @@ Claim shear_temperature_peak(const std::vector<RunResults>& all) {
       pass.push_back(false);
       continue;
     }
-    const std::size_t peak = temperature_peak(r->z);
+    const std::size_t peak = index_of_max(r->z.z, r->z.t, -INFINITY, INFINITY);
+    if (peak == r->z.z.size()) {
+      add(c.measured, label(*r) + ": no T profile");
+      pass.push_back(false);
+      continue;
+    }
     double t_lo = INFINITY, t_hi = 0;
     // F's grains: the nearly empty bins at the top wall (φ ~ 0.01, the gap at its bumps)
     // hold a few grains' fluctuations, not the creep zone's temperature.
@@ -686,7 +693,8 @@ Claim shear_temperature_peak(const std::vector<RunResults>& all) {
     const double height = r->z.z[peak] - (bottom.ok() ? bottom.v : e->first);
     add(c.measured, fmt::format("{}: peak {:.2g}⟨d⟩ above the bottom, T_max/T_min in F = {:.3g}", label(*r), height,
                                 t_hi / t_lo));
-    pass.push_back(height >= 0.5 && height <= 8 && t_hi < 2 * t_lo);
+    // No dense bin in F leaves nothing to judge the plateau by: against.
+    pass.push_back(height >= 0.5 && height <= 8 && std::isfinite(t_lo) && t_lo > 0 && t_hi < 2 * t_lo);
   }
   decide(c, pass);
   return c;
@@ -717,13 +725,13 @@ bool summary_flag(const RunResults& r, std::initializer_list<const char*> keys) 
 Claim shear_psi(const std::vector<RunResults>& all) {
   Claim c = claim("shear cell", "Ψ ≈ μ_τ,x/μ_pw tends to 0 at low slip",
                   "bottom-localised shear-cell runs with μ_pw > 0: μ†/μ_pw < 0.2, μ† the weighted mean of μ_τ,x over "
-                  "the wall bins with |slip| < 0.1; a run without such bins is named and not counted");
+                  "the wall bins with |slip| < 0.1; a run with fewer than 3 such bins is named and not counted");
   std::vector<bool> pass;
   const auto keep = [](const RunResults& x) { return x.mu_pw > 0 && bottom_localised(x); };
   for (const RunResults* r : select(c, all, "shear_cell", keep)) {
     const Value m = summary_value(*r, {"wall", "mu_dagger"});
     if (!m.ok() || !summary_flag(*r, {"wall", "mu_dagger", "threshold_reached"})) {
-      add(c.measured, label(*r) + ": no wall bin with |slip| < 0.1, not counted");
+      add(c.measured, label(*r) + ": fewer than 3 wall bins with |slip| < 0.1, not counted");
       continue;
     }
     add(c.measured, fmt::format("{}: μ†/μ_pw = {}", label(*r), show({m.v / r->mu_pw, m.err / r->mu_pw})));
@@ -733,18 +741,15 @@ Claim shear_psi(const std::vector<RunResults>& all) {
   return c;
 }
 
-// The paper (§5): the sidewall friction is "close to the grain-sidewall friction
-// coefficient" in the plug and lower in the shear zone. The plug's middle half (its edges
-// lean towards the bands), against each band beside it.
+// The paper (§5): "when the shear is localized at the top of the cell, μ_τ ≈ μ_pw in the
+// plug-flow region and then decrease in the shear band". The plug's middle half (its edges
+// lean towards the band), against the band. A central plug is not what it says.
 Claim shear_mu_plug(const std::vector<RunResults>& all) {
   Claim c = claim("shear cell", "μ_τ ≈ μ_pw in a plug, lower in the shear band",
-                  "shear-cell runs with a plug (top-localised or central plug) and μ_pw > 0: μ_τ over the plug's "
-                  "middle half is ≥ 0.7 μ_pw, and μ_τ over each band beside it lies below that by more than 2σ");
+                  "top-localised shear-cell runs with μ_pw > 0: μ_τ over the plug's middle half is ≥ 0.7 μ_pw, and "
+                  "μ_τ over the top band lies below that by more than 2σ");
   std::vector<bool> pass;
-  const auto keep = [](const RunResults& x) {
-    const std::string regime = regime_of(x);
-    return x.mu_pw > 0 && (regime == "top_localised" || regime == "central_plug");
-  };
+  const auto keep = [](const RunResults& x) { return x.mu_pw > 0 && regime_of(x) == "top_localised"; };
   for (const RunResults* r : select(c, all, "shear_cell", keep)) {
     const auto plug = zone_span(*r, "plug");
     if (!plug) {
@@ -753,22 +758,17 @@ Claim shear_mu_plug(const std::vector<RunResults>& all) {
       continue;
     }
     const double quarter = 0.25 * (plug->second - plug->first);
-    const Value in_plug = mean_over(r->wall.z, r->wall.mu_tau, r->wall.mu_tau_err, plug->first + quarter, plug->second - quarter);
-    std::string text = fmt::format("{}: μ_τ/μ_pw in the plug {}", label(*r), show({in_plug.v / r->mu_pw, in_plug.err / r->mu_pw}));
-    bool ok = in_plug.ok() && in_plug.v >= 0.7 * r->mu_pw;
-    bool any_band = false;
-    for (const char* band : {"bottom_band", "top_band"}) {
-      const auto span = zone_span(*r, band);
-      if (!span) continue;
-      any_band = true;
-      const Value b = mean_over(r->wall.z, r->wall.mu_tau, r->wall.mu_tau_err, span->first, span->second);
-      text += fmt::format(", {} {}", band == std::string("top_band") ? "top band" : "bottom band",
-                          show({b.v / r->mu_pw, b.err / r->mu_pw}));
-      const double sigma = std::hypot(std::isfinite(in_plug.err) ? in_plug.err : 0.0, std::isfinite(b.err) ? b.err : 0.0);
-      ok = ok && b.ok() && in_plug.v - b.v > 2 * sigma;
-    }
-    add(c.measured, text);
-    pass.push_back(ok && any_band);
+    const Value in_plug =
+        mean_over(r->wall.z, r->wall.mu_tau, r->wall.mu_tau_err, plug->first + quarter, plug->second - quarter, 1.0);
+    const auto band = zone_span(*r, "top_band");
+    const Value in_band = band ? mean_over(r->wall.z, r->wall.mu_tau, r->wall.mu_tau_err, band->first, band->second, 1.0)
+                               : Value{};
+    add(c.measured, fmt::format("{}: μ_τ/μ_pw in the plug {}, in the top band {}", label(*r),
+                                show({in_plug.v / r->mu_pw, in_plug.err / r->mu_pw}),
+                                show({in_band.v / r->mu_pw, in_band.err / r->mu_pw})));
+    const double sigma =
+        std::hypot(std::isfinite(in_plug.err) ? in_plug.err : 0.0, std::isfinite(in_band.err) ? in_band.err : 0.0);
+    pass.push_back(in_plug.ok() && in_band.ok() && in_plug.v >= 0.7 * r->mu_pw && in_plug.v - in_band.v > 2 * sigma);
   }
   decide(c, pass);
   return c;

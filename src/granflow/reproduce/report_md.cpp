@@ -55,13 +55,22 @@ std::string stationarity_text(const RunResults& r) {
   double largest = -1;
   if (s.contains("signals") && s["signals"].is_object())
     for (const auto& [name, d] : s["signals"].items()) {
-      if (!d.is_object() || !d.contains("spread") || !d.contains("change")) continue;
+      if (!d.is_object() || !d.contains("spread") || !d.contains("change") || !d["spread"].is_number() ||
+          !d["change"].is_number())
+        continue;  // a NaN is written as null
       const double spread = d["spread"].get<double>(), change = d["change"].get<double>();
       if (d.value("stationary", true) || std::max(spread, change) <= largest) continue;
       largest = std::max(spread, change);
       worst = fmt::format("{}: a quarter {:.0f} % from the mean, change {:.0f} %", name, 100 * spread, 100 * change);
     }
   return "no (" + worst + ")";
+}
+
+// The analysis judged the averaging window and found it drifting (not: no thermo.csv).
+bool not_stationary(const RunResults& r) {
+  const auto it = r.summary.find("averaging_stationarity");
+  return it != r.summary.end() && it->is_object() && it->contains("stationary") && (*it)["stationary"].is_boolean() &&
+         !(*it)["stationary"].get<bool>();
 }
 
 void runs_table(std::string& out, const ReportInput& in) {
@@ -108,7 +117,7 @@ void claims_table(std::string& out, const ReportInput& in) {
                      agree, disagree, none);
   std::vector<std::string> drifting;
   for (const RunResults& r : in.results)
-    if (!r.unsteady && stationarity_text(r).starts_with("no")) drifting.push_back(r.name);
+    if (!r.unsteady && not_stationary(r)) drifting.push_back(r.name);
   if (!drifting.empty())
     out.insert(out.rfind("| geometry |"),
                fmt::format("Reached SFD but did not stay steady over the averaging (its signals varied beyond the "
