@@ -185,6 +185,13 @@ TEST(MeasureConfig, KeysAreValidatedByName) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.where(), "measure.unsteady_averaging_start");
   }
+  try {
+    parse_config("[measure]\nsfd_change_sigmas = -1.0\n", "bad.toml");
+    FAIL() << "accepted a negative bound";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where(), "measure.sfd_change_sigmas");
+  }
+  EXPECT_EQ(parse_config("[measure]\nsfd_change_sigmas = 2.0\n", "ok.toml").measure.sfd_change_sigmas, 2.0);
   const SimulationSpec s = parse_config("[measure]\nenabled = true\nbin_width = 0.5\n", "ok.toml");
   EXPECT_TRUE(s.measure.enabled);
   EXPECT_EQ(s.measure.bin_width, 0.5);

@@ -28,7 +28,7 @@ std::optional<AveragingStationarity> averaging_stationarity(const std::filesyste
   for (std::size_t k = 0; k < rows.size(); ++k) t[k] = time[rows[k]];
   for (std::size_t c = 0; c < names.size(); ++c) {
     for (std::size_t k = 0; k < rows.size(); ++k) y[k] = columns[c][rows[k]];
-    const DriftTest d = drift_test(t, y, SteadyStateSpec{end - start, tolerance, 3.0});
+    const DriftTest d = drift_test(t, y, SteadyStateSpec{end - start, tolerance, 3.0, 0.0});
     SignalDrift s;
     s.name = names[c];
     const double scale = d.scale > 0.0 ? d.scale : 1.0;

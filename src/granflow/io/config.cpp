@@ -407,6 +407,8 @@ const std::vector<Section>& schema() {
         field("sfd_tolerance", "relative change allowed over the window",
               [](auto& s) -> auto& { return s.measure.sfd_tolerance; }),
         field("sfd_sigmas", "slope significance, standard errors", [](auto& s) -> auto& { return s.measure.sfd_sigmas; }),
+        field("sfd_change_sigmas", "the change's upper bound |b| + this SE_b within the tolerance (0: |b|)",
+              [](auto& s) -> auto& { return s.measure.sfd_change_sigmas; }),
         field("averaging_duration", "averaging time after the SFD time, sqrt(<d>/g)",
               [](auto& s) -> auto& { return s.measure.averaging_duration; }),
         field("unsteady_averaging_start", "average anyway from this time if no SFD state by then (0: never), sqrt(<d>/g)",

@@ -13,6 +13,7 @@ struct MeasureSpec {
   double sfd_window = 10.0;         // trailing window of the SFD test, sqrt(<d>/g)
   double sfd_tolerance = 0.05;      // relative change of each signal allowed over the window
   double sfd_sigmas = 3.0;          // slope significance threshold, standard errors
+  double sfd_change_sigmas = 0.0;   // the change's upper bound, |b| + this SE_b, within the tolerance (0: |b|)
   double averaging_duration = 50.0; // averaging time after the SFD time, sqrt(<d>/g)
   // If the SFD state is not reached by this time, average from here anyway, labelled
   // unsteady (a flow that never settles, e.g. a chute with frictionless sidewalls);

@@ -59,7 +59,8 @@ DriftTest drift_test(std::span<const double> t, std::span<const double> y, const
   r.scale = std::max(std::abs(ym), std::sqrt(s2));
   r.spread = quarter_spread(y, ym);
   const double allowed = spec.tolerance * r.scale;
-  r.steady = std::abs(r.slope) <= spec.sigmas * r.slope_err && r.change <= allowed && r.spread <= allowed;
+  const double change_bound = (std::abs(r.slope) + spec.change_sigmas * r.slope_err) * (t[n - 1] - t[0]);
+  r.steady = std::abs(r.slope) <= spec.sigmas * r.slope_err && change_bound <= allowed && r.spread <= allowed;
   return r;
 }
 

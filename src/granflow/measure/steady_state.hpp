@@ -9,14 +9,21 @@
 //      g = (blocked error of the residuals' mean / (s / sqrt n))^2 >= 1 is the statistical
 //      inefficiency (block_average.hpp), which corrects SE_b for autocorrelation;
 //   2. no significant drift: |b| <= sigmas * SE_b;
-//   3. small drift: |b| * span <= tolerance * max(|<y>|, s), the change over the window
-//      relative to the signal's level (or to its noise for a signal near zero);
+//   3. small drift: (|b| + change_sigmas SE_b) * span <= tolerance * max(|<y>|, s), the
+//      change over the window relative to the signal's level (or to its noise for a signal
+//      near zero); with change_sigmas = 0 the estimated change itself, with k > 0 its upper
+//      confidence bound, so that the drift is shown small rather than not shown large;
 //   4. no hump: the means of the four quarters of the window each lie within
 //      tolerance * max(|<y>|, s) of the window mean (a rise and fall inside the window,
 //      which a straight line misses, is not a steady state).
 // Steady when 2, 3 and 4 hold for every signal; the SFD time is the end of the first
 // window that passes (the flow has then been steady over the whole window), and averaging
-// starts there. A linear drift that is significant, or larger than the tolerance, never passes.
+// starts there. A linear drift that is significant, or larger than the tolerance, never passes
+// on its expected values; but the test is applied at every sample, so with noisy signals it
+// passes at the first window whose estimates happen to (a sequential test): a drift of 3x
+// the tolerance under 8 % correlated noise passes within a few windows at change_sigmas = 0,
+// never at 2 (test_steady_state). analysis/averaging_stationarity judges the averaging
+// window after the fact.
 #include <deque>
 #include <span>
 #include <string>
@@ -30,6 +37,7 @@ struct SteadyStateSpec {
   double window = 10.0;     // sqrt(<d>/g)
   double tolerance = 0.05;  // relative change allowed over the window
   double sigmas = 3.0;      // significance of the slope, standard errors
+  double change_sigmas = 0; // criterion 3 on |b| + change_sigmas SE_b, standard errors
 };
 
 struct DriftTest {

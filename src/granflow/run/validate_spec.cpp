@@ -216,6 +216,7 @@ void check_measure(const MeasureSpec& m) {
                          16 * m.sample_interval));
   check_real("measure.sfd_tolerance", m.sfd_tolerance, m.sfd_tolerance > 0, "> 0 (relative change)");
   check_real("measure.sfd_sigmas", m.sfd_sigmas, m.sfd_sigmas > 0, "> 0 (standard errors)");
+  check_real("measure.sfd_change_sigmas", m.sfd_change_sigmas, m.sfd_change_sigmas >= 0, ">= 0 (standard errors)");
   check_real("measure.averaging_duration", m.averaging_duration, m.averaging_duration >= 2 * m.sample_interval,
              fmt::format(">= 2 * measure.sample_interval = {} (time, sqrt(<d>/g))", 2 * m.sample_interval));
   check_real("measure.unsteady_averaging_start", m.unsteady_averaging_start, m.unsteady_averaging_start >= 0,
