@@ -127,14 +127,14 @@ std::string Measurement::json() const {
   }
   return fmt::format(
       "{{\"geometry\":\"{}\",\"method\":\"{}\",{}\"mu_pw\":{},\"mu_pp\":{},\"lx\":{},\"width\":{},\"n_grains\":{},"
-      "\"sfd_reached\":{},\"sfd_time\":{},\"sfd_window\":{},\"sfd_tolerance\":{},\"unsteady\":{},\"averaging_start\":{},"
-      "\"averaging_end\":{},\"samples\":{},\"bin_width\":{},\"kernel\":\"{}\",\"forces\":{{\"base_x\":{},\"base_x_err\":{},\"sidewalls_x\":{},"
+      "\"sfd_reached\":{},\"sfd_time\":{},\"sfd_window\":{},\"sfd_tolerance\":{},\"unsteady\":{},"
+      "\"averaging_start\":{},\"averaging_end\":{},\"samples\":{},\"bin_width\":{},\"kernel\":\"{}\","
+      "\"forces\":{{\"base_x\":{},\"base_x_err\":{},\"sidewalls_x\":{},"
       "\"sidewalls_x_err\":{},\"gravity_x\":{}{}}}}}\n",
       context_.geometry, context_.method, scene, json_number(context_.mu_pw), json_number(context_.mu_pp), json_number(context_.lx),
       json_number(context_.width), context_.n_grains, sfd_reached() ? "true" : "false",
-      sfd_reached() ? json_number(sfd_time()) : "null", json_number(spec_.sfd_window), json_number(spec_.sfd_tolerance), unsteady_ ? "true" : "false",
-      value(averaging_start()),
-      value(last_sample_time_), samples(),
+      sfd_reached() ? json_number(sfd_time()) : "null", json_number(spec_.sfd_window), json_number(spec_.sfd_tolerance),
+      unsteady_ ? "true" : "false", value(averaging_start()), value(last_sample_time_), samples(),
       json_number(spec_.bin_width), kernel_name, value(forces_.mean(F::base)), value(forces_.error(F::base)),
       value(forces_.mean(F::sidewalls)), value(forces_.error(F::sidewalls)), value(forces_.mean(F::gravity)), top);
 }

@@ -32,6 +32,7 @@ struct Value {
   double v = NAN;
   double err = NAN;
   bool ok() const { return std::isfinite(v); }
+  double sigma() const { return std::isfinite(err) ? err : 0.0; }  // the error, 0 when unknown
 };
 
 std::string show(const Value& x) {
@@ -199,9 +200,7 @@ Claim chute_whole_height(const std::vector<RunResults>& all) {
 // no step against the trend beyond 2 sigma, and the ends differ by more than 2 sigma.
 bool monotone(const std::vector<Value>& v, int sign) {
   if (v.size() < 2) return false;
-  const auto sigma = [](const Value& a, const Value& b) {
-    return std::sqrt((std::isfinite(a.err) ? a.err * a.err : 0) + (std::isfinite(b.err) ? b.err * b.err : 0));
-  };
+  const auto sigma = [](const Value& a, const Value& b) { return std::hypot(a.sigma(), b.sigma()); };
   for (std::size_t k = 0; k + 1 < v.size(); ++k) {
     if (!v[k].ok() || !v[k + 1].ok()) return false;
     if (sign * (v[k + 1].v - v[k].v) < -2 * sigma(v[k], v[k + 1])) return false;
@@ -210,16 +209,27 @@ bool monotone(const std::vector<Value>& v, int sign) {
 }
 
 // Groups runs by one parameter and orders each group by another.
-std::map<double, std::vector<const RunResults*>> group_by(const Runs& runs, double RunResults::*key,
-                                                          double RunResults::*order) {
-  std::map<double, std::vector<const RunResults*>> g;
+// Orders runs by one parameter. Ties (two runs at one value, e.g. two seeds) are taken in the
+// order of their names, so a verdict never depends on the order the runs were listed in.
+void order_by(Runs& list, double RunResults::*order) {
+  std::sort(list.begin(), list.end(), [&](const RunResults* a, const RunResults* b) {
+    return a->*order != b->*order ? a->*order < b->*order : a->name < b->name;
+  });
+}
+
+std::map<double, Runs> group_by(const Runs& runs, double RunResults::*key, double RunResults::*order) {
+  std::map<double, Runs> g;
   for (const RunResults* r : runs) g[r->*key].push_back(r);
-  // Ties (two runs at one value, e.g. two seeds) are taken in the order of their names, so
-  // a verdict never depends on the order the runs were listed in.
-  for (auto& [k, list] : g)
-    std::sort(list.begin(), list.end(), [&](const RunResults* a, const RunResults* b) {
-      return a->*order != b->*order ? a->*order < b->*order : a->name < b->name;
-    });
+  for (auto& [k, list] : g) order_by(list, order);
+  return g;
+}
+
+// The same, grouped by two parameters.
+std::map<std::pair<double, double>, Runs> group_by(const Runs& runs, double RunResults::*key_a,
+                                                   double RunResults::*key_b, double RunResults::*order) {
+  std::map<std::pair<double, double>, Runs> g;
+  for (const RunResults* r : runs) g[{r->*key_a, r->*key_b}].push_back(r);
+  for (auto& [k, list] : g) order_by(list, order);
   return g;
 }
 
@@ -419,7 +429,7 @@ Claim chute_mu_creep(const std::vector<RunResults>& all) {
       add(c.measured, fmt::format("{}: μ_τ over zone D = {} (μ† = {})", label(*r), show(mu),
                                   show(summary_value(*r, {"wall", "mu_dagger"}))));
       pass.push_back(mu.ok() && std::abs(mu.v - kCreepFriction) <=
-                                    std::max(kCreepFrictionTol, 2 * (std::isfinite(mu.err) ? mu.err : 0)));
+                                    std::max(kCreepFrictionTol, 2 * mu.sigma()));
       if (mu.ok()) lo = std::min(lo, mu.v), hi = std::max(hi, mu.v);
     }
     if (group.size() >= 2) pass.push_back(hi - lo <= kCreepFrictionTol);
@@ -485,8 +495,8 @@ Claim chute_psi(const std::vector<RunResults>& all) {
 }
 
 std::string regime_of(const RunResults& r) {
-  const auto& z = r.summary.contains("zones") ? r.summary["zones"] : nlohmann::json();
-  return z.is_object() && z.contains("regime") && z["regime"].is_string() ? z["regime"].get<std::string>() : "";
+  const nlohmann::json* at = summary_at(r, {"zones", "regime"});
+  return at && at->is_string() ? at->get<std::string>() : "";
 }
 
 bool bottom_localised(const RunResults& r) { return r.geometry == "shear_cell" && regime_of(r) == "bottom_localised"; }
@@ -512,7 +522,6 @@ Value wall_temperature_ratio(const RunResults& r, double lo, double hi) {
   if (n == 0) return {};
   return {s / n, std::sqrt(c * e2) / n};
 }
-
 
 // The paper (§4): "In the lowest part of the shear zone (for shear-driven flows) and in the
 // flow zone (for gravity-driven flows) this quantity is greatest at the sidewalls ... It
@@ -541,7 +550,8 @@ Claim sidewall_heat(const std::vector<RunResults>& all) {
       const auto flow = heated_zone(*r);
       const auto creep = zone_span(*r, r->geometry == "chute" ? "D" : "F");
       if (!flow || !creep) {
-        add(c.measured, label(*r) + (r->geometry == "chute" ? ": zones B/D not found" : ": no E/F limit, or T peaks in the wall's bins"));
+        add(c.measured, label(*r) + (r->geometry == "chute" ? ": zones B/D not found"
+                                                             : ": no E/F limit, or T peaks in the wall's bins"));
         pass.push_back(false);
         continue;
       }
@@ -637,12 +647,8 @@ Claim shear_creep_length(const std::vector<RunResults>& all) {
   std::vector<bool> pass;
   // Series along μ_pw at one M̃ and one wall speed (two speeds, or two seeds at one μ_pw,
   // are no series in μ_pw).
-  std::map<std::pair<double, double>, std::vector<const RunResults*>> series;
-  for (const RunResults* r : select(c, all, "shear_cell", bottom_localised)) series[{r->mass_tilde, r->velocity_tilde}].push_back(r);
-  for (auto& [key, group] : series) {
-    std::sort(group.begin(), group.end(), [](const RunResults* a, const RunResults* b) {
-      return a->mu_pw != b->mu_pw ? a->mu_pw < b->mu_pw : a->name < b->name;
-    });
+  for (const auto& [key, group] : group_by(select(c, all, "shear_cell", bottom_localised), &RunResults::mass_tilde,
+                                           &RunResults::velocity_tilde, &RunResults::mu_pw)) {
     std::vector<Value> lengths;
     for (const RunResults* r : group) {
       // The fit's length is signed (v ∝ exp(z/ℓ): negative where v falls away from the
@@ -766,9 +772,8 @@ Claim shear_mu_plug(const std::vector<RunResults>& all) {
     add(c.measured, fmt::format("{}: μ_τ/μ_pw in the plug {}, in the top band {}", label(*r),
                                 show({in_plug.v / r->mu_pw, in_plug.err / r->mu_pw}),
                                 show({in_band.v / r->mu_pw, in_band.err / r->mu_pw})));
-    const double sigma =
-        std::hypot(std::isfinite(in_plug.err) ? in_plug.err : 0.0, std::isfinite(in_band.err) ? in_band.err : 0.0);
-    pass.push_back(in_plug.ok() && in_band.ok() && in_plug.v >= 0.7 * r->mu_pw && in_plug.v - in_band.v > 2 * sigma);
+    pass.push_back(in_plug.ok() && in_band.ok() && in_plug.v >= 0.7 * r->mu_pw &&
+                   in_plug.v - in_band.v > 2 * std::hypot(in_plug.sigma(), in_band.sigma()));
   }
   decide(c, pass);
   return c;
@@ -792,13 +797,9 @@ Claim shear_collapse(const std::vector<RunResults>& all) {
                   "at each (M̃, μ_pw) with runs at ≥ 2 wall speeds Ṽ: on their common bins |v_x/V − v_x'/V'| − 2σ ≤ "
                   "0.05 against the lowest Ṽ's run");
   std::vector<bool> pass;
-  std::map<std::pair<double, double>, std::vector<const RunResults*>> groups;
-  for (const RunResults* r : select(c, all, "shear_cell", [](const RunResults& x) { return x.velocity_tilde > 0; }))
-    groups[{r->mass_tilde, r->mu_pw}].push_back(r);
-  for (auto& [key, group] : groups) {
-    std::sort(group.begin(), group.end(), [](const RunResults* a, const RunResults* b) {
-      return a->velocity_tilde != b->velocity_tilde ? a->velocity_tilde < b->velocity_tilde : a->name < b->name;
-    });
+  const auto moving = [](const RunResults& x) { return x.velocity_tilde > 0; };
+  for (const auto& [key, group] : group_by(select(c, all, "shear_cell", moving), &RunResults::mass_tilde,
+                                           &RunResults::mu_pw, &RunResults::velocity_tilde)) {
     if (group.front()->velocity_tilde == group.back()->velocity_tilde) continue;
     for (std::size_t k = 1; k < group.size(); ++k) {
       if (group[k]->velocity_tilde == group.front()->velocity_tilde) continue;

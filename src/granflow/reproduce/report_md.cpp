@@ -42,14 +42,28 @@ void header(std::string& out, const ReportInput& in) {
   }
 }
 
-// summary.json's averaging_stationarity as a cell: "yes", or the signal that varied most
-// beyond the SFD tolerance, or why it is not known.
-std::string stationarity_text(const RunResults& r) {
+// summary.json's averaging_stationarity, or nullptr.
+const nlohmann::json* stationarity_of(const RunResults& r) {
   const auto it = r.summary.find("averaging_stationarity");
-  if (it == r.summary.end() || !it->is_object()) return "—";
-  const nlohmann::json& s = *it;
-  if (!s.contains("stationary") || !s["stationary"].is_boolean())
-    return s.contains("reason") && s["reason"].is_string() ? s["reason"].get<std::string>() : "—";
+  return it != r.summary.end() && it->is_object() ? &*it : nullptr;
+}
+
+// The analysis judged the averaging window (its verdict is a boolean; not: no thermo.csv).
+bool judged(const nlohmann::json& s) { return s.contains("stationary") && s["stationary"].is_boolean(); }
+
+// The analysis judged the averaging window and found it drifting.
+bool not_stationary(const RunResults& r) {
+  const nlohmann::json* s = stationarity_of(r);
+  return s && judged(*s) && !(*s)["stationary"].get<bool>();
+}
+
+// averaging_stationarity as a cell: "yes", or the signal that varied most beyond the SFD
+// tolerance, or why it is not known.
+std::string stationarity_text(const RunResults& r) {
+  const nlohmann::json* found = stationarity_of(r);
+  if (!found) return "—";
+  const nlohmann::json& s = *found;
+  if (!judged(s)) return s.contains("reason") && s["reason"].is_string() ? s["reason"].get<std::string>() : "—";
   if (s["stationary"].get<bool>()) return "yes";
   std::string worst;
   double largest = -1;
@@ -64,13 +78,6 @@ std::string stationarity_text(const RunResults& r) {
       worst = fmt::format("{}: a quarter {:.0f} % from the mean, change {:.0f} %", name, 100 * spread, 100 * change);
     }
   return "no (" + worst + ")";
-}
-
-// The analysis judged the averaging window and found it drifting (not: no thermo.csv).
-bool not_stationary(const RunResults& r) {
-  const auto it = r.summary.find("averaging_stationarity");
-  return it != r.summary.end() && it->is_object() && it->contains("stationary") && (*it)["stationary"].is_boolean() &&
-         !(*it)["stationary"].get<bool>();
 }
 
 void runs_table(std::string& out, const ReportInput& in) {
