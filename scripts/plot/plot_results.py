@@ -91,6 +91,8 @@ def run_label(m, root):
     for key in ("M_tilde", "m_tilde"):
         if key in m:
             parts.append(r"$\tilde{M}=%g$" % m[key])
+    if "wall_velocity" in m and m.get("geometry") == "shear_cell":
+        parts.append(r"$\tilde{V}=%g$" % m["wall_velocity"])
     if m.get("method") == "contact_dynamics":
         parts.append("CD")
     elif m.get("method") == "soft_sphere" and m.get("geometry") == "shear_cell":
@@ -158,14 +160,24 @@ def save(fig, out, name):
     print("plot: wrote %s.{png,svg}" % os.path.join(out, name))
 
 
-def fit_lines_vx(ax, run, semilog):
-    """The flow-zone line and the exponentials of summary.json, v_x against z."""
+def speed_scale(runs):
+    """1, or each run's wall speed when the runs' wall speeds differ: their v_x is then drawn
+    as v_x/V (the paper's rescaling, under which shear-cell profiles of one M~ and mu_pw
+    collapse; §3.1)."""
+    speeds = {r.measure.get("wall_velocity") for r in runs}
+    if len(speeds) < 2 or not all(isinstance(v, (int, float)) and v > 0 for v in speeds):
+        return None
+    return [float(r.measure["wall_velocity"]) for r in runs]
+
+
+def fit_lines_vx(ax, run, semilog, scale=1.0):
+    """The flow-zone line and the exponentials of summary.json, v_x (over `scale`) against z."""
     zones = run.summary.get("zones", {})
     b = zones.get("B", {}).get("fit")
     lo, hi = value(zones.get("B", {}).get("bottom")), value(zones.get("B", {}).get("top"))
     if b and finite(lo, hi):
         zz = np.linspace(lo + (0.05 * (hi - lo) if semilog else 0.0), hi, 50)
-        ax.plot(b["intercept"] + b["slope"] * zz, zz, "k--", lw=1, label="linear fit (B)")
+        ax.plot((b["intercept"] + b["slope"] * zz) / scale, zz, "k--", lw=1, label="linear fit (B)")
     for name in ("D", "E", "F"):
         fit = (zones.get(name) or {}).get("fit")
         if not fit:
@@ -175,22 +187,23 @@ def fit_lines_vx(ax, run, semilog):
             continue
         zz = np.linspace(lo, hi, 50)
         ell, amp = value(fit["length"]), value(fit["amplitude"])
-        ax.plot(amp * np.exp(zz / ell), zz, ":", color="k", lw=1.2,
+        ax.plot(amp * np.exp(zz / ell) / scale, zz, ":", color="k", lw=1.2,
                 label=r"exp. fit (%s), $\ell=%.3g\pm%.2g$" % (name, abs(ell), fit["length"]["err"]))
 
 
 def plot_vx(runs, out, semilog):
     fig, ax = plt.subplots(figsize=(5, 5))
     shade_zones(ax, runs[0])
-    for r in runs:
+    scales = speed_scale(runs)
+    for r, v in zip(runs, scales or [1.0] * len(runs)):
         if r.z is None:
             continue
         ok = r.z["vx"] > 0 if semilog else np.ones(len(r.z), bool)
-        ax.errorbar(r.z["vx"][ok], r.z["z"][ok], xerr=r.z["vx_err"][ok], fmt="o", ms=3, label=r.label)
-    fit_lines_vx(ax, runs[0], semilog)
+        ax.errorbar(r.z["vx"][ok] / v, r.z["z"][ok], xerr=r.z["vx_err"][ok] / v, fmt="o", ms=3, label=r.label)
+    fit_lines_vx(ax, runs[0], semilog, scales[0] if scales else 1.0)
     if semilog:
         ax.set_xscale("log")
-    ax.set_xlabel(V_LABEL)
+    ax.set_xlabel(r"$v_x/V$" if scales else V_LABEL)
     ax.set_ylabel(Z_LABEL)
     ax.legend(fontsize=7)
     save(fig, out, "vx_z_semilog" if semilog else "vx_z")

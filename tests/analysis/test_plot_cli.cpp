@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -102,8 +103,9 @@ TEST(PlotCli, DamagedJsonEmptyProfileAndFileOutputAreInputErrors) {
   EXPECT_EQ(test::read_text(c / "figs"), "a file");
 }
 
-// Sets columns `names` of every data row of a profile CSV to `value`.
-void set_columns(const test::fs::path& file, const std::vector<std::string>& names, const std::string& value) {
+// Replaces each cell of columns `names` in every data row of a profile CSV by `to(cell)`.
+void transform_columns(const test::fs::path& file, const std::vector<std::string>& names,
+                       const std::function<std::string(const std::string&)>& to) {
   std::istringstream in(test::read_text(file));
   std::string out, line;
   std::vector<std::size_t> cols;
@@ -119,12 +121,61 @@ void set_columns(const test::fs::path& file, const std::vector<std::string>& nam
       for (const std::string& n : names)
         cols.push_back(static_cast<std::size_t>(std::find(cells.begin(), cells.end(), n) - cells.begin()));
     } else {
-      for (std::size_t c : cols) cells.at(c) = value;
+      for (std::size_t c : cols) cells.at(c) = to(cells.at(c));
     }
     for (std::size_t c = 0; c < cells.size(); ++c) out += (c ? "," : "") + cells[c];
     out += "\n";
   }
   std::ofstream(file) << out;
+}
+
+// Sets columns `names` of every data row of a profile CSV to `value`.
+void set_columns(const test::fs::path& file, const std::vector<std::string>& names, const std::string& value) {
+  transform_columns(file, names, [&](const std::string&) { return value; });
+}
+
+// Multiplies columns `names` of every data row of a profile CSV by `factor`.
+void scale_columns(const test::fs::path& file, const std::vector<std::string>& names, double factor) {
+  transform_columns(file, names, [&](const std::string& cell) {
+    std::ostringstream o;
+    o.precision(17);
+    o << std::stod(cell) * factor;
+    return o.str();
+  });
+}
+
+// The numbers matplotlib wrote as texts of an SVG (tick labels: each text is a comment
+// beside its glyphs), in order.
+std::vector<std::string> svg_numbers(const std::string& svg) {
+  std::vector<std::string> out;
+  for (std::size_t at = svg.find("<!-- "); at != std::string::npos; at = svg.find("<!-- ", at + 1)) {
+    const std::size_t end = svg.find(" -->", at);
+    const std::string text = svg.substr(at + 5, end - at - 5);
+    if (!text.empty() && text.find_first_not_of("0123456789.−-$^{}\\times ") == std::string::npos) out.push_back(text);
+  }
+  return out;
+}
+
+// Shear cells of one M~ and mu_pw at two wall speeds are drawn as v_x/V (paper §3.1: their
+// profiles collapse once rescaled by V). A copy of a cell with V and v_x doubled then draws
+// on the same axis ticks as the cell alone, and the legend names both Ṽ.
+TEST(PlotCli, ShearCellsAtTwoWallSpeedsAreDrawnAsVxOverV) {
+  if (!have_matplotlib()) GTEST_SKIP() << "python3-matplotlib is not installed";
+  const auto a = test::fixture_copy("analysis_shear", "plot_speed_a");
+  const auto b = test::fixture_copy("analysis_shear", "plot_speed_b");
+  test::replace_in(b / "profiles" / "measure.json", "\"wall_velocity\": 1.0", "\"wall_velocity\": 2.0");
+  scale_columns(b / "profiles" / "profile_z.csv", {"vx", "vx_err"}, 2.0);
+  const auto alone = a.parent_path() / "figures_alone";
+  const auto both = a.parent_path() / "figures_both";
+  ASSERT_EQ(test::run_granflow("plot " + a.string() + " -o " + alone.string(), a / "plot.txt").code, 0);
+  const auto r = test::run_granflow("plot " + a.string() + " " + b.string() + " -o " + both.string(), a / "plot.txt");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string one = test::read_text(alone / "vx_z.svg");
+  const std::string two = test::read_text(both / "vx_z.svg");
+  EXPECT_NE(two.find("$v_x/V$ -->"), std::string::npos);
+  EXPECT_EQ(one.find("$v_x/V$ -->"), std::string::npos);
+  EXPECT_NE(two.find("$\\tilde{V}=2$"), std::string::npos);
+  EXPECT_EQ(svg_numbers(one), svg_numbers(two));
 }
 
 // A static pile (v_x = 0, no shear) is valid data: analyze finds no zone, and plot draws

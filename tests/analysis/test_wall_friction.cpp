@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "granflow/analysis/psi_rise.hpp"
 #include "granflow/analysis/wall_friction.hpp"
 #include "synthetic.hpp"
 
@@ -82,6 +83,62 @@ TEST(WallFriction, UndeterminedMuDaggerOrZeroDLeaveNoPsi) {
   EXPECT_FALSE(psi_determined(0.5, near));
   near.err = 0.009;
   EXPECT_TRUE(psi_determined(0.5, near));
+}
+
+// The test curve s^2 / (1 + s^2) is steepest at s = 1, where dPsi/dlog10 s = ln(10)/2 =
+// 1.15 per decade: the steepest half decade (slips 0.56-1.8, a chord of slope 1.08) takes
+// Psi from 0.2 to 0.8 in 0.55 decades, with both plateaus in the data (slips 1e-3 .. 10).
+TEST(PsiRise, TheTestCurvesSteepestHalfDecade) {
+  for (unsigned seed = 1; seed <= 50; ++seed) {
+    const Curve c = curve(seed);
+    const MuDagger d = estimate_mu_dagger(c.slip, c.mu.y, c.mu.sigma);
+    const PsiProfile psi = rescaled_friction(c.mu.y, c.mu.sigma, kMuPw, d);
+    const std::vector<double> slip_err(c.slip.size(), 0.0);
+    const PsiRise r = steepest_psi_rise(c.slip, slip_err, psi.psi, psi.psi_err, 0.25, {.correlation = 1});
+    ASSERT_TRUE(r.ok());
+    EXPECT_NEAR(r.line.slope, 1.08, 0.12);
+    EXPECT_NEAR(r.decades, 0.55, 0.07);
+    EXPECT_GT(r.s_from, 0.25);
+    EXPECT_LT(r.s_to, 4.0);
+    EXPECT_GE(r.below, 15u);  // Psi + 2 sigma < 0.2 up to s ~ 0.4
+    EXPECT_GE(r.above, 5u);  // past 0.8 beyond 2 sigma from the window on
+  }
+}
+
+// A rise spread evenly over four decades (Psi = (log10 s + 2) / 4 from s = 0.01 to 100) has
+// no steep part: 0.25 per decade, 2.4 decades from 0.2 to 0.8. Bins whose slip is not known
+// to be positive (0.02 +- 0.02, like the low-slip bins of a real wall) are left out, so a wrong
+// Psi on them does not make a step.
+TEST(PsiRise, AnEvenRiseAndUndeterminedSlips) {
+  std::vector<double> slip, slip_err, psi, psi_err;
+  for (int i = 0; i <= 40; ++i) {
+    const double x = -2.0 + 4.0 * i / 40.0;
+    slip.push_back(std::pow(10.0, x));
+    slip_err.push_back(0.01 * slip.back());
+    psi.push_back((x + 2.0) / 4.0);
+    psi_err.push_back(0.01);
+  }
+  const PsiRise even = steepest_psi_rise(slip, slip_err, psi, psi_err, 0.25, {.correlation = 1});
+  ASSERT_TRUE(even.ok());
+  EXPECT_NEAR(even.line.slope, 0.25, 1e-9);
+  EXPECT_NEAR(even.decades, 2.4, 1e-6);
+  for (int k = 0; k < 10; ++k) {  // among the even rise's bins at Psi ~ 0.1, one Psi of 0.9
+    slip.push_back(0.02 + 0.002 * k);
+    slip_err.push_back(0.02);
+    psi.push_back(0.9);
+    psi_err.push_back(0.01);
+  }
+  const PsiRise with_noise = steepest_psi_rise(slip, slip_err, psi, psi_err, 0.25, {.correlation = 1});
+  EXPECT_NEAR(with_noise.line.slope, 0.25, 1e-9);
+  // a steep rise on undetermined slips alone is no rise
+  std::vector<double> s2, s2_err, p2, p2_err;
+  for (int k = 0; k < 10; ++k) {
+    s2.push_back(0.02 + 0.002 * k);
+    s2_err.push_back(0.02);
+    p2.push_back(0.1 + 0.08 * k);
+    p2_err.push_back(0.01);
+  }
+  EXPECT_FALSE(steepest_psi_rise(s2, s2_err, p2, p2_err, 0.25, {.correlation = 1}).ok());
 }
 
 }  // namespace

@@ -117,19 +117,37 @@ TEST(PaperClaims, MuTauOverTheCreepZoneNearPoint17) {
 // μ† = 0.05 ± 0.005 at μ_pw = 0.5 is 10σ above 0 but no plateau of the chute's kind.
 TEST(PaperClaims, ChutePlateauIsNotTheShearCellsZero) {
   RunResults run = chute(40, 0.5, 9, 0.17, 0);
-  run.dir = fs::temp_directory_path() / "granflow_claims_psi";
-  fs::create_directories(run.dir / "profiles");
-  {
-    std::ofstream out(run.dir / "profiles" / "psi_z.csv");
-    out << "z,slip,psi\n";
-    for (int k = 0; k < 10; ++k) out << k << ',' << 0.05 * k << ',' << 0.1 * k << '\n';  // Ψ rises with the slip
-  }
+  run.summary["wall"]["psi_rise"] = {{"decades_20_80", value(0.38, 0.03)}, {"bins_below_0.2", 49}, {"bins_above_0.8", 14}};
   run.summary["wall"]["mu_dagger"] = value(0.15, 0.005);
   EXPECT_EQ(find(evaluate_paper_claims({run}), "Ψ against").verdict, Verdict::agree);
   run.summary["wall"]["mu_dagger"] = value(0.05, 0.005);
   const Claim c = find(evaluate_paper_claims({run}), "Ψ against");
   EXPECT_EQ(c.verdict, Verdict::disagree);
   EXPECT_NE(c.measured.find("μ†/μ_pw = 0.1 "), std::string::npos) << c.measured;
+}
+
+// The S: a strong increase of Ψ over a small variation of the slip, with both plateaus in
+// the data. An even rise (2.4 decades from 0.2 to 0.8) is no S, nor a rise whose upper
+// plateau the data never reach; the rank correlation the rule took until 2026-12-25 passed
+// both.
+TEST(PaperClaims, ChutePsiRisesInAnS) {
+  RunResults run = chute(40, 0.5, 9, 0.17, 0);
+  run.summary["wall"]["mu_dagger"] = value(0.15, 0.005);
+  run.summary["wall"]["psi_rise"] = {{"decades_20_80", value(0.38, 0.03)}, {"bins_below_0.2", 49}, {"bins_above_0.8", 14}};
+  const Claim s = find(evaluate_paper_claims({run}), "Ψ against");
+  EXPECT_EQ(s.verdict, Verdict::agree);
+  EXPECT_NE(s.measured.find("Ψ 0.2→0.8 in 0.38 ± 0.03 decades of slip, 49 bins below 0.2 and 14 above 0.8"),
+            std::string::npos)
+      << s.measured;
+  run.summary["wall"]["psi_rise"]["decades_20_80"] = value(2.4, 0.1);
+  EXPECT_EQ(find(evaluate_paper_claims({run}), "Ψ against").verdict, Verdict::disagree);
+  run.summary["wall"]["psi_rise"]["decades_20_80"] = value(0.38, 0.03);
+  run.summary["wall"]["psi_rise"]["bins_above_0.8"] = 0;
+  EXPECT_EQ(find(evaluate_paper_claims({run}), "Ψ against").verdict, Verdict::disagree);
+  run.summary["wall"].erase("psi_rise");
+  const Claim none = find(evaluate_paper_claims({run}), "Ψ against");
+  EXPECT_EQ(none.verdict, Verdict::disagree);
+  EXPECT_NE(none.measured.find("no rise of Ψ found"), std::string::npos) << none.measured;
 }
 
 TEST(PaperClaims, KappaAndSurfaceFriction) {
@@ -199,6 +217,13 @@ TEST(PaperClaims, LightTopRegimesInTheirOrder) {
   EXPECT_EQ(verdicts({light_top(0.1, "top_localised")}), std::pair(V::not_measured, V::not_measured));
   const auto alone = evaluate_paper_claims({light_top(0.1, "top_localised")});
   EXPECT_EQ(find(alone, "A central plug").measured, "no M̃ < 1 with runs at two or more μ_pw");
+  // the order is along μ_pw at one wall speed: a cell at Ṽ = 2 is not a third μ_pw of the
+  // Ṽ = 1 series (grouped with it, its plug at 0.1 would step back below 0.2's top band)
+  RunResults faster = light_top(0.1, "central_plug");
+  faster.velocity_tilde = 2;
+  const auto two_speeds = evaluate_paper_claims({light_top(0.2, "top_localised"), light_top(0.3, "bottom_localised"), faster});
+  EXPECT_EQ(find(two_speeds, "Top localisation").verdict, V::agree) << find(two_speeds, "Top localisation").measured;
+  EXPECT_EQ(find(two_speeds, "Top localisation").measured, "M̃=0.2: μ_pw=0.2: top_localised; μ_pw=0.3: bottom_localised");
 }
 
 // The F-zone fit's length is negative where v_x falls away from the moving bottom: the rule
@@ -271,6 +296,21 @@ TEST(PaperClaims, SidewallHeatInTheLowestPartOfTheShearZone) {
   EXPECT_NE(c.measured.find("flow zone 1.14 "), std::string::npos) << c.measured;  // four bins at 1.2, the peak's at 0.9
 }
 
+// A wall bin whose ratio is undetermined (error 1 or more: a bin of the bumpy top, mostly
+// glued grains) is left out of the means, not averaged in with its error.
+TEST(PaperClaims, SidewallHeatLeavesOutUndeterminedBins) {
+  RunResults r = bottom_cell(0.01);
+  const auto before = find(evaluate_paper_claims({r}), "Sidewalls are a heat source").measured;
+  EXPECT_NE(before.find("creep zone 0.8 ± 0.001"), std::string::npos) << before;
+  for (std::size_t i = 0; i < r.yz.z.size(); ++i)
+    if (r.yz.z[i] == 29.75 && r.yz.y[i] == 4.5) {
+      r.yz.t_over_mean[i] = 1.4;
+      r.yz.t_over_mean_err[i] = 3e6;
+    }
+  const auto after = find(evaluate_paper_claims({r}), "Sidewalls are a heat source").measured;
+  EXPECT_NE(after.find("creep zone 0.8 ± 0.001"), std::string::npos) << after;  // 0.807 ± 4.8e4 with it
+}
+
 // Psi tends to 0 "when shear is localized at the bottom": a top-localised cell is not what
 // the claim is about, and a cell whose wall bins never reach |slip| < 0.1 is named, not
 // counted (both failed before).
@@ -338,7 +378,10 @@ TEST(PaperClaims, ProfilesScaledByTheWallSpeedCollapse) {
   slow.name = "slow", fast.name = "fast";
   fast.velocity_tilde = 2;
   for (double& v : fast.z.vx) v *= 2;
-  EXPECT_EQ(find(evaluate_paper_claims({slow, fast}), "Velocity profiles scaled by V").verdict, Verdict::agree);
+  const Claim c = find(evaluate_paper_claims({slow, fast}), "Velocity profiles scaled by V");
+  EXPECT_EQ(c.verdict, Verdict::agree);
+  // a run off the paper's Ṽ = 1 is named with its Ṽ, so that runs of one M̃ and μ_pw differ
+  EXPECT_EQ(c.measured.rfind("M̃=2, Ṽ=2, μ_pw=0.5: Ṽ 2 against 1: ", 0), 0u) << c.measured;
   for (double& v : fast.z.vx) v *= 1.2;  // 20 % faster than V scaling: 0.2 v/V off near the bottom
   EXPECT_EQ(find(evaluate_paper_claims({slow, fast}), "Velocity profiles scaled by V").verdict, Verdict::disagree);
   EXPECT_EQ(find(evaluate_paper_claims({slow}), "Velocity profiles scaled by V").verdict, Verdict::not_measured);

@@ -44,6 +44,25 @@ json to_json(const MuDagger& m, const MuDaggerRule& rule) {
           {"estimator", "weighted mean of mu_tau_x over the bins with slip < slip_max"}};
 }
 
+json to_json(const PsiRise& r, const PsiRiseRule& rule) {
+  const std::string method =
+      "the steepest straight-line rise of Psi against log10 slip over window_decades of slip (bins with slip > "
+      "slip_sigmas slip_err), by slope - 2 sigma; decades = 0.6 / slope (Psi from 0.2 to 0.8 at that slope)";
+  json j = {{"window_decades", rule.window_decades}, {"slip_sigmas", rule.slip_sigmas}, {"method", method}};
+  if (!r.ok()) {
+    j["slope_per_decade"] = nullptr;
+    return j;
+  }
+  j["slope_per_decade"] = {{"value", r.line.slope}, {"err", r.line.slope_err()}};
+  j["decades_20_80"] = {{"value", r.decades}, {"err", r.decades_err}};
+  j["slip_from"] = r.s_from;
+  j["slip_to"] = r.s_to;
+  j["bins"] = r.line.n;
+  j["bins_below_0.2"] = r.below;
+  j["bins_above_0.8"] = r.above;
+  return j;
+}
+
 json to_json(const ChuteZones& z, const ChuteZoneRules& r) {
   json j = {{"bin_width", z.bin_width}, {"flow_found", z.flow_found}, {"creep_found", z.creep_found}};
   j["A"] = zone(z.a_bottom, z.surface, z.a);

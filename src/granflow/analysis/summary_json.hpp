@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "granflow/analysis/chute_zones.hpp"
+#include "granflow/analysis/psi_rise.hpp"
 #include "granflow/analysis/shear_cell_zones.hpp"
 #include "granflow/analysis/wall_friction.hpp"
 #include "granflow/analysis/zone_kappa.hpp"
@@ -15,6 +16,7 @@ nlohmann::json to_json(const ZoneLimit& l);
 nlohmann::json to_json(const ExponentialFit& f);
 nlohmann::json to_json(const ZoneKappa& k);
 nlohmann::json to_json(const MuDagger& m, const MuDaggerRule& rule);
+nlohmann::json to_json(const PsiRise& r, const PsiRiseRule& rule);
 nlohmann::json to_json(const ChuteZones& z, const ChuteZoneRules& rules);
 nlohmann::json to_json(const ShearCellZones& z, const ShearCellRules& rules);
 

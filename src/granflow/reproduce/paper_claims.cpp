@@ -10,8 +10,6 @@
 
 #include "granflow/analysis/bin_correlation.hpp"
 #include "granflow/analysis/profile_grid.hpp"
-#include "granflow/core/error.hpp"
-#include "granflow/io/profile_csv.hpp"
 
 namespace granflow {
 
@@ -40,8 +38,13 @@ std::string show(const Value& x) {
   return std::isfinite(x.err) ? fmt::format("{:.3g} ± {:.2g}", x.v, x.err) : fmt::format("{:.3g}", x.v);
 }
 
+// Whether a shear cell's label names its Ṽ.
+bool shown_speed(double v) { return v > 0 && v != 1.0; }
+
 std::string label(const RunResults& r) {
   if (r.geometry == "chute") return fmt::format("θ={:g}°, μ_pw={:g}", r.theta_deg, r.mu_pw);
+  // Ṽ = 1, the wall speed of the paper's figures, goes unsaid (0: a result without it)
+  if (shown_speed(r.velocity_tilde)) return fmt::format("M̃={:g}, Ṽ={:g}, μ_pw={:g}", r.mass_tilde, r.velocity_tilde, r.mu_pw);
   return fmt::format("M̃={:g}, μ_pw={:g}", r.mass_tilde, r.mu_pw);
 }
 
@@ -444,51 +447,37 @@ Claim chute_mu_creep(const std::vector<RunResults>& all) {
 // bottom) whereas for gravity-driven flows, it reaches a plateau whose value is not zero").
 constexpr double kLowSlipFraction = 0.2;
 
-// Spearman rank correlation of two equally long columns (finite pairs only).
-double rank_correlation(std::vector<double> a, std::vector<double> b) {
-  std::vector<std::pair<double, double>> xy;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (std::isfinite(a[i]) && std::isfinite(b[i])) xy.emplace_back(a[i], b[i]);
-  const std::size_t n = xy.size();
-  if (n < 3) return NAN;
-  const auto ranks = [&](bool first) {
-    std::vector<std::size_t> idx(n);
-    for (std::size_t i = 0; i < n; ++i) idx[i] = i;
-    std::sort(idx.begin(), idx.end(), [&](std::size_t i, std::size_t j) {
-      return first ? xy[i].first < xy[j].first : xy[i].second < xy[j].second;
-    });
-    std::vector<double> r(n);
-    for (std::size_t k = 0; k < n; ++k) r[idx[k]] = static_cast<double>(k);
-    return r;
-  };
-  const std::vector<double> ra = ranks(true), rb = ranks(false);
-  double d2 = 0;
-  for (std::size_t i = 0; i < n; ++i) d2 += (ra[i] - rb[i]) * (ra[i] - rb[i]);
-  const double nn = static_cast<double>(n);
-  return 1.0 - 6.0 * d2 / (nn * (nn * nn - 1.0));
-}
+// The S of Ψ against the slip (paper §5.2: "The reported curves have an S-shape, indicating
+// that a strong increase of μ_τ,x/μ_pw is observed for a relatively small variation of"
+// the slip): the analysis' steepest rise (analysis/psi_rise.hpp) takes Ψ from 0.2 to 0.8
+// within this many decades of slip, from a low plateau to past 0.8 (the upper plateau is
+// "potentially reached" in the paper, so it is not asked for).
+constexpr double kSRiseDecades = 1.0;
 
-// Spearman correlation of Psi with the slip, from <run>/profiles/psi_z.csv (NaN without it).
-double psi_slip_correlation(const RunResults& r) {
-  try {
-    const CsvTable t = read_csv_table(r.dir / "profiles" / "psi_z.csv");
-    return rank_correlation(t.numbers("slip"), t.numbers("psi"));
-  } catch (const InputError&) {
-    return NAN;
-  }
+// What the S test saw, and whether it passed; "no rise found" when the analysis found none.
+std::pair<std::string, bool> psi_s_shape(const RunResults& r) {
+  const Value d = summary_value(r, {"wall", "psi_rise", "decades_20_80"});
+  if (!d.ok()) return {"no rise of Ψ found", false};
+  const nlohmann::json* below = summary_at(r, {"wall", "psi_rise", "bins_below_0.2"});
+  const nlohmann::json* above = summary_at(r, {"wall", "psi_rise", "bins_above_0.8"});
+  const int lo = below && below->is_number() ? below->get<int>() : 0;
+  const int hi = above && above->is_number() ? above->get<int>() : 0;
+  return {fmt::format("Ψ 0.2→0.8 in {} decades of slip, {} bins below 0.2 and {} above 0.8", show(d), lo, hi),
+          d.v <= kSRiseDecades && lo > 0 && hi > 0};
 }
 
 Claim chute_psi(const std::vector<RunResults>& all) {
   Claim c = claim("chute", "Ψ against v_x,w/√T_xx,w: an S-shaped master curve with a non-zero μ† plateau at low slip",
                   "every chute run with μ_pw ≥ 0.3: μ†/μ_pw ≥ 0.2 with μ† > 3σ above 0 (the shear cell's μ† "
-                  "tends to 0: below 0.2 μ_pw), and Ψ rises with the slip (rank correlation > 0.5)");
+                  "tends to 0: below 0.2 μ_pw), and an S: Ψ's steepest rise over half a decade of slip takes it "
+                  "from 0.2 to 0.8 within 1 decade, from bins below 0.2 (beyond 2σ) at lower slips to bins above "
+                  "0.8 from the rise on");
   std::vector<bool> pass;
   for (const RunResults* r : select(c, all, "chute", [](const RunResults& x) { return x.mu_pw >= 0.3; })) {
     const Value m = summary_value(*r, {"wall", "mu_dagger"});
-    const double rho = psi_slip_correlation(*r);
-    add(c.measured, fmt::format("{}: μ†/μ_pw = {}, rank corr(Ψ, slip) = {:.2f}", label(*r),
-                                show({m.v / r->mu_pw, m.err / r->mu_pw}), rho));
-    pass.push_back(m.ok() && m.v >= kLowSlipFraction * r->mu_pw && m.v > 3 * m.err && rho > 0.5);
+    const auto [s_seen, s_shaped] = psi_s_shape(*r);
+    add(c.measured, fmt::format("{}: μ†/μ_pw = {}; {}", label(*r), show({m.v / r->mu_pw, m.err / r->mu_pw}), s_seen));
+    pass.push_back(m.ok() && m.v >= kLowSlipFraction * r->mu_pw && m.v > 3 * m.err && s_shaped);
   }
   decide(c, pass);
   return c;
@@ -501,8 +490,17 @@ std::string regime_of(const RunResults& r) {
 
 bool bottom_localised(const RunResults& r) { return r.geometry == "shear_cell" && regime_of(r) == "bottom_localised"; }
 
-// Mean T(y,z)/<T(z)> of the (y, z) bins nearest a sidewall, over z in [lo, hi]; its error
-// scaled for bins that share grains in z as mean_over's is.
+// Whether bin i's T(y,z)/<T(z)> is measured: finite, with an error below 1. A bin of a
+// bumpy wall holds mostly glued grains, which carry volume but no moments, so its few
+// free grains' T can have an error of 10^3 (a bin at the loaded top of the quick shear
+// cell at V~ = 0.5: mobile mass 1.5e-4 of its volume 4.85, T 5.8e-4 +- 1.3e3); such a bin
+// says nothing of the sidewalls' heating.
+bool measured_ratio(const ProfileYZ& p, std::size_t i) {
+  return std::isfinite(p.t_over_mean[i]) && std::isfinite(p.t_over_mean_err[i]) && p.t_over_mean_err[i] < 1.0;
+}
+
+// Mean T(y,z)/<T(z)> of the (y, z) bins nearest a sidewall whose ratio is measured, over z
+// in [lo, hi]; its error scaled for bins that share grains in z as mean_over's is.
 Value wall_temperature_ratio(const RunResults& r, double lo, double hi) {
   const ProfileYZ& p = r.yz;
   std::vector<double> rows(p.z);
@@ -514,9 +512,9 @@ Value wall_temperature_ratio(const RunResults& r, double lo, double hi) {
   double s = 0, e2 = 0;
   int n = 0;
   for (std::size_t i = 0; i < p.y.size(); ++i) {
-    if (std::abs(p.y[i]) < y_max - 1e-9 || p.z[i] < lo || p.z[i] > hi || !std::isfinite(p.t_over_mean[i])) continue;
+    if (std::abs(p.y[i]) < y_max - 1e-9 || p.z[i] < lo || p.z[i] > hi || !measured_ratio(p, i)) continue;
     s += p.t_over_mean[i];
-    e2 += std::isfinite(p.t_over_mean_err[i]) ? p.t_over_mean_err[i] * p.t_over_mean_err[i] : 0;
+    e2 += p.t_over_mean_err[i] * p.t_over_mean_err[i];
     ++n;
   }
   if (n == 0) return {};
@@ -588,15 +586,16 @@ int light_top_rank(const std::string& regime) {
   return -1;
 }
 
-// At each M̃ < 1 with runs at two or more μ_pw, `passes` judges the regimes in the order of
-// μ_pw (their ranks above); the paper gives the order of the regimes, not where along μ_pw
-// they change, so the rules ask for the order.
+// At each M̃ < 1 and Ṽ with runs at two or more μ_pw, `passes` judges the regimes in the
+// order of μ_pw (their ranks above); the paper gives the order of the regimes, not where
+// along μ_pw they change, so the rules ask for the order.
 Claim light_top_order(const std::vector<RunResults>& all, const char* statement, const char* rule,
                       const std::function<bool(const std::vector<int>&)>& passes) {
   Claim c = claim("shear cell", statement, rule);
   std::vector<bool> pass;
   const auto light = [](const RunResults& r) { return r.mass_tilde < 1; };
-  for (const auto& [m, group] : group_by(select(c, all, "shear_cell", light), &RunResults::mass_tilde, &RunResults::mu_pw)) {
+  for (const auto& [key, group] : group_by(select(c, all, "shear_cell", light), &RunResults::mass_tilde,
+                                           &RunResults::velocity_tilde, &RunResults::mu_pw)) {
     if (group.size() < 2) continue;
     std::vector<int> ranks;
     std::string list;
@@ -605,7 +604,8 @@ Claim light_top_order(const std::vector<RunResults>& all, const char* statement,
       ranks.push_back(light_top_rank(got));
       add(list, fmt::format("μ_pw={:g}: {}", r->mu_pw, got.empty() ? "no regime" : got));
     }
-    add(c.measured, fmt::format("M̃={:g}: {}", m, list));
+    const auto [m, v] = key;
+    add(c.measured, !shown_speed(v) ? fmt::format("M̃={:g}: {}", m, list) : fmt::format("M̃={:g}, Ṽ={:g}: {}", m, v, list));
     pass.push_back(passes(ranks));
   }
   if (pass.empty()) add(c.measured, "no M̃ < 1 with runs at two or more μ_pw");
@@ -621,14 +621,14 @@ bool in_order(const std::vector<int>& ranks) {
 
 Claim shear_top_localised(const std::vector<RunResults>& all) {
   return light_top_order(all, "Top localisation for low M̃ and low μ_pw",
-                         "at each M̃ < 1 with ≥ 2 μ_pw: the lowest μ_pw is top-localised, and the regimes never step "
+                         "at each M̃ < 1 and Ṽ with ≥ 2 μ_pw: the lowest μ_pw is top-localised, and the regimes never step "
                          "back along μ_pw (top, central plug, bottom)",
                          [](const std::vector<int>& k) { return in_order(k) && k.front() == 0; });
 }
 
 Claim shear_central_plug(const std::vector<RunResults>& all) {
   return light_top_order(all, "A central plug for low M̃ and intermediate μ_pw",
-                         "at each M̃ < 1 with ≥ 2 μ_pw: a run with a central plug lies between a top-localised run "
+                         "at each M̃ < 1 and Ṽ with ≥ 2 μ_pw: a run with a central plug lies between a top-localised run "
                          "(lower μ_pw) and a bottom-localised one (higher), and the regimes never step back",
                          [](const std::vector<int>& k) {
                            return in_order(k) && k.front() == 0 && k.back() == 2 &&

@@ -1,0 +1,50 @@
+#pragma once
+// How steeply Psi rises with the slip s = v_x,w / sqrt(T_xx,w) (paper §5.2: "The reported
+// curves have an S-shape, indicating that a strong increase of mu_tau,x/mu_pw is observed
+// for a relatively small variation of" s).
+//
+// The steepest rise along log10 s: the bins whose slip is known to be positive
+// (s > slip_sigmas sigma_s) are sorted by slip; over every window of `window_decades` of
+// slip holding at least min_bins of them, Psi is fitted as a straight line in log10 s
+// (weighted; the covariance scaled for bins that share grains, bin_correlation.hpp). The
+// window whose slope less two sigma is largest is the steepest rise the data show beyond
+// their noise. From its slope b (per decade):
+//     decades = 0.6 / b,
+// the decades of slip a rise at that slope takes from Psi = 0.2 to 0.8. An S rises within
+// about a decade from a low plateau: bins below 0.2 at slips under the window, and bins
+// above 0.8 from the window on (each beyond 2 sigma; the paper's upper plateau, full
+// mobilisation, is only "potentially reached", so the rise must pass 0.8, not level off
+// in the data). A logistic in ln s, fitted
+// to the whole rise, was tried first: the chute's low-slip bins (Psi 0.1-0.5 at slips
+// 0.01-1) flattened it to 2.3 decades at chi2/dof 43, where the rise itself takes half a
+// decade.
+#include <cstddef>
+#include <span>
+
+#include "granflow/analysis/linear_fit.hpp"
+
+namespace granflow {
+
+struct PsiRiseRule {
+  double window_decades = 0.5;
+  std::size_t min_bins = 4;
+  // a slip known to be positive: near the low-slip plateau a wall bin's slip is often
+  // 0.001 +- 0.02, which places nothing along log10 s
+  double slip_sigmas = 2.0;
+  double correlation = 0;  // bin_correlation.hpp's c; 0: from the bin width
+};
+
+struct PsiRise {
+  LinearFit line;             // Psi = a + b log10 s over the steepest window
+  double s_from = 0, s_to = 0;  // the window's smallest and largest slip
+  double decades = 0, decades_err = 0;
+  std::size_t below = 0;  // bins with Psi + 2 sigma < 0.2 at slips under the window
+  std::size_t above = 0;  // bins with Psi - 2 sigma > 0.8 at slips from s_from on
+  bool ok() const { return line.ok() && line.slope > 0; }  // a rise was found
+};
+
+// Bins with a non-finite or non-positive slip, or a non-finite Psi or error, are skipped.
+PsiRise steepest_psi_rise(std::span<const double> slip, std::span<const double> slip_err, std::span<const double> psi,
+                          std::span<const double> psi_err, double bin_width, const PsiRiseRule& rule = {});
+
+}  // namespace granflow
