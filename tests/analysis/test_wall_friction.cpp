@@ -94,7 +94,7 @@ TEST(PsiRise, TheTestCurvesSteepestHalfDecade) {
     const MuDagger d = estimate_mu_dagger(c.slip, c.mu.y, c.mu.sigma);
     const PsiProfile psi = rescaled_friction(c.mu.y, c.mu.sigma, kMuPw, d);
     const std::vector<double> slip_err(c.slip.size(), 0.0);
-    const PsiRise r = steepest_psi_rise(c.slip, slip_err, psi.psi, psi.psi_err, 0.25, {.correlation = 1});
+    const PsiRise r = steepest_psi_rise(c.slip, slip_err, psi.psi, psi.psi_err);
     ASSERT_TRUE(r.ok());
     EXPECT_NEAR(r.line.slope, 1.08, 0.12);
     EXPECT_NEAR(r.decades, 0.55, 0.07);
@@ -118,7 +118,7 @@ TEST(PsiRise, AnEvenRiseAndUndeterminedSlips) {
     psi.push_back((x + 2.0) / 4.0);
     psi_err.push_back(0.01);
   }
-  const PsiRise even = steepest_psi_rise(slip, slip_err, psi, psi_err, 0.25, {.correlation = 1});
+  const PsiRise even = steepest_psi_rise(slip, slip_err, psi, psi_err);
   ASSERT_TRUE(even.ok());
   EXPECT_NEAR(even.line.slope, 0.25, 1e-9);
   EXPECT_NEAR(even.decades, 2.4, 1e-6);
@@ -128,7 +128,7 @@ TEST(PsiRise, AnEvenRiseAndUndeterminedSlips) {
     psi.push_back(0.9);
     psi_err.push_back(0.01);
   }
-  const PsiRise with_noise = steepest_psi_rise(slip, slip_err, psi, psi_err, 0.25, {.correlation = 1});
+  const PsiRise with_noise = steepest_psi_rise(slip, slip_err, psi, psi_err);
   EXPECT_NEAR(with_noise.line.slope, 0.25, 1e-9);
   // a steep rise on undetermined slips alone is no rise
   std::vector<double> s2, s2_err, p2, p2_err;
@@ -138,7 +138,31 @@ TEST(PsiRise, AnEvenRiseAndUndeterminedSlips) {
     p2.push_back(0.1 + 0.08 * k);
     p2_err.push_back(0.01);
   }
-  EXPECT_FALSE(steepest_psi_rise(s2, s2_err, p2, p2_err, 0.25, {.correlation = 1}).ok());
+  EXPECT_FALSE(steepest_psi_rise(s2, s2_err, p2, p2_err).ok());
+}
+
+// The plateaus are counted on their own sides of the steepest window: a bin at 0.9 among
+// the low slips is not the upper plateau, nor a bin at 0.05 among the high slips the lower.
+TEST(PsiRise, EachPlateauOnItsOwnSide) {
+  std::vector<double> slip, slip_err, psi, psi_err;
+  for (int i = 0; i < 50; ++i) {
+    const double s = 1e-3 * std::pow(10.0, 4.0 * i / 49.0);
+    slip.push_back(s);
+    slip_err.push_back(0.01 * s);
+    psi.push_back(s * s / (1.0 + s * s));
+    psi_err.push_back(0.01);
+  }
+  const PsiRise clean = steepest_psi_rise(slip, slip_err, psi, psi_err);
+  ASSERT_TRUE(clean.ok());
+  slip.insert(slip.end(), {0.002, 8.0});
+  slip_err.insert(slip_err.end(), {0.0, 0.0});
+  psi.insert(psi.end(), {0.9, 0.05});
+  psi_err.insert(psi_err.end(), {0.01, 0.01});
+  const PsiRise spiked = steepest_psi_rise(slip, slip_err, psi, psi_err);
+  EXPECT_EQ(spiked.below, clean.below);
+  EXPECT_EQ(spiked.above, clean.above);
+  EXPECT_GT(clean.below, 20u);
+  EXPECT_GT(clean.above, 5u);
 }
 
 }  // namespace

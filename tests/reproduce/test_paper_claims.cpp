@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "granflow/io/profile_csv.hpp"
+#include "granflow/analysis/psi_rise.hpp"
+#include "granflow/analysis/summary_json.hpp"
 #include "granflow/reproduce/paper_claims.hpp"
 
 namespace granflow {
@@ -117,7 +119,10 @@ TEST(PaperClaims, MuTauOverTheCreepZoneNearPoint17) {
 // μ† = 0.05 ± 0.005 at μ_pw = 0.5 is 10σ above 0 but no plateau of the chute's kind.
 TEST(PaperClaims, ChutePlateauIsNotTheShearCellsZero) {
   RunResults run = chute(40, 0.5, 9, 0.17, 0);
-  run.summary["wall"]["psi_rise"] = {{"decades_20_80", value(0.38, 0.03)}, {"bins_below_0.2", 49}, {"bins_above_0.8", 14}};
+  run.summary["wall"]["psi_rise"] = {{"slope_per_decade", value(1.59, 0.13)},
+                                     {"decades_20_80", value(0.38, 0.03)},
+                                     {"bins_below_0.2", 49},
+                                     {"bins_above_0.8", 14}};
   run.summary["wall"]["mu_dagger"] = value(0.15, 0.005);
   EXPECT_EQ(find(evaluate_paper_claims({run}), "Ψ against").verdict, Verdict::agree);
   run.summary["wall"]["mu_dagger"] = value(0.05, 0.005);
@@ -126,28 +131,53 @@ TEST(PaperClaims, ChutePlateauIsNotTheShearCellsZero) {
   EXPECT_NE(c.measured.find("μ†/μ_pw = 0.1 "), std::string::npos) << c.measured;
 }
 
-// The S: a strong increase of Ψ over a small variation of the slip, with both plateaus in
-// the data. An even rise (2.4 decades from 0.2 to 0.8) is no S, nor a rise whose upper
-// plateau the data never reach; the rank correlation the rule took until 2026-12-25 passed
-// both.
+// The S: a strong increase of Ψ over a small variation of the slip, from a low plateau to
+// past 0.8. An even rise (2.4 decades from 0.2 to 0.8) is no S, nor a steep rise whose
+// error reaches past a decade, nor one without either side in the data; the rank
+// correlation the rule took until 2026-12-25 passed all of them.
 TEST(PaperClaims, ChutePsiRisesInAnS) {
   RunResults run = chute(40, 0.5, 9, 0.17, 0);
   run.summary["wall"]["mu_dagger"] = value(0.15, 0.005);
-  run.summary["wall"]["psi_rise"] = {{"decades_20_80", value(0.38, 0.03)}, {"bins_below_0.2", 49}, {"bins_above_0.8", 14}};
-  const Claim s = find(evaluate_paper_claims({run}), "Ψ against");
+  const auto rise = [&](double decades, double err, int below, int above) {
+    run.summary["wall"]["psi_rise"] = {{"slope_per_decade", value(0.6 / decades, 0.6 / decades * err / decades)},
+                                       {"decades_20_80", value(decades, err)},
+                                       {"bins_below_0.2", below},
+                                       {"bins_above_0.8", above}};
+    return find(evaluate_paper_claims({run}), "Ψ against");
+  };
+  const Claim s = rise(0.4, 0.03, 49, 14);
   EXPECT_EQ(s.verdict, Verdict::agree);
-  EXPECT_NE(s.measured.find("Ψ 0.2→0.8 in 0.38 ± 0.03 decades of slip, 49 bins below 0.2 and 14 above 0.8"),
+  EXPECT_NE(s.measured.find("steepest rise of Ψ 1.5 ± 0.11 per decade of slip (0.2→0.8 in 0.4 ± 0.03 decades at that "
+                            "slope), 49 bins below 0.2 and 14 above 0.8"),
             std::string::npos)
       << s.measured;
-  run.summary["wall"]["psi_rise"]["decades_20_80"] = value(2.4, 0.1);
-  EXPECT_EQ(find(evaluate_paper_claims({run}), "Ψ against").verdict, Verdict::disagree);
-  run.summary["wall"]["psi_rise"]["decades_20_80"] = value(0.38, 0.03);
-  run.summary["wall"]["psi_rise"]["bins_above_0.8"] = 0;
-  EXPECT_EQ(find(evaluate_paper_claims({run}), "Ψ against").verdict, Verdict::disagree);
+  EXPECT_EQ(rise(0.7, 0.1, 49, 14).verdict, Verdict::agree);
+  EXPECT_EQ(rise(0.9, 0.1, 49, 14).verdict, Verdict::disagree);  // 0.9 + 2 sigma past a decade
+  EXPECT_EQ(rise(2.4, 0.1, 49, 14).verdict, Verdict::disagree);
+  EXPECT_EQ(rise(0.4, 0.03, 49, 0).verdict, Verdict::disagree);
+  EXPECT_EQ(rise(0.4, 0.03, 0, 14).verdict, Verdict::disagree);
   run.summary["wall"].erase("psi_rise");
   const Claim none = find(evaluate_paper_claims({run}), "Ψ against");
   EXPECT_EQ(none.verdict, Verdict::disagree);
   EXPECT_NE(none.measured.find("no rise of Ψ found"), std::string::npos) << none.measured;
+}
+
+// The analysis' own output through to the claim: the keys summary.json gets for the test
+// curve s^2/(1 + s^2) are the keys the rule reads, and it is an S.
+TEST(PaperClaims, ChutePsiSFromTheAnalysisOutput) {
+  std::vector<double> slip, slip_err, psi, psi_err;
+  for (int i = 0; i < 50; ++i) {
+    slip.push_back(1e-3 * std::pow(10.0, 4.0 * i / 49.0));
+    slip_err.push_back(0.01 * slip.back());
+    psi.push_back(slip.back() * slip.back() / (1.0 + slip.back() * slip.back()));
+    psi_err.push_back(0.01);
+  }
+  RunResults run = chute(40, 0.5, 9, 0.17, 0);
+  run.summary["wall"]["mu_dagger"] = value(0.15, 0.005);
+  run.summary["wall"]["psi_rise"] = to_json(steepest_psi_rise(slip, slip_err, psi, psi_err), PsiRiseRule{});
+  const Claim c = find(evaluate_paper_claims({run}), "Ψ against");
+  EXPECT_EQ(c.verdict, Verdict::agree) << c.measured;
+  EXPECT_NE(c.measured.find("(0.2→0.8 in 0.564 ± 0.012 decades at that slope)"), std::string::npos) << c.measured;
 }
 
 TEST(PaperClaims, KappaAndSurfaceFriction) {
@@ -216,14 +246,17 @@ TEST(PaperClaims, LightTopRegimesInTheirOrder) {
   // one mu_pw alone says nothing about an order
   EXPECT_EQ(verdicts({light_top(0.1, "top_localised")}), std::pair(V::not_measured, V::not_measured));
   const auto alone = evaluate_paper_claims({light_top(0.1, "top_localised")});
-  EXPECT_EQ(find(alone, "A central plug").measured, "no M̃ < 1 with runs at two or more μ_pw");
+  EXPECT_EQ(find(alone, "A central plug").measured,
+            "M̃=0.2, μ_pw=0.1: the only μ_pw at its M̃ and Ṽ, no order; no M̃ < 1 with runs at two or more μ_pw");
   // the order is along μ_pw at one wall speed: a cell at Ṽ = 2 is not a third μ_pw of the
   // Ṽ = 1 series (grouped with it, its plug at 0.1 would step back below 0.2's top band)
   RunResults faster = light_top(0.1, "central_plug");
   faster.velocity_tilde = 2;
   const auto two_speeds = evaluate_paper_claims({light_top(0.2, "top_localised"), light_top(0.3, "bottom_localised"), faster});
   EXPECT_EQ(find(two_speeds, "Top localisation").verdict, V::agree) << find(two_speeds, "Top localisation").measured;
-  EXPECT_EQ(find(two_speeds, "Top localisation").measured, "M̃=0.2: μ_pw=0.2: top_localised; μ_pw=0.3: bottom_localised");
+  EXPECT_EQ(find(two_speeds, "Top localisation").measured,
+            "M̃=0.2: μ_pw=0.2: top_localised; μ_pw=0.3: bottom_localised; M̃=0.2, Ṽ=2, μ_pw=0.1: the only μ_pw at its "
+            "M̃ and Ṽ, no order");
 }
 
 // The F-zone fit's length is negative where v_x falls away from the moving bottom: the rule
@@ -302,13 +335,19 @@ TEST(PaperClaims, SidewallHeatLeavesOutUndeterminedBins) {
   RunResults r = bottom_cell(0.01);
   const auto before = find(evaluate_paper_claims({r}), "Sidewalls are a heat source").measured;
   EXPECT_NE(before.find("creep zone 0.8 ± 0.001"), std::string::npos) << before;
-  for (std::size_t i = 0; i < r.yz.z.size(); ++i)
-    if (r.yz.z[i] == 29.75 && r.yz.y[i] == 4.5) {
-      r.yz.t_over_mean[i] = 1.4;
-      r.yz.t_over_mean_err[i] = 3e6;
-    }
-  const auto after = find(evaluate_paper_claims({r}), "Sidewalls are a heat source").measured;
+  const auto set_bin = [&](double ratio, double err) {
+    for (std::size_t i = 0; i < r.yz.z.size(); ++i)
+      if (r.yz.z[i] == 29.75 && r.yz.y[i] == 4.5) {
+        r.yz.t_over_mean[i] = ratio;
+        r.yz.t_over_mean_err[i] = err;
+      }
+    return find(evaluate_paper_claims({r}), "Sidewalls are a heat source").measured;
+  };
+  const auto after = set_bin(1.4, 3e6);
   EXPECT_NE(after.find("creep zone 0.8 ± 0.001"), std::string::npos) << after;  // 0.807 ± 4.8e4 with it
+  EXPECT_NE(set_bin(1.4, 1.0).find("creep zone 0.8 ± 0.001"), std::string::npos);  // an error of 1: out
+  const auto kept = set_bin(1.4, 0.99);
+  EXPECT_NE(kept.find("creep zone 0.807 ± "), std::string::npos) << kept;  // just below: in
 }
 
 // Psi tends to 0 "when shear is localized at the bottom": a top-localised cell is not what

@@ -62,7 +62,7 @@ void write_kappa_z(const fs::path& file, const ProfileZ& p) {
                   {k.z, p.gamma_dot, p.t, k.kappa, k.kappa_err, points});
 }
 
-json analyze_wall(const fs::path& file, const WallProfile& w, double mu_pw, double bin_width) {
+json analyze_wall(const fs::path& file, const WallProfile& w, double mu_pw) {
   const MuDaggerRule rule;
   const MuDagger dagger = estimate_mu_dagger(w.slip, w.mu_tau_x, w.mu_tau_x_err, rule);
   const PsiProfile psi = rescaled_friction(w.mu_tau_x, w.mu_tau_x_err, mu_pw, dagger);
@@ -77,8 +77,7 @@ json analyze_wall(const fs::path& file, const WallProfile& w, double mu_pw, doub
           {"mu_dagger", to_json(dagger, rule)},
           {"psi_file", "profiles/psi_z.csv"},
           {"psi_determined", determined},
-          {"psi_rise", determined ? to_json(steepest_psi_rise(w.slip, w.slip_err, psi.psi, psi.psi_err, bin_width,
-                                                              rise_rule),
+          {"psi_rise", determined ? to_json(steepest_psi_rise(w.slip, w.slip_err, psi.psi, psi.psi_err, rise_rule),
                                             rise_rule)
                                   : json(nullptr)}};
 }
@@ -149,7 +148,7 @@ void analyze_result_dir(const fs::path& dir) {
   write_kappa_z(profiles / "kappa_z.csv", p);
   kappa["local"] = {{"file", "profiles/kappa_z.csv"}, {"window_bins", 2 * kKappaHalfWindow + 1}};
   summary["kappa"] = kappa;
-  summary["wall"] = analyze_wall(profiles / "psi_z.csv", w, info.mu_pw, info.bin_width);
+  summary["wall"] = analyze_wall(profiles / "psi_z.csv", w, info.mu_pw);
   summary["averaging_stationarity"] = analyze_stationarity(dir, measure);
   write_file_atomic(dir / "summary.json", summary.dump(2) + "\n");
 }

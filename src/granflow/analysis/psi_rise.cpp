@@ -18,12 +18,11 @@ bool usable(double s, double s_err, double psi, double psi_err, double sigmas) {
 }  // namespace
 
 PsiRise steepest_psi_rise(std::span<const double> slip, std::span<const double> slip_err, std::span<const double> psi,
-                          std::span<const double> psi_err, double bin_width, const PsiRiseRule& rule) {
+                          std::span<const double> psi_err, const PsiRiseRule& rule) {
   std::vector<std::size_t> order;
   for (std::size_t i = 0; i < psi.size(); ++i)
     if (usable(slip[i], slip_err[i], psi[i], psi_err[i], rule.slip_sigmas) && slip[i] > 0) order.push_back(i);
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return slip[a] < slip[b]; });
-  const double c = correlation_factor(rule.correlation, bin_width);
   PsiRise best;
   double best_score = -INFINITY;
   std::size_t end = 0;
@@ -38,7 +37,7 @@ PsiRise steepest_psi_rise(std::span<const double> slip, std::span<const double> 
       y.push_back(psi[order[k]]);
       sigma.push_back(psi_err[order[k]]);
     }
-    const LinearFit f = with_correlated_bins(fit_linear(x, y, sigma), c);
+    const LinearFit f = with_correlated_bins(fit_linear(x, y, sigma), rule.correlation);
     if (!f.ok()) continue;
     const double score = f.slope - 2 * f.slope_err();
     if (score > best_score) {
@@ -52,7 +51,7 @@ PsiRise steepest_psi_rise(std::span<const double> slip, std::span<const double> 
   best.decades = 0.6 / best.line.slope;
   best.decades_err = best.decades * best.line.slope_err() / best.line.slope;
   for (std::size_t i = 0; i < psi.size(); ++i) {
-    if (!(std::isfinite(slip[i]) && std::isfinite(psi[i]) && std::isfinite(psi_err[i]))) continue;
+    if (!(std::isfinite(slip[i]) && std::isfinite(psi[i]) && std::isfinite(psi_err[i]) && psi_err[i] > 0)) continue;
     best.below += slip[i] < best.s_from && psi[i] + 2 * psi_err[i] < 0.2;
     best.above += slip[i] >= best.s_from && psi[i] - 2 * psi_err[i] > 0.8;
   }

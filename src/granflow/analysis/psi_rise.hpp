@@ -6,11 +6,13 @@
 // The steepest rise along log10 s: the bins whose slip is known to be positive
 // (s > slip_sigmas sigma_s) are sorted by slip; over every window of `window_decades` of
 // slip holding at least min_bins of them, Psi is fitted as a straight line in log10 s
-// (weighted; the covariance scaled for bins that share grains, bin_correlation.hpp). The
-// window whose slope less two sigma is largest is the steepest rise the data show beyond
-// their noise. From its slope b (per decade):
+// (weighted by Psi's errors; the slip's are left out). The wall bins are independent: each
+// grain's contacts go to the one bin of its centre (measure/wall_stress.hpp), so no
+// correlation factor applies by default. The window whose slope less two sigma is largest
+// is the steepest rise the data show beyond their noise. From its slope b (per decade):
 //     decades = 0.6 / b,
-// the decades of slip a rise at that slope takes from Psi = 0.2 to 0.8. An S rises within
+// the decades of slip a rise at that slope would take from Psi = 0.2 to 0.8 (not the span
+// the data take: the plateaus' scatter makes that a poor measure). An S rises within
 // about a decade from a low plateau: bins below 0.2 at slips under the window, and bins
 // above 0.8 from the window on (each beyond 2 sigma; the paper's upper plateau, full
 // mobilisation, is only "potentially reached", so the rise must pass 0.8, not level off
@@ -31,7 +33,7 @@ struct PsiRiseRule {
   // a slip known to be positive: near the low-slip plateau a wall bin's slip is often
   // 0.001 +- 0.02, which places nothing along log10 s
   double slip_sigmas = 2.0;
-  double correlation = 0;  // bin_correlation.hpp's c; 0: from the bin width
+  double correlation = 1;  // bin_correlation.hpp's c: 1, independent bins
 };
 
 struct PsiRise {
@@ -43,8 +45,9 @@ struct PsiRise {
   bool ok() const { return line.ok() && line.slope > 0; }  // a rise was found
 };
 
-// Bins with a non-finite or non-positive slip, or a non-finite Psi or error, are skipped.
+// The window's fits take the bins with s > slip_sigmas sigma_s and a finite Psi with an
+// error > 0; the plateaus' counts take every bin with a finite slip, Psi and error > 0.
 PsiRise steepest_psi_rise(std::span<const double> slip, std::span<const double> slip_err, std::span<const double> psi,
-                          std::span<const double> psi_err, double bin_width, const PsiRiseRule& rule = {});
+                          std::span<const double> psi_err, const PsiRiseRule& rule = {});
 
 }  // namespace granflow

@@ -47,7 +47,8 @@ json to_json(const MuDagger& m, const MuDaggerRule& rule) {
 json to_json(const PsiRise& r, const PsiRiseRule& rule) {
   const std::string method =
       "the steepest straight-line rise of Psi against log10 slip over window_decades of slip (bins with slip > "
-      "slip_sigmas slip_err), by slope - 2 sigma; decades = 0.6 / slope (Psi from 0.2 to 0.8 at that slope)";
+      "slip_sigmas slip_err), by slope - 2 sigma; decades_20_80 = 0.6 / slope, the decades a rise at that slope "
+      "takes from Psi = 0.2 to 0.8";
   json j = {{"window_decades", rule.window_decades}, {"slip_sigmas", rule.slip_sigmas}, {"method", method}};
   if (!r.ok()) {
     j["slope_per_decade"] = nullptr;

@@ -449,29 +449,33 @@ constexpr double kLowSlipFraction = 0.2;
 
 // The S of Ψ against the slip (paper §5.2: "The reported curves have an S-shape, indicating
 // that a strong increase of μ_τ,x/μ_pw is observed for a relatively small variation of"
-// the slip): the analysis' steepest rise (analysis/psi_rise.hpp) takes Ψ from 0.2 to 0.8
-// within this many decades of slip, from a low plateau to past 0.8 (the upper plateau is
-// "potentially reached" in the paper, so it is not asked for).
+// the slip): the analysis' steepest rise (analysis/psi_rise.hpp), at its slope, would take
+// Ψ from 0.2 to 0.8 within this many decades of slip (beyond 2σ), and the data go from a
+// low plateau to past 0.8 (the upper plateau is "potentially reached" in the paper, so it
+// is not asked for).
 constexpr double kSRiseDecades = 1.0;
 
 // What the S test saw, and whether it passed; "no rise found" when the analysis found none.
 std::pair<std::string, bool> psi_s_shape(const RunResults& r) {
   const Value d = summary_value(r, {"wall", "psi_rise", "decades_20_80"});
-  if (!d.ok()) return {"no rise of Ψ found", false};
+  const Value slope = summary_value(r, {"wall", "psi_rise", "slope_per_decade"});
+  if (!d.ok() || !slope.ok()) return {"no rise of Ψ found", false};
   const nlohmann::json* below = summary_at(r, {"wall", "psi_rise", "bins_below_0.2"});
   const nlohmann::json* above = summary_at(r, {"wall", "psi_rise", "bins_above_0.8"});
   const int lo = below && below->is_number() ? below->get<int>() : 0;
   const int hi = above && above->is_number() ? above->get<int>() : 0;
-  return {fmt::format("Ψ 0.2→0.8 in {} decades of slip, {} bins below 0.2 and {} above 0.8", show(d), lo, hi),
-          d.v <= kSRiseDecades && lo > 0 && hi > 0};
+  return {fmt::format("steepest rise of Ψ {} per decade of slip (0.2→0.8 in {} decades at that slope), {} bins "
+                      "below 0.2 and {} above 0.8",
+                      show(slope), show(d), lo, hi),
+          d.v + 2 * d.err <= kSRiseDecades && lo > 0 && hi > 0};
 }
 
 Claim chute_psi(const std::vector<RunResults>& all) {
   Claim c = claim("chute", "Ψ against v_x,w/√T_xx,w: an S-shaped master curve with a non-zero μ† plateau at low slip",
                   "every chute run with μ_pw ≥ 0.3: μ†/μ_pw ≥ 0.2 with μ† > 3σ above 0 (the shear cell's μ† "
-                  "tends to 0: below 0.2 μ_pw), and an S: Ψ's steepest rise over half a decade of slip takes it "
-                  "from 0.2 to 0.8 within 1 decade, from bins below 0.2 (beyond 2σ) at lower slips to bins above "
-                  "0.8 from the rise on");
+                  "tends to 0: below 0.2 μ_pw), and an S: Ψ's steepest rise over half a decade of slip is "
+                  "steep enough to take it from 0.2 to 0.8 within 1 decade (beyond 2σ), from bins below 0.2 "
+                  "(beyond 2σ) at lower slips to bins above 0.8 from the rise on");
   std::vector<bool> pass;
   for (const RunResults* r : select(c, all, "chute", [](const RunResults& x) { return x.mu_pw >= 0.3; })) {
     const Value m = summary_value(*r, {"wall", "mu_dagger"});
@@ -492,8 +496,8 @@ bool bottom_localised(const RunResults& r) { return r.geometry == "shear_cell" &
 
 // Whether bin i's T(y,z)/<T(z)> is measured: finite, with an error below 1. A bin of a
 // bumpy wall holds mostly glued grains, which carry volume but no moments, so its few
-// free grains' T can have an error of 10^3 (a bin at the loaded top of the quick shear
-// cell at V~ = 0.5: mobile mass 1.5e-4 of its volume 4.85, T 5.8e-4 +- 1.3e3); such a bin
+// free grains' T can have an error of 10^3 (a bin at the loaded top of the first quick
+// shear cell at V~ = 0.5: mobile mass 1.5e-4 of its volume 4.85, T 5.8e-4 +- 1.3e3); such a bin
 // says nothing of the sidewalls' heating.
 bool measured_ratio(const ProfileYZ& p, std::size_t i) {
   return std::isfinite(p.t_over_mean[i]) && std::isfinite(p.t_over_mean_err[i]) && p.t_over_mean_err[i] < 1.0;
@@ -596,7 +600,10 @@ Claim light_top_order(const std::vector<RunResults>& all, const char* statement,
   const auto light = [](const RunResults& r) { return r.mass_tilde < 1; };
   for (const auto& [key, group] : group_by(select(c, all, "shear_cell", light), &RunResults::mass_tilde,
                                            &RunResults::velocity_tilde, &RunResults::mu_pw)) {
-    if (group.size() < 2) continue;
+    if (group.size() < 2) {  // named, so that no run drops out unseen
+      add(c.measured, label(*group.front()) + ": the only μ_pw at its M̃ and Ṽ, no order");
+      continue;
+    }
     std::vector<int> ranks;
     std::string list;
     for (const RunResults* r : group) {
