@@ -53,6 +53,26 @@ SimdLevel simd_level_of(const std::string& name) {
 }
 
 
+// Each thread's busy time in the split-phase force stage (its time in the stage less its
+// spin for the other ranges' rows): the slower thread sets the step, so a thread busy much
+// longer than the other is a host whose vCPUs differ, or a split that does not balance
+// (docs/performance.md, "A host whose two vCPUs run at different speeds").
+std::string thread_balance(const std::vector<ThreadTiming>& timing) {
+  std::string busy, waiting;
+  double most = 0, total = 0;
+  for (const ThreadTiming& t : timing) {
+    const double b = t.in_stage - t.waiting;
+    busy += fmt::format("{}{:.3f}", busy.empty() ? "" : " / ", b);
+    waiting += fmt::format("{}{:.3f}", waiting.empty() ? "" : " / ", t.waiting);
+    most = std::max(most, b);
+    total += b;
+  }
+  if (!(total > 0)) return "";
+  return fmt::format("threads: busy {} s in the force stage (threads 0, 1, ...; spin-waits {} s): the busiest "
+                     "at {:.2f}x the mean\n",
+                     busy, waiting, most * static_cast<double>(timing.size()) / total);
+}
+
 // A bench state is a checkpoint with an empty run record in the current format (the
 // literal written before was a run record of granflow before the append-only logs).
 void save_state(const std::string& file, const World& w) { write_checkpoint(file, w, RunRecord{}.serialize()); }
@@ -134,6 +154,7 @@ Command add_bench_command(CLI::App& app) {
     const std::uint64_t rebuilds0 = w.rebuilds;
     const std::uint64_t choices0 = w.near.choices;
     const double skin = w.skin;
+    w.scratch.timing.assign(w.scratch.timing.size(), ThreadTiming{});
     steps(w, args->steps, SafetyLimits{});
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double rate = static_cast<double>(n * args->steps) / secs;
@@ -145,6 +166,7 @@ Command add_bench_command(CLI::App& app) {
         n, omp_get_max_threads(), simd_name(simd), args->steps, w.stats.contacts, skin,
         static_cast<double>(w.list.num_entries()) / static_cast<double>(n), w.rebuilds - rebuilds0, w.near_skin,
         static_cast<double>(w.near.num_entries()) / static_cast<double>(n), w.near.choices - choices0, secs, rate);
+    if (w.scratch.timing.size() >= 2) std::cout << thread_balance(w.scratch.timing);
     if (omp_get_max_threads() >= 2)
       std::cout << fmt::format(
           "threads: core-to-core round trip {:.0f} ns (one cache line between two threads, after the timed steps; "

@@ -53,6 +53,32 @@ TEST(Threads, TwoThreadsAreBitIdenticalRunToRunAndMatchOneThread) {
   EXPECT_LT(max_dv, 1e-9 * max_v);
 }
 
+// The split-phase stage (two threads, fused steps) sums each thread's time in it and its
+// spin for the other's rows, which `granflow bench` prints; on one thread there is no such
+// stage and nothing is timed.
+TEST(Threads, TheSplitPhaseStageTimesEachThread) {
+  omp_set_num_threads(2);
+  World w = test::dense_world();
+  prepare(w);
+  steps(w, 50, SafetyLimits{});
+  int team = 1;
+#pragma omp parallel num_threads(2)
+#pragma omp single
+  team = omp_get_num_threads();
+  omp_set_num_threads(1);
+  if (team < 2) GTEST_SKIP() << "OpenMP grants one thread here";
+  ASSERT_EQ(w.scratch.timing.size(), 2u);
+  for (const ThreadTiming& t : w.scratch.timing) {
+    EXPECT_GT(t.in_stage, 0.0);
+    EXPECT_GE(t.waiting, 0.0);
+    EXPECT_LT(t.waiting, t.in_stage);
+  }
+  World one = test::dense_world();
+  prepare(one);
+  steps(one, 50, SafetyLimits{});
+  EXPECT_TRUE(one.scratch.timing.empty() || one.scratch.timing[0].in_stage == 0.0);
+}
+
 // The thread split of the list rows must come out the same after a restart, or the
 // per-thread buffers group the forces differently and the rounding drifts.
 TEST(Threads, RestartOnTwoThreadsIsBitIdentical) {

@@ -52,6 +52,14 @@ struct RangeWaits {
   std::vector<std::uint32_t> ready_ghosts;
 };
 
+// Where one thread's time in the split-phase stage went, summed over the stages since
+// the last reset (`granflow bench` prints it: on a host whose two vCPUs differ in speed
+// the slower thread's busy time sets the step). One per cache line. Seconds.
+struct alignas(64) ThreadTiming {
+  double in_stage = 0;  // from the stage's start to the thread's end
+  double waiting = 0;   // spinning for the other ranges' rows
+};
+
 struct ThreadScratch {
   std::vector<ThreadSpill> spill;        // [thread range]
   std::vector<std::uint32_t> row_split;  // thread range t takes list rows [row_split[t], row_split[t+1])
@@ -64,6 +72,7 @@ struct ThreadScratch {
   std::vector<std::uint32_t> range_ghosts;
   std::vector<RangeWaits> waits;                    // [thread range], made with the split
   std::vector<RowsDone> rows_done;                  // [thread range]
+  std::vector<ThreadTiming> timing;                 // [thread range] of the split-phase stage
   std::uint64_t stage_count = 0;                    // split-phase stages run (their flags' epoch)
   WallCandidates wall;                              // grains near a wall (neighbor/wall_candidates.hpp)
   std::vector<Vec3> wall_partial;                   // [thread][wall] force of the grains on the walls

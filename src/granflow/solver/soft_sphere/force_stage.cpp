@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <chrono>
 #include <thread>
 
 #include <omp.h>
@@ -477,6 +478,7 @@ void kick_split(World& w, const RowRange& r, const std::vector<std::uint32_t>& w
 // wall statistics are merged by grain index, so that a tie names the grain one pass would:
 // the same bits.
 KinematicsCheck forces_and_kick_split_phase(World& w, std::size_t me, const NextDriftTest& test) {
+  const auto start = std::chrono::steady_clock::now();
   ThreadScratch& s = w.scratch;
   const Particles& p = w.particles;
   const std::size_t ghosts = p.size() - p.n_real;
@@ -495,7 +497,9 @@ KinematicsCheck forces_and_kick_split_phase(World& w, std::size_t me, const Next
   wall_contacts_split(w, r, waits.grains, false, wall_force, ready_walls);
   kick_split(w, r, waits.grains, false, test, ready_check);
 
+  const auto wait_from = std::chrono::steady_clock::now();
   wait_for_other_rows(s, me);
+  const auto wait_to = std::chrono::steady_clock::now();
   fold_spills(w, me, waits.waiting_ghosts.data(), waits.waiting_ghosts.size());
   wall_contacts_split(w, r, waits.grains, true, wall_force, waiting_walls);
   kick_split(w, r, waits.grains, true, test, waiting_check);
@@ -503,6 +507,9 @@ KinematicsCheck forces_and_kick_split_phase(World& w, std::size_t me, const Next
   s.wall_stats[me] = merged_in_index_order(ready_walls, waiting_walls);
   const auto team = static_cast<int>(s.spill.size());
   refresh_share_ghosts(w, static_cast<int>(me), team);
+  ThreadTiming& timing = s.timing[me];
+  timing.in_stage += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  timing.waiting += std::chrono::duration<double>(wait_to - wait_from).count();
   return merged_in_index_order(ready_check, waiting_check);
 }
 
@@ -550,6 +557,7 @@ KinematicsCheck step_forces_and_kick(World& w) {
   std::vector<KinematicsCheck>& slots = kick_check_slots(w, threads);
   ThreadScratch& s = w.scratch;
   s.rows_done.resize(s.spill.size());
+  s.timing.resize(s.spill.size());
   ++s.stage_count;
 #pragma omp parallel num_threads(threads)
   {
