@@ -18,7 +18,10 @@ namespace {
 class ReadFile : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / "granflow_read_file";
+    // one directory per test: ctest runs this fixture's tests side by side, and one's
+    // TearDown removed the directory another was reading (a CI failure, 2026-12-25)
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() / (std::string("granflow_read_file_") + info->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }

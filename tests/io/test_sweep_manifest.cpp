@@ -39,7 +39,9 @@ TEST(SweepManifest, FullRunsUseThePapersMethodAndQuickShearCellsMd) {
 
 // Writes a manifest next to a valid config and overlay; returns its path.
 fs::path manifest(const std::string& name, const std::string& body) {
-  const fs::path dir = fs::temp_directory_path() / "granflow_sweep_manifest";
+  // one directory per test: ctest runs the tests side by side, and each rewrites run.toml
+  const fs::path dir = fs::temp_directory_path() / "granflow_sweep_manifest" /
+                       ::testing::UnitTest::GetInstance()->current_test_info()->name();
   fs::create_directories(dir);
   std::ofstream(dir / "run.toml") << "[chute]\nn_grains = 10\n";
   std::ofstream(dir / "quick.toml") << "[contact]\nkn = 1e4\n";
