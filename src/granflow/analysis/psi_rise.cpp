@@ -2,42 +2,38 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <vector>
 
 #include "granflow/analysis/bin_correlation.hpp"
 
 namespace granflow {
 
-namespace {
-
-bool usable(double s, double s_err, double psi, double psi_err, double sigmas) {
-  return std::isfinite(s) && s > sigmas * s_err && std::isfinite(psi) && std::isfinite(psi_err) && psi_err > 0;
-}
-
-}  // namespace
-
 PsiRise steepest_psi_rise(std::span<const double> slip, std::span<const double> slip_err, std::span<const double> psi,
                           std::span<const double> psi_err, const PsiRiseRule& rule) {
   std::vector<std::size_t> order;
   for (std::size_t i = 0; i < psi.size(); ++i)
-    if (usable(slip[i], slip_err[i], psi[i], psi_err[i], rule.slip_sigmas) && slip[i] > 0) order.push_back(i);
+    if (std::isfinite(slip[i]) && slip[i] > rule.slip_sigmas * slip_err[i] && slip[i] > 0 && std::isfinite(psi[i]) &&
+        std::isfinite(psi_err[i]) && psi_err[i] > 0)
+      order.push_back(i);
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return slip[a] < slip[b]; });
+  // the fitted bins in slip order: each window is a run of them
+  std::vector<double> x, y, sigma;
+  for (const std::size_t i : order) {
+    x.push_back(std::log10(slip[i]));
+    y.push_back(psi[i]);
+    sigma.push_back(psi_err[i]);
+  }
   PsiRise best;
   double best_score = -INFINITY;
+  const std::span<const double> xs(x), ys(y), ss(sigma);
   std::size_t end = 0;
-  for (std::size_t begin = 0; begin < order.size(); ++begin) {
-    const double to = std::log10(slip[order[begin]]) + rule.window_decades;
+  for (std::size_t begin = 0; begin < x.size(); ++begin) {
     end = std::max(end, begin);
-    while (end < order.size() && std::log10(slip[order[end]]) <= to) ++end;
-    if (end - begin < rule.min_bins) continue;
-    std::vector<double> x, y, sigma;
-    for (std::size_t k = begin; k < end; ++k) {
-      x.push_back(std::log10(slip[order[k]]));
-      y.push_back(psi[order[k]]);
-      sigma.push_back(psi_err[order[k]]);
-    }
-    const LinearFit f = with_correlated_bins(fit_linear(x, y, sigma), rule.correlation);
+    while (end < x.size() && x[end] <= x[begin] + rule.window_decades) ++end;
+    const std::size_t n = end - begin;
+    if (n < rule.min_bins) continue;
+    const LinearFit f =
+        with_correlated_bins(fit_linear(xs.subspan(begin, n), ys.subspan(begin, n), ss.subspan(begin, n)), rule.correlation);
     if (!f.ok()) continue;
     const double score = f.slope - 2 * f.slope_err();
     if (score > best_score) {

@@ -211,7 +211,6 @@ bool monotone(const std::vector<Value>& v, int sign) {
   return sign * (v.back().v - v.front().v) > 2 * sigma(v.front(), v.back());
 }
 
-// Groups runs by one parameter and orders each group by another.
 // Orders runs by one parameter. Ties (two runs at one value, e.g. two seeds) are taken in the
 // order of their names, so a verdict never depends on the order the runs were listed in.
 void order_by(Runs& list, double RunResults::*order) {
@@ -220,6 +219,7 @@ void order_by(Runs& list, double RunResults::*order) {
   });
 }
 
+// Groups runs by one parameter and orders each group by another.
 std::map<double, Runs> group_by(const Runs& runs, double RunResults::*key, double RunResults::*order) {
   std::map<double, Runs> g;
   for (const RunResults* r : runs) g[r->*key].push_back(r);
@@ -460,10 +460,11 @@ std::pair<std::string, bool> psi_s_shape(const RunResults& r) {
   const Value d = summary_value(r, {"wall", "psi_rise", "decades_20_80"});
   const Value slope = summary_value(r, {"wall", "psi_rise", "slope_per_decade"});
   if (!d.ok() || !slope.ok()) return {"no rise of Ψ found", false};
-  const nlohmann::json* below = summary_at(r, {"wall", "psi_rise", "bins_below_0.2"});
-  const nlohmann::json* above = summary_at(r, {"wall", "psi_rise", "bins_above_0.8"});
-  const int lo = below && below->is_number() ? below->get<int>() : 0;
-  const int hi = above && above->is_number() ? above->get<int>() : 0;
+  const auto count = [&](const char* key) {
+    const double n = summary_value(r, {"wall", "psi_rise", key}).v;
+    return std::isfinite(n) ? static_cast<int>(n) : 0;
+  };
+  const int lo = count("bins_below_0.2"), hi = count("bins_above_0.8");
   return {fmt::format("steepest rise of Ψ {} per decade of slip (0.2→0.8 in {} decades at that slope), {} bins "
                       "below 0.2 and {} above 0.8",
                       show(slope), show(d), lo, hi),
