@@ -60,35 +60,43 @@ double BlockAverage::mean(std::size_t component) const {
   return shift_[component] + levels_[0].sum[component] / static_cast<double>(n_);
 }
 
+// s_k^2 of g . x at one level (header); needs at least two blocks.
+double BlockAverage::variance_of_mean(const Level& level, std::span<const double> g) const {
+  double y = 0.0, y2 = 0.0;
+  std::size_t q = 0;
+  for (std::size_t a = 0; a < dim_; ++a) {
+    y += g[a] * level.sum[a];
+    for (std::size_t b = a; b < dim_; ++b) y2 += (a == b ? 1.0 : 2.0) * g[a] * g[b] * level.sum_sq[q++];
+  }
+  const double n = static_cast<double>(level.blocks);
+  return std::max(0.0, (y2 - y * y / n) / (n - 1.0)) / n;
+}
+
+// The weighted fit s_k^2 = alpha + beta / b_k of the header, by its normal equations.
 BlockError BlockAverage::error(std::span<const double> g) const {
-  struct Estimate {
-    double s, ds;
-    std::uint64_t blocks;
-  };
-  std::vector<Estimate> est;
-  for (const Level& level : levels_) {
-    const std::uint64_t nb = level.blocks;
-    if (nb < 2) break;
-    if (nb < min_blocks && !est.empty()) break;
-    double y = 0.0, y2 = 0.0;
-    std::size_t q = 0;
-    for (std::size_t a = 0; a < dim_; ++a) {
-      y += g[a] * level.sum[a];
-      for (std::size_t b = a; b < dim_; ++b) y2 += (a == b ? 1.0 : 2.0) * g[a] * g[b] * level.sum_sq[q++];
-    }
-    const double n = static_cast<double>(nb);
-    const double var = std::max(0.0, (y2 - y * y / n) / (n - 1.0));
-    const double s = std::sqrt(var / n);
-    est.push_back({s, s / std::sqrt(2.0 * (n - 1.0)), nb});
-    if (nb < min_blocks) break;  // only level 0 is usable
+  if (levels_.empty() || levels_[0].blocks < 2) return {};
+  double sw = 0.0, sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0;
+  std::size_t fitted = 0;
+  for (std::size_t k = 0; k < levels_.size(); ++k) {
+    const std::uint64_t nb = levels_[k].blocks;
+    if (nb < fit_min_blocks || nb > fit_max_blocks) continue;
+    const double w = static_cast<double>(nb - 1);
+    const double x = 1.0 / std::ldexp(1.0, static_cast<int>(k));  // 1 / b_k
+    const double y = variance_of_mean(levels_[k], g);
+    sw += w;
+    sx += w * x;
+    sy += w * y;
+    sxx += w * x * x;
+    sxy += w * x * y;
+    ++fitted;
   }
-  if (est.empty()) return {};
-  for (std::size_t k = 0; k < est.size(); ++k) {
-    bool plateau = true;
-    for (std::size_t j = k + 1; j < est.size() && plateau; ++j) plateau = est[j].s - est[j].ds <= est[k].s + est[k].ds;
-    if (plateau) return {est[k].s, k, est[k].blocks};
-  }
-  return {est.back().s, est.size() - 1, est.back().blocks};
+  if (fitted < 2) return {std::sqrt(variance_of_mean(levels_[0], g)), 0, 0.0};
+  const double det = sw * sxx - sx * sx;
+  const double beta = (sw * sxy - sx * sy) / det;
+  const double mean = sy / sw;
+  if (!(beta < 0.0)) return {std::sqrt(mean), fitted, 0.0};
+  const double alpha = (sy - beta * sx) / sw;
+  return {std::sqrt(alpha), fitted, beta / alpha};
 }
 
 double BlockAverage::error(std::size_t component) const {

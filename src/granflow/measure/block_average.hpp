@@ -3,16 +3,30 @@
 // Petersen, J. Chem. Phys. 91, 461 (1989)), done on the fly for a vector of p quantities
 // sampled together.
 //
-// Level k holds the means of consecutive blocks of 2^k samples. For a linear combination
-// y = g . x of the components, the blocks of level k give the estimate of the variance of
-// the mean
-//     s_k^2 = [sum_b y_b^2 - (sum_b y_b)^2 / n_k] / (n_k (n_k - 1)),   n_k = blocks,
-// with its own uncertainty  ds_k = s_k / sqrt(2 (n_k - 1)). Correlations make s_k grow
-// with k until blocks are longer than the correlation time, where it levels off.
+// Level k holds the means of consecutive blocks of b_k = 2^k samples. For a linear
+// combination y = g . x of the components, the n_k blocks of level k give the estimate of
+// the variance of the mean
+//     s_k^2 = [sum_b y_b^2 - (sum_b y_b)^2 / n_k] / (n_k (n_k - 1)).
+// Correlations make s_k^2 grow with b_k and level off once blocks are much longer than the
+// correlation time.
 //
-// Plateau rule: among the levels with at least `min_blocks` blocks, the error is s_k* at
-// the first level k* whose interval [s_k - ds_k, s_k + ds_k] overlaps those of all later
-// levels (no later level is significantly larger); with fewer samples, level 0.
+// Error rule: s_k^2 extrapolated to infinitely long blocks. For a stationary series of n
+// samples whose correlations decay faster than 1/t, b Var(block mean) = A (1 - c / b) up
+// to terms that vanish once b is several correlation times (A = sigma^2 (1 + 2 sum rho(t)),
+// c = 2 sigma^2 sum t rho(t) / A), and then, the blocks' own mean subtracted,
+//     E[s_k^2] = (A / n) (1 - c / b_k - c / n),   Var(mean) = (A / n) (1 - c / n):
+// s_k^2 is linear in 1 / b_k and its intercept is the variance of the mean itself. So
+// s_k^2 = alpha + beta / b_k is fitted over the levels with 4 to 64 blocks (the longest
+// blocks, 4-5 levels at any length), by least squares weighted by n_k - 1 (s_k^2 has a
+// relative variance of 2 / (n_k - 1)), and the error is sqrt(alpha). A fitted beta > 0
+// (s_k^2 falling with b: no positive correlation at those scales) gives the weighted mean
+// of the s_k^2 instead. With fewer than two such levels (n < 8), level 0.
+// Why not the plateau of Flyvbjerg & Petersen, J. Chem. Phys. 91, 461 (1989), the rule
+// until 2026-12-25: it reads s_k at blocks a few correlation times long, where s_k^2 is
+// still 1 - c / b below the limit. Measured on AR(1) series of 1 200 samples with
+// integrated correlation times of 4.5-39.5 samples (1 000 series each), it gave
+// 0.87-0.60 of the true error (1.96 sigma coverage 90-73 %); this rule gives 1.05-0.93
+// (91-90 %), and 1.13 on independent samples (tests/measure/test_block_average.cpp).
 //
 // Each level keeps the sum of the block means and of their outer products (upper
 // triangle), so the error of any smooth function f of the means follows from the delta
@@ -28,14 +42,16 @@
 namespace granflow {
 
 struct BlockError {
-  double error = 0;         // standard error of the mean
-  std::size_t level = 0;    // blocks of 2^level samples at the plateau
-  std::uint64_t blocks = 0; // blocks at that level
+  double error = 0;           // standard error of the mean
+  std::size_t levels = 0;     // levels fitted (0: level 0 alone)
+  double slope = 0;           // fitted beta / alpha = -c, samples (0 when not fitted)
 };
 
 class BlockAverage {
  public:
-  static constexpr std::uint64_t min_blocks = 16;
+  // The levels fitted: those with fit_min_blocks to fit_max_blocks blocks.
+  static constexpr std::uint64_t fit_min_blocks = 4;
+  static constexpr std::uint64_t fit_max_blocks = 64;
 
   explicit BlockAverage(std::size_t dim = 1);
 
@@ -49,7 +65,7 @@ class BlockAverage {
   std::vector<double> mean() const;
   double mean(std::size_t component) const;
 
-  // Standard error of g . mean, with the plateau rule above.
+  // Standard error of g . mean, by the error rule above.
   BlockError error(std::span<const double> gradient) const;
   double error(std::size_t component) const;
   // Standard error of f(mean) by the delta method, grad f by central differences.
@@ -69,6 +85,7 @@ class BlockAverage {
   void push(std::vector<double> x);
   void accumulate(Level& level, const std::vector<double>& x) const;
   double variance_level0(std::size_t component) const;
+  double variance_of_mean(const Level& level, std::span<const double> g) const;
 
   std::size_t dim_;
   std::uint64_t n_ = 0;
