@@ -2,11 +2,13 @@
 //   mu_tau,x(s) = mu_d + (mu_pw - mu_d) s^2 / (1 + s^2),  s = v_x,w / sqrt(T_xx,w).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
 #include "granflow/analysis/psi_rise.hpp"
 #include "granflow/analysis/wall_friction.hpp"
+#include "../support/psi_test_curve.hpp"
 #include "synthetic.hpp"
 
 namespace granflow {
@@ -14,7 +16,7 @@ namespace {
 
 constexpr double kMuD = 0.17, kMuPw = 0.5;
 
-double s_curve(double s) { return s * s / (1.0 + s * s); }
+using test::psi_test_curve;
 
 struct Curve {
   std::vector<double> slip;
@@ -23,8 +25,8 @@ struct Curve {
 
 Curve curve(unsigned seed) {
   Curve c;
-  for (int i = 0; i < 50; ++i) c.slip.push_back(1e-3 * std::pow(10.0, 4.0 * i / 49.0));
-  c.mu = test::noisy(c.slip, [](double s) { return kMuD + (kMuPw - kMuD) * s_curve(s); }, 0.0, 0.005, seed);
+  c.slip = test::psi_test_slips();
+  c.mu = test::noisy(c.slip, [](double s) { return kMuD + (kMuPw - kMuD) * psi_test_curve(s); }, 0.0, 0.005, seed);
   return c;
 }
 
@@ -53,7 +55,7 @@ TEST(WallFriction, PsiFollowsTheMasterCurveWithUnitPulls) {
     const Curve c = curve(seed);
     const MuDagger d = estimate_mu_dagger(c.slip, c.mu.y, c.mu.sigma);
     const PsiProfile psi = rescaled_friction(c.mu.y, c.mu.sigma, kMuPw, d);
-    for (std::size_t i = 30; i < c.slip.size(); i += 5) pulls.push_back((psi.psi[i] - s_curve(c.slip[i])) / psi.psi_err[i]);
+    for (std::size_t i = 30; i < c.slip.size(); i += 5) pulls.push_back((psi.psi[i] - psi_test_curve(c.slip[i])) / psi.psi_err[i]);
   }
   const auto [m, s] = test::mean_std(pulls);
   EXPECT_NEAR(m, 0.0, 0.1);
@@ -85,9 +87,10 @@ TEST(WallFriction, UndeterminedMuDaggerOrZeroDLeaveNoPsi) {
   EXPECT_TRUE(psi_determined(0.5, near));
 }
 
-// The test curve s^2 / (1 + s^2) is steepest at s = 1, where dPsi/dlog10 s = ln(10)/2 =
-// 1.15 per decade: the steepest half decade (slips 0.56-1.8, a chord of slope 1.08) takes
+// The test curve (psi_test_curve.hpp) is steepest at s = 1: the steepest half decade (slips 0.56-1.8, a chord of slope 1.08) takes
 // Psi from 0.2 to 0.8 in 0.55 decades, with both plateaus in the data (slips 1e-3 .. 10).
+// The curve is symmetric in log10 s about s = 1, where it is 0.5: the chord crosses 0.5
+// there. Slips three times larger move that to log10 3.
 TEST(PsiRise, TheTestCurvesSteepestHalfDecade) {
   for (unsigned seed = 1; seed <= 50; ++seed) {
     const Curve c = curve(seed);
@@ -102,6 +105,12 @@ TEST(PsiRise, TheTestCurvesSteepestHalfDecade) {
     EXPECT_LT(r.s_to, 4.0);
     EXPECT_GE(r.below, 15u);  // Psi + 2 sigma < 0.2 up to s ~ 0.4
     EXPECT_GE(r.above, 5u);  // past 0.8 beyond 2 sigma from the window on
+    EXPECT_NEAR(r.log10_slip_half, 0.0, std::max(0.05, 3 * r.log10_slip_half_err));
+    EXPECT_LT(r.log10_slip_half_err, 0.05);
+    std::vector<double> tripled(c.slip);
+    for (double& s : tripled) s *= 3.0;
+    const PsiRise moved = steepest_psi_rise(tripled, slip_err, psi.psi, psi.psi_err);
+    EXPECT_NEAR(moved.log10_slip_half - r.log10_slip_half, std::log10(3.0), 1e-9);
   }
 }
 
@@ -122,6 +131,7 @@ TEST(PsiRise, AnEvenRiseAndUndeterminedSlips) {
   ASSERT_TRUE(even.ok());
   EXPECT_NEAR(even.line.slope, 0.25, 1e-9);
   EXPECT_NEAR(even.decades, 2.4, 1e-6);
+  EXPECT_NEAR(even.log10_slip_half, 0.0, 1e-9);  // Psi = 0.5 at s = 1
   for (int k = 0; k < 10; ++k) {  // among the even rise's bins at Psi ~ 0.1, one Psi of 0.9
     slip.push_back(0.02 + 0.002 * k);
     slip_err.push_back(0.02);
@@ -144,12 +154,10 @@ TEST(PsiRise, AnEvenRiseAndUndeterminedSlips) {
 // The plateaus are counted on their own sides of the steepest window: a bin at 0.9 among
 // the low slips is not the upper plateau, nor a bin at 0.05 among the high slips the lower.
 TEST(PsiRise, EachPlateauOnItsOwnSide) {
-  std::vector<double> slip, slip_err, psi, psi_err;
-  for (int i = 0; i < 50; ++i) {
-    const double s = 1e-3 * std::pow(10.0, 4.0 * i / 49.0);
-    slip.push_back(s);
+  std::vector<double> slip = test::psi_test_slips(), slip_err, psi, psi_err;
+  for (const double s : slip) {
     slip_err.push_back(0.01 * s);
-    psi.push_back(s * s / (1.0 + s * s));
+    psi.push_back(psi_test_curve(s));
     psi_err.push_back(0.01);
   }
   const PsiRise clean = steepest_psi_rise(slip, slip_err, psi, psi_err);

@@ -52,17 +52,17 @@ Calibration calibrate(double a, std::size_t n, int series, std::uint64_t seed) {
   return {std::sqrt(sum_sq / series) / exact_error(a, n), covered / static_cast<double>(series)};
 }
 
-// The correlation time (10 samples) against long series: the error is the exact one.
+// A correlation time of 19 samples against series of 16 384: the error is the exact one.
 TEST(BlockAverage, Ar1ErrorOfTheMeanMatchesTheExactValue) {
   const Calibration c = calibrate(0.9, std::size_t{1} << 14, 200, 7);
   RecordProperty("ar1_error_over_exact", std::to_string(c.rms_over_exact));
   EXPECT_NEAR(c.rms_over_exact, 1.0, 0.08);
 }
 
-// Series only ~30 correlation times long, as a profile's average at sample_interval 0.05
-// in a slow flow: a = 0.975 has an integrated correlation time of 39.5 samples. The
-// plateau rule read s_k^2 at blocks too short for it and gave 0.60 of the true error
-// (coverage 73 %); the extrapolation in 1 / b gives 0.93 (90 %).
+// Series only 15 correlation times long, as a profile's average at sample_interval 0.05
+// in a slow flow: a = 0.975 has an integrated correlation time (1 + a) / (1 - a) of 79
+// samples. The plateau rule read s_k^2 at blocks too short for it and gave 0.60 of the
+// true error (coverage 72 %, 2 000 series); the extrapolation in 1 / b gives 0.93 (90 %).
 TEST(BlockAverage, ShortSeriesOfASlowProcessKeepTheirError) {
   const Calibration c = calibrate(0.975, 1200, 400, 13);
   RecordProperty("ar1_error_over_exact", std::to_string(c.rms_over_exact));

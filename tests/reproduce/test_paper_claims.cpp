@@ -12,6 +12,7 @@
 #include "granflow/analysis/psi_rise.hpp"
 #include "granflow/analysis/summary_json.hpp"
 #include "granflow/reproduce/paper_claims.hpp"
+#include "../support/psi_test_curve.hpp"
 
 namespace granflow {
 namespace {
@@ -162,14 +163,41 @@ TEST(PaperClaims, ChutePsiRisesInAnS) {
   EXPECT_NE(none.measured.find("no rise of Ψ found"), std::string::npos) << none.measured;
 }
 
+// One master curve: the runs' rises cross Ψ = 0.5 at one slip, within 0.25 decades beyond
+// 2σ for every two runs; each run alone is an S.
+TEST(PaperClaims, ChutePsiRisesOnOneMasterCurve) {
+  const auto run = [](double theta, double half, double err) {
+    RunResults r = chute(theta, 0.5, 9, 0.17, 0);
+    r.summary["wall"]["mu_dagger"] = value(0.15, 0.005);
+    r.summary["wall"]["psi_rise"] = {{"slope_per_decade", value(1.5, 0.1)},
+                                     {"decades_20_80", value(0.4, 0.03)},
+                                     {"log10_slip_half", value(half, err)},
+                                     {"bins_below_0.2", 49},
+                                     {"bins_above_0.8", 14}};
+    return r;
+  };
+  const Claim together = find(evaluate_paper_claims({run(30, 0.6, 0.02), run(40, 0.7, 0.02), run(50, 0.65, 0.03)}), "Ψ against");
+  EXPECT_EQ(together.verdict, Verdict::agree) << together.measured;
+  EXPECT_NE(together.measured.find("largest |Δ| − 2σ = 0.0434 decades"), std::string::npos) << together.measured;
+  // 0.4 decades apart, 2σ = 0.057: not one curve, though each run is an S
+  EXPECT_EQ(find(evaluate_paper_claims({run(30, 0.6, 0.02), run(50, 1.0, 0.02)}), "Ψ against").verdict,
+            Verdict::disagree);
+  // as far apart, but the second rise placed to ± 0.1 only: within the errors
+  EXPECT_EQ(find(evaluate_paper_claims({run(30, 0.6, 0.02), run(50, 1.0, 0.1)}), "Ψ against").verdict, Verdict::agree);
+  // one run alone has no curve to fall on; a second without a rise leaves none to compare
+  EXPECT_EQ(find(evaluate_paper_claims({run(30, 0.6, 0.02)}), "Ψ against").verdict, Verdict::agree);
+  RunResults flat = run(50, 1.0, 0.02);
+  flat.summary["wall"]["psi_rise"].erase("log10_slip_half");
+  EXPECT_EQ(find(evaluate_paper_claims({run(30, 0.6, 0.02), flat}), "Ψ against").verdict, Verdict::disagree);
+}
+
 // The analysis' own output through to the claim: the keys summary.json gets for the test
-// curve s^2/(1 + s^2) are the keys the rule reads, and it is an S.
+// curve (psi_test_curve.hpp) are the keys the rule reads, and it is an S.
 TEST(PaperClaims, ChutePsiSFromTheAnalysisOutput) {
-  std::vector<double> slip, slip_err, psi, psi_err;
-  for (int i = 0; i < 50; ++i) {
-    slip.push_back(1e-3 * std::pow(10.0, 4.0 * i / 49.0));
-    slip_err.push_back(0.01 * slip.back());
-    psi.push_back(slip.back() * slip.back() / (1.0 + slip.back() * slip.back()));
+  std::vector<double> slip = test::psi_test_slips(), slip_err, psi, psi_err;
+  for (const double s : slip) {
+    slip_err.push_back(0.01 * s);
+    psi.push_back(test::psi_test_curve(s));
     psi_err.push_back(0.01);
   }
   RunResults run = chute(40, 0.5, 9, 0.17, 0);

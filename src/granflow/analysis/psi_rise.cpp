@@ -46,6 +46,10 @@ PsiRise steepest_psi_rise(std::span<const double> slip, std::span<const double> 
   if (!best.ok()) return best;
   best.decades = 0.6 / best.line.slope;
   best.decades_err = best.decades * best.line.slope_err() / best.line.slope;
+  LinearFit half = best.line;
+  half.intercept -= 0.5;
+  best.log10_slip_half = half.root();
+  best.log10_slip_half_err = half.root_err();
   for (std::size_t i = 0; i < psi.size(); ++i) {
     if (!(std::isfinite(slip[i]) && std::isfinite(psi[i]) && std::isfinite(psi_err[i]) && psi_err[i] > 0)) continue;
     best.below += slip[i] < best.s_from && psi[i] + 2 * psi_err[i] < 0.2;

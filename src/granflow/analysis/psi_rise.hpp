@@ -16,7 +16,11 @@
 // about a decade from a low plateau: bins below 0.2 at slips under the window, and bins
 // above 0.8 from the window on (each beyond 2 sigma; the paper's upper plateau, full
 // mobilisation, is only "potentially reached", so the rise must pass 0.8, not level off
-// in the data). A logistic in ln s, fitted
+// in the data). Where the rise sits: the slip at which the window's line crosses
+// Psi = 0.5,
+//     log10 s_half = (0.5 - a) / b,
+// with the error of a line's root (linear_fit.hpp); runs on one master curve share it.
+// A logistic in ln s, fitted
 // to the whole rise, was tried first: the chute's low-slip bins (Psi 0.1-0.5 at slips
 // 0.01-1) flattened it to 2.3 decades at chi2/dof 43, where the rise itself takes half a
 // decade.
@@ -40,6 +44,7 @@ struct PsiRise {
   LinearFit line;             // Psi = a + b log10 s over the steepest window
   double s_from = 0, s_to = 0;  // the window's smallest and largest slip
   double decades = 0, decades_err = 0;
+  double log10_slip_half = 0, log10_slip_half_err = 0;  // where the line crosses Psi = 0.5
   std::size_t below = 0;  // bins with Psi + 2 sigma < 0.2 at slips under the window
   std::size_t above = 0;  // bins with Psi - 2 sigma > 0.8 at slips from s_from on
   bool ok() const { return line.ok() && line.slope > 0; }  // a rise was found

@@ -48,7 +48,7 @@ json to_json(const PsiRise& r, const PsiRiseRule& rule) {
   const std::string method =
       "the steepest straight-line rise of Psi against log10 slip over window_decades of slip (bins with slip > "
       "slip_sigmas slip_err), by slope - 2 sigma; decades_20_80 = 0.6 / slope, the decades a rise at that slope "
-      "takes from Psi = 0.2 to 0.8";
+      "takes from Psi = 0.2 to 0.8; log10_slip_half, where the line crosses Psi = 0.5";
   json j = {{"window_decades", rule.window_decades}, {"slip_sigmas", rule.slip_sigmas}, {"method", method}};
   if (!r.ok()) {
     j["slope_per_decade"] = nullptr;
@@ -56,6 +56,7 @@ json to_json(const PsiRise& r, const PsiRiseRule& rule) {
   }
   j["slope_per_decade"] = {{"value", r.line.slope}, {"err", r.line.slope_err()}};
   j["decades_20_80"] = {{"value", r.decades}, {"err", r.decades_err}};
+  j["log10_slip_half"] = {{"value", r.log10_slip_half}, {"err", r.log10_slip_half_err}};
   j["slip_from"] = r.s_from;
   j["slip_to"] = r.s_to;
   j["bins"] = r.line.n;

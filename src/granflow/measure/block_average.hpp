@@ -23,10 +23,10 @@
 // of the s_k^2 instead. With fewer than two such levels (n < 8), level 0.
 // Why not the plateau of Flyvbjerg & Petersen, J. Chem. Phys. 91, 461 (1989), the rule
 // until 2026-12-25: it reads s_k at blocks a few correlation times long, where s_k^2 is
-// still 1 - c / b below the limit. Measured on AR(1) series of 1 200 samples with
-// integrated correlation times of 4.5-39.5 samples (1 000 series each), it gave
-// 0.87-0.60 of the true error (1.96 sigma coverage 90-73 %); this rule gives 1.05-0.93
-// (91-90 %), and 1.13 on independent samples (tests/measure/test_block_average.cpp).
+// still a fraction c / b below its limit. On AR(1) series of 1 200 samples with integrated
+// correlation times (1 + a) / (1 - a) of 9-79 samples (2 000 series each) it gave
+// 0.87-0.60 of the true error (1.96 sigma coverage 90-72 %); this rule gives 1.08-0.93
+// (95-90 %), and 1.10 on independent samples (docs/config.md).
 //
 // Each level keeps the sum of the block means and of their outer products (upper
 // triangle), so the error of any smooth function f of the means follows from the delta

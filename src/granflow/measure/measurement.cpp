@@ -103,8 +103,8 @@ std::string Measurement::comments(const char* what, double bin) const {
       "# units: lengths <d>; velocities sqrt(g<d>); temperatures g<d>; gamma_dot sqrt(g/<d>); stresses m g/<d>^2\n"
       "# kernel: {}; bin width {} <d>\n"
       "# averaging window: t = {:.10g} to {:.10g} sqrt(<d>/g), {} samples every {} sqrt(<d>/g)\n"
-      "# errors: one standard error, blocking of the per-sample sums (Flyvbjerg-Petersen plateau) and the delta "
-      "method\n",
+      "# errors: one standard error, blocking of the per-sample sums (variance of the mean extrapolated to "
+      "infinitely long blocks) and the delta method\n",
       what, unsteady_ ? "in an UNSTEADY flow (no SFD state was reached)" : "in the SFD state", kernel_name, bin,
       averaging_start(), last_sample_time_, samples(), spec_.sample_interval);
 }

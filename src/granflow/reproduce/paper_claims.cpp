@@ -471,18 +471,53 @@ std::pair<std::string, bool> psi_s_shape(const RunResults& r) {
           d.v + 2 * d.err <= kSRiseDecades && lo > 0 && hi > 0};
 }
 
+// A master curve: the chute runs' rises sit at one slip. The slip where each run's steepest
+// rise crosses Psi = 0.5 (analysis/psi_rise.hpp) agrees between every two runs within this
+// many decades (beyond 2 sigma): half the window of the steepest rise, and about half
+// the 0.24-0.53 decades the quick chutes' rises take from 0.2 to 0.8. Set 2026-12-25,
+// after the quick sweep's figure (psi_vs_slip), which shows the rises together.
+constexpr double kMasterCurveDecades = 0.25;
+
+// The rise's position of each run that has one, and the largest pairwise |difference| - 2 sigma.
+std::pair<std::string, double> psi_master_curve(const std::vector<const RunResults*>& runs) {
+  std::vector<std::pair<const RunResults*, Value>> at;
+  for (const RunResults* r : runs) {
+    const Value x = summary_value(*r, {"wall", "psi_rise", "log10_slip_half"});
+    if (x.ok()) at.emplace_back(r, x);
+  }
+  std::string seen;
+  double worst = at.size() < 2 ? NAN : 0.0;
+  for (std::size_t a = 0; a < at.size(); ++a) {
+    seen += fmt::format("{}{}: {}", a == 0 ? "" : "; ", label(*at[a].first), show(at[a].second));
+    for (std::size_t b = a + 1; b < at.size(); ++b)
+      worst = std::max(worst, std::abs(at[a].second.v - at[b].second.v) -
+                                  2 * std::hypot(at[a].second.sigma(), at[b].second.sigma()));
+  }
+  return {seen, worst};
+}
+
 Claim chute_psi(const std::vector<RunResults>& all) {
   Claim c = claim("chute", "Ψ against v_x,w/√T_xx,w: an S-shaped master curve with a non-zero μ† plateau at low slip",
                   "every chute run with μ_pw ≥ 0.3: μ†/μ_pw ≥ 0.2 with μ† > 3σ above 0 (the shear cell's μ† "
                   "tends to 0: below 0.2 μ_pw), and an S: Ψ's steepest rise over half a decade of slip is "
                   "steep enough to take it from 0.2 to 0.8 within 1 decade (beyond 2σ), from bins below 0.2 "
-                  "(beyond 2σ) at lower slips to bins above 0.8 from the rise on");
+                  "(beyond 2σ) at lower slips to bins above 0.8 from the rise on; and one master curve: the "
+                  "log10 slips where their rises cross Ψ = 0.5 agree within 0.25 between every two runs "
+                  "(beyond 2σ)");
   std::vector<bool> pass;
-  for (const RunResults* r : select(c, all, "chute", [](const RunResults& x) { return x.mu_pw >= 0.3; })) {
+  const std::vector<const RunResults*> runs =
+      select(c, all, "chute", [](const RunResults& x) { return x.mu_pw >= 0.3; });
+  for (const RunResults* r : runs) {
     const Value m = summary_value(*r, {"wall", "mu_dagger"});
     const auto [s_seen, s_shaped] = psi_s_shape(*r);
     add(c.measured, fmt::format("{}: μ†/μ_pw = {}; {}", label(*r), show({m.v / r->mu_pw, m.err / r->mu_pw}), s_seen));
     pass.push_back(m.ok() && m.v >= kLowSlipFraction * r->mu_pw && m.v > 3 * m.err && s_shaped);
+  }
+  if (runs.size() >= 2) {
+    const auto [where, worst] = psi_master_curve(runs);
+    add(c.measured, fmt::format("master curve: log10 slip at Ψ = 0.5: {}; largest |Δ| − 2σ = {:.3g} decades", where,
+                                worst));
+    pass.push_back(std::isfinite(worst) && worst <= kMasterCurveDecades);
   }
   decide(c, pass);
   return c;
