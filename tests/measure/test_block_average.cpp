@@ -62,7 +62,7 @@ TEST(BlockAverage, Ar1ErrorOfTheMeanMatchesTheExactValue) {
 // Series only 15 correlation times long, as a profile's average at sample_interval 0.05
 // in a slow flow: a = 0.975 has an integrated correlation time (1 + a) / (1 - a) of 79
 // samples. The plateau rule read s_k^2 at blocks too short for it and gave 0.60 of the
-// true error (coverage 72 %, 2 000 series); the extrapolation in 1 / b gives 0.93 (90 %).
+// true error (coverage 72 %, 2 000 series); the extrapolation in 1 / b gives 0.89 (88 %).
 TEST(BlockAverage, ShortSeriesOfASlowProcessKeepTheirError) {
   const Calibration c = calibrate(0.975, 1200, 400, 13);
   RecordProperty("ar1_error_over_exact", std::to_string(c.rms_over_exact));
@@ -84,7 +84,7 @@ TEST(BlockAverage, IndependentSamplesGiveSigmaOverRootN) {
   }
   const double exact = 0.5 / 64.0;
   EXPECT_LT(worst_mean, 4.5 * exact);
-  // The weighted mean of the top levels when no correlation shows: 1.0-1.13 in 1 000-series runs.
+  // No correlation to extrapolate: 1.07 of the exact error (2 000 series of 1 200 or 4 800).
   const double ratio = std::sqrt(sum_sq / series) / exact;
   RecordProperty("error_over_exact", std::to_string(ratio));
   EXPECT_GT(ratio, 0.92);

@@ -184,11 +184,17 @@ TEST(PaperClaims, ChutePsiRisesOnOneMasterCurve) {
             Verdict::disagree);
   // as far apart, but the second rise placed to ± 0.1 only: within the errors
   EXPECT_EQ(find(evaluate_paper_claims({run(30, 0.6, 0.02), run(50, 1.0, 0.1)}), "Ψ against").verdict, Verdict::agree);
-  // one run alone has no curve to fall on; a second without a rise leaves none to compare
+  // one run alone has no curve to fall on; a run whose summary has no rise position (one
+  // written before it was recorded) is named and not compared
   EXPECT_EQ(find(evaluate_paper_claims({run(30, 0.6, 0.02)}), "Ψ against").verdict, Verdict::agree);
-  RunResults flat = run(50, 1.0, 0.02);
-  flat.summary["wall"]["psi_rise"].erase("log10_slip_half");
-  EXPECT_EQ(find(evaluate_paper_claims({run(30, 0.6, 0.02), flat}), "Ψ against").verdict, Verdict::disagree);
+  RunResults older = run(50, 1.0, 0.02);
+  older.summary["wall"]["psi_rise"].erase("log10_slip_half");
+  const Claim two = find(evaluate_paper_claims({run(30, 0.6, 0.02), older}), "Ψ against");
+  EXPECT_EQ(two.verdict, Verdict::agree) << two.measured;
+  EXPECT_NE(two.measured.find("n/a, not compared; fewer than two to compare"), std::string::npos) << two.measured;
+  const Claim three = find(evaluate_paper_claims({run(30, 0.6, 0.02), older, run(40, 1.0, 0.02)}), "Ψ against");
+  EXPECT_EQ(three.verdict, Verdict::disagree) << three.measured;
+  EXPECT_NE(three.measured.find("θ=50°, μ_pw=0.5: n/a, not compared"), std::string::npos) << three.measured;
 }
 
 // The analysis' own output through to the claim: the keys summary.json gets for the test

@@ -60,8 +60,12 @@ double BlockAverage::mean(std::size_t component) const {
   return shift_[component] + levels_[0].sum[component] / static_cast<double>(n_);
 }
 
-// s_k^2 of g . x at one level (header); needs at least two blocks.
-double BlockAverage::variance_of_mean(const Level& level, std::span<const double> g) const {
+// s_k^2 of g . x at level k (header), needs at least two blocks: the variance of the mean of
+// the n_k b_k samples its whole blocks cover, scaled to all n (n_k b_k / n, as a mean's
+// variance goes with 1 / n): at 4 blocks up to a fifth of the samples are left out
+// (n < 5 b_k), which would make s_k^2 up to 25 % too large. NaN when the sums are not finite.
+double BlockAverage::variance_of_mean(std::size_t k, std::span<const double> g) const {
+  const Level& level = levels_[k];
   double y = 0.0, y2 = 0.0;
   std::size_t q = 0;
   for (std::size_t a = 0; a < dim_; ++a) {
@@ -69,7 +73,9 @@ double BlockAverage::variance_of_mean(const Level& level, std::span<const double
     for (std::size_t b = a; b < dim_; ++b) y2 += (a == b ? 1.0 : 2.0) * g[a] * g[b] * level.sum_sq[q++];
   }
   const double n = static_cast<double>(level.blocks);
-  return std::max(0.0, (y2 - y * y / n) / (n - 1.0)) / n;
+  const double covered = std::ldexp(n, static_cast<int>(k)) / static_cast<double>(n_);
+  const double var = (y2 - y * y / n) / (n - 1.0) / n * covered;
+  return std::isfinite(var) ? std::max(0.0, var) : NAN;
 }
 
 // The weighted fit s_k^2 = alpha + beta / b_k of the header, by its normal equations.
@@ -82,7 +88,7 @@ BlockError BlockAverage::error(std::span<const double> g) const {
     if (nb < fit_min_blocks || nb > fit_max_blocks) continue;
     const double w = static_cast<double>(nb - 1);
     const double x = 1.0 / std::ldexp(1.0, static_cast<int>(k));  // 1 / b_k
-    const double y = variance_of_mean(levels_[k], g);
+    const double y = variance_of_mean(k, g);
     sw += w;
     sx += w * x;
     sy += w * y;
@@ -90,7 +96,7 @@ BlockError BlockAverage::error(std::span<const double> g) const {
     sxy += w * x * y;
     ++fitted;
   }
-  if (fitted < 2) return {std::sqrt(variance_of_mean(levels_[0], g)), 0, 0.0};
+  if (fitted < 2) return {std::sqrt(variance_of_mean(0, g)), 0, 0.0};
   const double det = sw * sxx - sx * sx;
   const double beta = (sw * sxy - sx * sy) / det;
   const double mean = sy / sw;

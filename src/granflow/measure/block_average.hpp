@@ -11,22 +11,23 @@
 // correlation time.
 //
 // Error rule: s_k^2 extrapolated to infinitely long blocks. For a stationary series of n
-// samples whose correlations decay faster than 1/t, b Var(block mean) = A (1 - c / b) up
+// samples whose correlations decay faster than 1/t^2, b Var(block mean) = A (1 - c / b) up
 // to terms that vanish once b is several correlation times (A = sigma^2 (1 + 2 sum rho(t)),
-// c = 2 sigma^2 sum t rho(t) / A), and then, the blocks' own mean subtracted,
+// c = 2 sigma^2 sum t rho(t) / A), and then, the blocks' own mean subtracted (with s_k^2
+// scaled to all n samples where the whole blocks cover fewer: variance_of_mean),
 //     E[s_k^2] = (A / n) (1 - c / b_k - c / n),   Var(mean) = (A / n) (1 - c / n):
 // s_k^2 is linear in 1 / b_k and its intercept is the variance of the mean itself. So
 // s_k^2 = alpha + beta / b_k is fitted over the levels with 4 to 64 blocks (the longest
-// blocks, 4-5 levels at any length), by least squares weighted by n_k - 1 (s_k^2 has a
-// relative variance of 2 / (n_k - 1)), and the error is sqrt(alpha). A fitted beta > 0
+// blocks: 4-5 levels from n = 64 on, 2 at n = 8), by least squares weighted by n_k - 1
+// (s_k^2 has a relative variance of 2 / (n_k - 1)), and the error is sqrt(alpha). A fitted beta > 0
 // (s_k^2 falling with b: no positive correlation at those scales) gives the weighted mean
 // of the s_k^2 instead. With fewer than two such levels (n < 8), level 0.
 // Why not the plateau of Flyvbjerg & Petersen, J. Chem. Phys. 91, 461 (1989), the rule
 // until 2026-12-25: it reads s_k at blocks a few correlation times long, where s_k^2 is
 // still a fraction c / b below its limit. On AR(1) series of 1 200 samples with integrated
 // correlation times (1 + a) / (1 - a) of 9-79 samples (2 000 series each) it gave
-// 0.87-0.60 of the true error (1.96 sigma coverage 90-72 %); this rule gives 1.08-0.93
-// (95-90 %), and 1.10 on independent samples (docs/config.md).
+// 0.87-0.60 of the true error (1.96 sigma coverage 90-72 %); this rule gives 1.04-0.89
+// (94-88 %), and 1.07 on independent samples (docs/config.md).
 //
 // Each level keeps the sum of the block means and of their outer products (upper
 // triangle), so the error of any smooth function f of the means follows from the delta
@@ -44,7 +45,7 @@ namespace granflow {
 struct BlockError {
   double error = 0;           // standard error of the mean
   std::size_t levels = 0;     // levels fitted (0: level 0 alone)
-  double slope = 0;           // fitted beta / alpha = -c, samples (0 when not fitted)
+  double slope = 0;           // fitted beta / alpha = -c / (1 - c / n), samples (0 when not fitted)
 };
 
 class BlockAverage {
@@ -85,7 +86,7 @@ class BlockAverage {
   void push(std::vector<double> x);
   void accumulate(Level& level, const std::vector<double>& x) const;
   double variance_level0(std::size_t component) const;
-  double variance_of_mean(const Level& level, std::span<const double> g) const;
+  double variance_of_mean(std::size_t k, std::span<const double> g) const;
 
   std::size_t dim_;
   std::uint64_t n_ = 0;

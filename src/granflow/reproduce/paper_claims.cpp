@@ -478,21 +478,20 @@ std::pair<std::string, bool> psi_s_shape(const RunResults& r) {
 // after the quick sweep's figure (psi_vs_slip), which shows the rises together.
 constexpr double kMasterCurveDecades = 0.25;
 
-// The rise's position of each run that has one, and the largest pairwise |difference| - 2 sigma.
+// The rise's position of each run (a run without one named "n/a, not compared"), and the
+// largest pairwise |difference| - 2 sigma of those that have one (NaN: fewer than two).
 std::pair<std::string, double> psi_master_curve(const std::vector<const RunResults*>& runs) {
-  std::vector<std::pair<const RunResults*, Value>> at;
+  std::vector<Value> at;
+  std::string seen;
   for (const RunResults* r : runs) {
     const Value x = summary_value(*r, {"wall", "psi_rise", "log10_slip_half"});
-    if (x.ok()) at.emplace_back(r, x);
+    seen += fmt::format("{}{}: {}", seen.empty() ? "" : "; ", label(*r), x.ok() ? show(x) : "n/a, not compared");
+    if (x.ok()) at.push_back(x);
   }
-  std::string seen;
   double worst = at.size() < 2 ? NAN : 0.0;
-  for (std::size_t a = 0; a < at.size(); ++a) {
-    seen += fmt::format("{}{}: {}", a == 0 ? "" : "; ", label(*at[a].first), show(at[a].second));
+  for (std::size_t a = 0; a < at.size(); ++a)
     for (std::size_t b = a + 1; b < at.size(); ++b)
-      worst = std::max(worst, std::abs(at[a].second.v - at[b].second.v) -
-                                  2 * std::hypot(at[a].second.sigma(), at[b].second.sigma()));
-  }
+      worst = std::max(worst, std::abs(at[a].v - at[b].v) - 2 * std::hypot(at[a].sigma(), at[b].sigma()));
   return {seen, worst};
 }
 
@@ -513,11 +512,15 @@ Claim chute_psi(const std::vector<RunResults>& all) {
     add(c.measured, fmt::format("{}: μ†/μ_pw = {}; {}", label(*r), show({m.v / r->mu_pw, m.err / r->mu_pw}), s_seen));
     pass.push_back(m.ok() && m.v >= kLowSlipFraction * r->mu_pw && m.v > 3 * m.err && s_shaped);
   }
+  // With fewer than two rises to compare, the master curve is not judged (a run without
+  // a rise already fails the S).
   if (runs.size() >= 2) {
     const auto [where, worst] = psi_master_curve(runs);
-    add(c.measured, fmt::format("master curve: log10 slip at Ψ = 0.5: {}; largest |Δ| − 2σ = {:.3g} decades", where,
-                                worst));
-    pass.push_back(std::isfinite(worst) && worst <= kMasterCurveDecades);
+    add(c.measured, std::isfinite(worst)
+                        ? fmt::format("master curve: log10 slip at Ψ = 0.5: {}; largest |Δ| − 2σ = {:.3g} decades",
+                                      where, worst)
+                        : fmt::format("master curve: log10 slip at Ψ = 0.5: {}; fewer than two to compare", where));
+    if (std::isfinite(worst)) pass.push_back(worst <= kMasterCurveDecades);
   }
   decide(c, pass);
   return c;
