@@ -227,7 +227,7 @@ int reproduce(const ReproduceArgs& a) {
 Command add_reproduce_command(CLI::App& app) {
   auto args = std::make_shared<ReproduceArgs>();
   CLI::App* sub = app.add_subcommand("reproduce", "Run the paper's study: sweep, analysis, figures and report.md");
-  sub->add_flag("--quick", args->quick, "Reduced runs (examples/paper/quick_*.toml); 41 min on 2 cores of a Zen 5 EPYC (its 16 runs, 2026-12-25), ~80 min estimated on a Zen 1 (docs/reproduce.md)");
+  sub->add_flag("--quick", args->quick, "Reduced runs (examples/paper/quick_*.toml); 41 min on 2 cores of a Zen 5 EPYC (its 16 runs, 2026-12-25), ~79 min estimated on a Zen 1 (docs/reproduce.md)");
   sub->add_flag("--full", args->full, "The paper's parameters (expected wall time: docs/reproduce.md)");
   sub->add_option("--sweep", args->sweep, "Sweep manifest")->capture_default_str();
   sub->add_option("-o,--out", args->out, "Output directory (default results/paper-quick or results/paper-full)");

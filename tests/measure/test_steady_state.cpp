@@ -113,7 +113,9 @@ double first_pass(double change_sigmas, double drift_per_window, double window, 
 TEST(SteadyState, ADriftUnderCorrelatedNoisePassesAtFirstChanceUnlessItsBoundMustFit) {
   int passed = 0;
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
-    passed += std::isfinite(first_pass(0.0, 0.15, 10.0, seed, 200.0));
+    const double t = first_pass(0.0, 0.15, 10.0, seed, 200.0);
+    RecordProperty("first_chance_pass_seed_" + std::to_string(seed), std::to_string(t));
+    passed += std::isfinite(t);
     EXPECT_TRUE(std::isnan(first_pass(2.0, 0.15, 10.0, seed, 400.0))) << "seed " << seed;
   }
   EXPECT_EQ(passed, 6);
