@@ -79,8 +79,8 @@ double BlockAverage::variance_of_mean(std::size_t k, std::span<const double> g) 
 }
 
 // The weighted fit s_k^2 = alpha + beta / b_k of the header, by its normal equations.
-BlockError BlockAverage::error(std::span<const double> g) const {
-  if (levels_.empty() || levels_[0].blocks < 2) return {};
+double BlockAverage::error(std::span<const double> g) const {
+  if (levels_.empty() || levels_[0].blocks < 2) return 0.0;
   double sw = 0.0, sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0;
   std::size_t fitted = 0;
   for (std::size_t k = 0; k < levels_.size(); ++k) {
@@ -96,19 +96,18 @@ BlockError BlockAverage::error(std::span<const double> g) const {
     sxy += w * x * y;
     ++fitted;
   }
-  if (fitted < 2) return {std::sqrt(variance_of_mean(0, g)), 0, 0.0};
+  if (fitted < 2) return std::sqrt(variance_of_mean(0, g));
   const double det = sw * sxx - sx * sx;
   const double beta = (sw * sxy - sx * sy) / det;
   const double mean = sy / sw;
-  if (!(beta < 0.0)) return {std::sqrt(mean), fitted, 0.0};
-  const double alpha = (sy - beta * sx) / sw;
-  return {std::sqrt(alpha), fitted, beta / alpha};
+  if (!(beta < 0.0)) return std::sqrt(mean);
+  return std::sqrt((sy - beta * sx) / sw);  // alpha
 }
 
 double BlockAverage::error(std::size_t component) const {
   std::vector<double> g(dim_, 0.0);
   g[component] = 1.0;
-  return error(g).error;
+  return error(g);
 }
 
 double BlockAverage::variance_level0(std::size_t a) const {
@@ -137,7 +136,7 @@ double BlockAverage::error_of(const std::function<double(std::span<const double>
     g[a] = (up - down) / (2.0 * h);
     if (!std::isfinite(g[a])) g[a] = 0.0;
   }
-  return error(g).error;
+  return error(g);
 }
 
 void BlockAverage::save(ByteSink& out) const {

@@ -42,12 +42,6 @@
 
 namespace granflow {
 
-struct BlockError {
-  double error = 0;           // standard error of the mean
-  std::size_t levels = 0;     // levels fitted (0: level 0 alone)
-  double slope = 0;           // fitted beta / alpha = -c / (1 - c / n), samples (0 when not fitted)
-};
-
 class BlockAverage {
  public:
   // The levels fitted: those with fit_min_blocks to fit_max_blocks blocks.
@@ -67,7 +61,7 @@ class BlockAverage {
   double mean(std::size_t component) const;
 
   // Standard error of g . mean, by the error rule above.
-  BlockError error(std::span<const double> gradient) const;
+  double error(std::span<const double> gradient) const;
   double error(std::size_t component) const;
   // Standard error of f(mean) by the delta method, grad f by central differences.
   double error_of(const std::function<double(std::span<const double>)>& f) const;

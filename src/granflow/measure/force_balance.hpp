@@ -39,7 +39,7 @@ class ForceBalance {
   double mean(std::size_t c) const { return series_.mean(c); }  // a Component
   double error(std::size_t c) const { return series_.error(c); }
   double net() const { return mean(base) + mean(sidewalls) + mean(gravity) + mean(top); }
-  double net_error() const { return series_.error(std::array<double, 5>{1.0, 1.0, 1.0, 1.0, 0.0}).error; }
+  double net_error() const { return series_.error(std::array<double, 5>{1.0, 1.0, 1.0, 1.0, 0.0}); }
   void save(ByteSink& out) const { series_.save(out); }
   void load(ByteSource& in) { series_.load(in); }
 
