@@ -25,7 +25,7 @@ namespace {
 struct BenchArgs {
   DenseChuteRecipe recipe;
   std::uint64_t steps = 2000;
-  std::string state_file = "results/bench/dense_chute.gfc";
+  std::string state_file = "results/bench/dense_chute_steady.gfc";
   int threads = 0;
   double skin = 0;  // 0: the state's own
   double skin_max = 0;  // > 0: the skin of fast flows' lists grows up to this (state/world.hpp)
@@ -73,14 +73,29 @@ std::string thread_balance(const std::vector<ThreadTiming>& timing) {
                      busy, waiting, most * static_cast<double>(timing.size()) / total);
 }
 
+// Grain-steps per second mean little on a state whose contacts change under the timed
+// steps (a flow still popping after its stiffening: run/dense_chute_state.hpp): the count
+// of the first half's last step against the end's, flagged beyond 10 %.
+std::string contact_drift(std::size_t mid, std::size_t end) {
+  const double larger = static_cast<double>(std::max(mid, end));
+  const double change = larger > 0 ? std::abs(static_cast<double>(end) - static_cast<double>(mid)) / larger : 0.0;
+  std::string line = fmt::format("contacts: {} after half the steps, {} at the end ({:.1f} % apart)\n", mid, end,
+                                 100.0 * change);
+  if (change > 0.10)
+    line += "warning: the contacts changed by more than 10 % over the timed steps: the state is not steady, so "
+            "this rate is not that of a steady flow (a state prepared before 2026-12-25 pops after its last "
+            "stiffening; run/dense_chute_state.hpp)\n";
+  return line;
+}
+
 // A bench state is a checkpoint with an empty run record in the current format (the
 // literal written before was a run record of granflow before the append-only logs).
 void save_state(const std::string& file, const World& w) { write_checkpoint(file, w, RunRecord{}.serialize()); }
 
 World load_or_make_state(const BenchArgs& a) {
   if (std::filesystem::exists(a.state_file)) {
-    std::cout << "using the prepared state " << a.state_file << " (delete it to rebuild; --grains, --lx and --kn "
-                 "apply only to a new state)\n";
+    std::cout << "using the prepared state " << a.state_file << " (delete it to rebuild; --grains, --lx, --kn "
+                 "and --relax-time apply only to a new state)\n";
     return read_checkpoint(a.state_file).world;
   }
   World w = make_dense_chute_state(a.recipe, std::cout);
@@ -106,6 +121,11 @@ Command add_bench_command(CLI::App& app) {
                   "compared byte for byte)");
   sub->add_option("--kn", args->recipe.kn, "Normal stiffness of the measured state")
       ->check(finite_number())
+      ->capture_default_str();
+  sub->add_option("--relax-time", args->recipe.relax_time,
+                  "Time a new state runs at its final stiffness before it is saved, sqrt(<d>/g) (0: saved right "
+                  "after the last stiffening, still popping: run/dense_chute_state.hpp)")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   sub->add_option("--steps", args->steps, "Steps timed")->capture_default_str();
   sub->add_option("--state", args->state_file, "Prepared state (made once, then reused)")->capture_default_str();
@@ -155,7 +175,9 @@ Command add_bench_command(CLI::App& app) {
     const std::uint64_t choices0 = w.near.choices;
     const double skin = w.skin;
     w.scratch.timing.assign(w.scratch.timing.size(), ThreadTiming{});
-    steps(w, args->steps, SafetyLimits{});
+    steps(w, args->steps / 2, SafetyLimits{});  // two calls give the bits of one (step.hpp)
+    const std::size_t mid_contacts = w.stats.contacts;
+    steps(w, args->steps - args->steps / 2, SafetyLimits{});
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double rate = static_cast<double>(n * args->steps) / secs;
     if (!args->save_end_file.empty()) save_state(args->save_end_file, w);
@@ -166,6 +188,7 @@ Command add_bench_command(CLI::App& app) {
         n, omp_get_max_threads(), simd_name(simd), args->steps, w.stats.contacts, skin,
         static_cast<double>(w.list.num_entries()) / static_cast<double>(n), w.rebuilds - rebuilds0, w.near_skin,
         static_cast<double>(w.near.num_entries()) / static_cast<double>(n), w.near.choices - choices0, secs, rate);
+    if (args->steps >= 2) std::cout << contact_drift(mid_contacts, w.stats.contacts);
     if (w.scratch.timing.size() >= 2) std::cout << thread_balance(w.scratch.timing);
     if (omp_get_max_threads() >= 2)
       std::cout << fmt::format(

@@ -4,8 +4,8 @@
 #
 #   bench/lammps/bench_vs_lammps.sh [STEPS] [STATE.gfc]
 #
-# STEPS defaults to 2000; STATE to results/lammps/dense_chute.gfc, prepared by
-# `granflow bench --state` when missing (the seed's chute, 15 000 flowing grains, ~10 min).
+# STEPS defaults to 2000; STATE to results/lammps/dense_chute_steady.gfc, prepared by
+# `granflow bench --state` when missing (the seed's chute, 15 000 flowing grains, ~12 min).
 # Prints grain-steps/s of each code and their ratio, then granflow with OMP_NUM_THREADS=2.
 # Environment: GRANFLOW (binary, default build/release/granflow), WORK (scratch directory),
 # REPEAT (default 1): that many rounds of LAMMPS then granflow (1 thread, 2 threads), each
@@ -15,7 +15,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 granflow=$(realpath "${GRANFLOW:-$root/build/release/granflow}")
 steps=${1:-2000}
-state=$(realpath -m "${2:-$root/results/lammps/dense_chute.gfc}")
+state=$(realpath -m "${2:-$root/results/lammps/dense_chute_steady.gfc}")
 work=$(realpath -m "${WORK:-$root/results/lammps/bench}")
 command -v lmp > /dev/null || { echo "bench_vs_lammps: lmp not found (scripts/install_deps.sh --lammps)" >&2; exit 2; }
 

@@ -8,13 +8,13 @@
 #
 #   bench/lammps/compare_forces.sh [STATE.gfc] [STEPS]
 #
-# STATE defaults to results/lammps/dense_chute.gfc (made by `granflow bench --state` when
-# missing, ~10 min); STEPS to 100. Needs lmp (Debian package lammps) and python3.
+# STATE defaults to results/lammps/dense_chute_steady.gfc (made by `granflow bench --state` when
+# missing, ~12 min); STEPS to 100. Needs lmp (Debian package lammps) and python3.
 # Environment: GRANFLOW (binary, default build/release/granflow), WORK (scratch directory).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 granflow=$(realpath "${GRANFLOW:-$root/build/release/granflow}")
-state=$(realpath -m "${1:-$root/results/lammps/dense_chute.gfc}")
+state=$(realpath -m "${1:-$root/results/lammps/dense_chute_steady.gfc}")
 steps=${2:-100}
 work=$(realpath -m "${WORK:-$root/results/lammps/compare}")
 tools="$root/bench/lammps/lammps_tools.py"

@@ -39,6 +39,9 @@ World make_dense_chute_state(const DenseChuteRecipe& recipe, std::ostream& log) 
     log << fmt::format("stiffening to k_n = {:g} (dt = {:.3g}): {} steps\n", kn, w.dt, recipe.steps_per_stiffening);
     for (int s = 0; s < recipe.steps_per_stiffening; ++s) step(w, SafetyLimits{});
   }
+  const auto relax_steps = static_cast<std::uint64_t>(std::ceil(recipe.relax_time / w.dt));
+  log << fmt::format("relaxing at k_n = {:g}: {} steps\n", w.contact.normal.kn, relax_steps);
+  steps(w, relax_steps, SafetyLimits{});
   return w;
 }
 

@@ -1,0 +1,82 @@
+// `granflow bench` reports the contacts after half its timed steps and at the end, and warns
+// when they differ by more than 10 %: a rate timed on a state that changes under it (a
+// packing still popping after a stiffening, run/dense_chute_state.hpp) is not the rate of
+// a steady flow.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <regex>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "granflow/io/checkpoint.hpp"
+#include "granflow/solver/soft_sphere/step.hpp"
+#include "granflow/solver/soft_sphere/time_step.hpp"
+#include "../support/dense_world.hpp"
+#include "../support/read_text.hpp"
+#include "../support/world_builder.hpp"
+
+namespace granflow {
+namespace {
+
+struct BenchContacts {
+  long mid = -1;
+  long end = -1;
+  bool warned = false;
+  std::string log;
+};
+
+BenchContacts bench_contacts(World w, const std::string& name, int steps) {
+  const auto dir = std::filesystem::temp_directory_path() / ("granflow_bench_steadiness_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto state = dir / (name + ".gfc");
+  const auto log = dir / (name + ".txt");
+  prepare(w);
+  write_checkpoint(state, w, "");
+  const std::string cmd = fmt::format("OMP_NUM_THREADS=1 {} bench --state {} --steps {} > {} 2>&1", GRANFLOW_BINARY,
+                                      state.string(), steps, log.string());
+  BenchContacts c;
+  const int rc = std::system(cmd.c_str());
+  c.log = test::read_text(log);
+  EXPECT_EQ(rc, 0) << c.log;
+  std::smatch m;
+  if (std::regex_search(c.log, m, std::regex(R"(contacts: (\d+) after half the steps, (\d+) at the end)"))) {
+    c.mid = std::stol(m[1]);
+    c.end = std::stol(m[2]);
+  }
+  c.warned = c.log.find("warning: the contacts changed by more than 10 %") != std::string::npos;
+  std::filesystem::remove_all(dir);
+  return c;
+}
+
+// A lattice packed closer than its diameters (overlaps up to 3 % of d, k_n = 1e5) bursts
+// apart: over 200 steps (four collision times) most of its contacts open.
+TEST(BenchSteadiness, WarnsOnAPackingThatBurstsUnderTheTimedSteps) {
+  const BenchContacts c = bench_contacts(test::dense_world(), "burst", 200);
+  ASSERT_GT(c.mid, 0) << c.log;
+  EXPECT_GT(std::abs(c.mid - c.end), c.mid / 10) << c.log;
+  EXPECT_TRUE(c.warned) << c.log;
+}
+
+// One grain resting on the base at its static overlap m g / k_n keeps its one contact.
+TEST(BenchSteadiness, DoesNotWarnOnAGrainAtRest) {
+  World w = test::make_world(1.0e5, 0.5, 0.5);
+  w.domain.lx = 10.0;
+  w.gravity = {0.0, 0.0, -1.0};
+  test::add_wall(w, "base", {0, 0, 1}, 0.0, 0.5);
+  const double r = 0.5;
+  test::add_grain(w, r, {5.0, 0.0, 0.0}, {}, {});
+  const double overlap = w.particles.mass[0] / w.contact.normal.kn;
+  w.particles.pos[0].z = r - overlap;
+  w.dt = shortest_collision_time(w) / 50.0;
+  const BenchContacts c = bench_contacts(w, "rest", 200);
+  EXPECT_EQ(c.mid, 1) << c.log;
+  EXPECT_EQ(c.end, 1) << c.log;
+  EXPECT_FALSE(c.warned) << c.log;
+}
+
+}  // namespace
+}  // namespace granflow
