@@ -1,5 +1,6 @@
 // `granflow bench`: grain-steps per second of the soft-sphere step on a dense flowing
 // chute at the paper's stiffness (docs/performance.md records the results).
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -9,6 +10,7 @@
 
 #include "commands.hpp"
 #include "granflow/io/checkpoint.hpp"
+#include "granflow/run/contact_steadiness.hpp"
 #include "granflow/run/dense_chute_state.hpp"
 #include "granflow/run/core_round_trip.hpp"
 #include "granflow/run/run_record.hpp"
@@ -73,18 +75,16 @@ std::string thread_balance(const std::vector<ThreadTiming>& timing) {
                      busy, waiting, most * static_cast<double>(timing.size()) / total);
 }
 
-// Grain-steps per second mean little on a state whose contacts change under the timed
-// steps (a flow still popping after its stiffening: run/dense_chute_state.hpp): the count
-// of the first half's last step against the end's, flagged beyond 10 %.
+// The contacts after the first half of the timed steps and at the end, and a warning when
+// they are not steady (run/contact_steadiness.hpp).
 std::string contact_drift(std::size_t mid, std::size_t end) {
-  const double larger = static_cast<double>(std::max(mid, end));
-  const double change = larger > 0 ? std::abs(static_cast<double>(end) - static_cast<double>(mid)) / larger : 0.0;
   std::string line = fmt::format("contacts: {} after half the steps, {} at the end ({:.1f} % apart)\n", mid, end,
-                                 100.0 * change);
-  if (change > 0.10)
-    line += "warning: the contacts changed by more than 10 % over the timed steps: the state is not steady, so "
-            "this rate is not that of a steady flow (a state prepared before 2026-12-25 pops after its last "
-            "stiffening; run/dense_chute_state.hpp)\n";
+                                 100.0 * contact_change(mid, end));
+  if (!contacts_steady(mid, end))
+    line += fmt::format("warning: the contacts changed by more than {:.0f} % over the timed steps: the state is not "
+                        "steady, so this rate is not that of a steady flow (a state prepared before 2026-12-25 pops "
+                        "after its last stiffening; run/dense_chute_state.hpp)\n",
+                        100.0 * kSteadyContactChange);
   return line;
 }
 
@@ -123,9 +123,10 @@ Command add_bench_command(CLI::App& app) {
       ->check(finite_number())
       ->capture_default_str();
   sub->add_option("--relax-time", args->recipe.relax_time,
-                  "Time a new state runs at its final stiffness before it is saved, sqrt(<d>/g) (0: saved right "
-                  "after the last stiffening, still popping: run/dense_chute_state.hpp)")
-      ->check(CLI::NonNegativeNumber)
+                  "Time a new state runs at its final stiffness before it is saved, sqrt(<d>/g), at most 1e4 "
+                  "(0: saved 1 000 steps after the last stiffening, still popping: run/dense_chute_state.hpp)")
+      ->check(finite_number())
+      ->check(CLI::Range(0.0, 1.0e4))
       ->capture_default_str();
   sub->add_option("--steps", args->steps, "Steps timed")->capture_default_str();
   sub->add_option("--state", args->state_file, "Prepared state (made once, then reused)")->capture_default_str();

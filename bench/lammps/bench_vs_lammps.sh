@@ -5,7 +5,7 @@
 #   bench/lammps/bench_vs_lammps.sh [STEPS] [STATE.gfc]
 #
 # STEPS defaults to 2000; STATE to results/lammps/dense_chute_steady.gfc, prepared by
-# `granflow bench --state` when missing (the seed's chute, 15 000 flowing grains, ~12 min).
+# `granflow bench --state` when missing (the seed's chute, 15 000 flowing grains, ~10 min on two threads).
 # Prints grain-steps/s of each code and their ratio, then granflow with OMP_NUM_THREADS=2.
 # Environment: GRANFLOW (binary, default build/release/granflow), WORK (scratch directory),
 # REPEAT (default 1): that many rounds of LAMMPS then granflow (1 thread, 2 threads), each

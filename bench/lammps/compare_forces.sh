@@ -9,7 +9,7 @@
 #   bench/lammps/compare_forces.sh [STATE.gfc] [STEPS]
 #
 # STATE defaults to results/lammps/dense_chute_steady.gfc (made by `granflow bench --state` when
-# missing, ~12 min); STEPS to 100. Needs lmp (Debian package lammps) and python3.
+# missing, ~10 min on two threads); STEPS to 100. Needs lmp (Debian package lammps) and python3.
 # Environment: GRANFLOW (binary, default build/release/granflow), WORK (scratch directory).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)

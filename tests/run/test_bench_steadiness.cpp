@@ -3,7 +3,6 @@
 // packing still popping after a stiffening, run/dense_chute_state.hpp) is not the rate of
 // a steady flow.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -11,6 +10,9 @@
 #include <string>
 
 #include <fmt/format.h>
+#include <unistd.h>
+
+#include "granflow/run/contact_steadiness.hpp"
 
 #include "granflow/io/checkpoint.hpp"
 #include "granflow/solver/soft_sphere/step.hpp"
@@ -23,6 +25,7 @@ namespace granflow {
 namespace {
 
 struct BenchContacts {
+  long start = -1;  // of the state's first force evaluation (prepare)
   long mid = -1;
   long end = -1;
   bool warned = false;
@@ -31,14 +34,16 @@ struct BenchContacts {
 
 BenchContacts bench_contacts(World w, const std::string& name, int steps) {
   const auto dir = std::filesystem::temp_directory_path() / ("granflow_bench_steadiness_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const auto state = dir / (name + ".gfc");
   const auto log = dir / (name + ".txt");
   prepare(w);
   write_checkpoint(state, w, "");
+  BenchContacts c;
+  c.start = static_cast<long>(w.stats.contacts);
   const std::string cmd = fmt::format("OMP_NUM_THREADS=1 {} bench --state {} --steps {} > {} 2>&1", GRANFLOW_BINARY,
                                       state.string(), steps, log.string());
-  BenchContacts c;
   const int rc = std::system(cmd.c_str());
   c.log = test::read_text(log);
   EXPECT_EQ(rc, 0) << c.log;
@@ -52,11 +57,27 @@ BenchContacts bench_contacts(World w, const std::string& name, int steps) {
   return c;
 }
 
+// The rule itself: a change of 10 % of the larger count is still steady, one more contact
+// is not, either way round.
+TEST(BenchSteadiness, TenPercentOfTheLargerCountIsTheLimit) {
+  EXPECT_TRUE(contacts_steady(1000, 900));
+  EXPECT_FALSE(contacts_steady(1000, 899));
+  EXPECT_TRUE(contacts_steady(900, 1000));
+  EXPECT_FALSE(contacts_steady(899, 1000));
+  EXPECT_TRUE(contacts_steady(0, 0));
+  EXPECT_FALSE(contacts_steady(0, 1));
+  EXPECT_DOUBLE_EQ(contact_change(800, 1000), 0.2);
+}
+
 // A lattice packed closer than its diameters (overlaps up to 3 % of d, k_n = 1e5) bursts
-// apart: over 200 steps (four collision times) most of its contacts open.
+// apart: its contacts keep falling, by a sixth from step 100 to step 200 (four collision
+// times). The count after half the steps lies between the first evaluation's and the
+// end's, so it was taken in the middle.
 TEST(BenchSteadiness, WarnsOnAPackingThatBurstsUnderTheTimedSteps) {
   const BenchContacts c = bench_contacts(test::dense_world(), "burst", 200);
   ASSERT_GT(c.mid, 0) << c.log;
+  EXPECT_LT(c.mid, c.start) << c.log;
+  EXPECT_GT(c.mid, c.end) << c.log;
   EXPECT_GT(std::abs(c.mid - c.end), c.mid / 10) << c.log;
   EXPECT_TRUE(c.warned) << c.log;
 }

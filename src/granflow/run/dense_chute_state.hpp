@@ -6,11 +6,11 @@
 // at the target k_n with dt = t_c / dt_divisor, and the flow then runs at that stiffness
 // for relax_time. Each raise leaves the overlaps of the softer packing, up to
 // 4x too deep for the new k_n, and 1 000 steps are only 20 collision times: after the
-// last raise the bed pops. On the seed's chute (15 194 grains, seed 1) the contacts
-// fell from 21 900 to 3 000 within 4 000 steps (0.05 time units) and came back to
-// 18 900 by 5 time units, then stayed at 18 500-19 000 over the next 20 000 steps. A
-// benchmark timed in the pop measures a state that changes under it (docs/performance.md,
-// "The bench state: relaxed after its last stiffening").
+// last raise the bed pops. On the seed's chute (15 194 grains, seed 1) the contacts fell
+// from 21 900 to 4 800 within 4 000 steps and to 3 000 by 8 000 (0.11 time units), came
+// back to 18 900 by 5 time units, and then stayed at 18 460-18 960 over the next 20 000
+// steps. A benchmark timed in the pop measures a state that changes under it
+// (docs/performance.md, "The bench state relaxed: the figures on a steady flow").
 #include <cstdint>
 #include <ostream>
 
@@ -26,7 +26,7 @@ struct DenseChuteRecipe {
   double settle_kn = 1.0e5;    // stiffness while the pile falls from the lattice (softer lets impacts overlap too much)
   double settle_time = 20.0;   // the top of a 15 000-grain lattice falls ~120 <d>: ~15 time units
   int steps_per_stiffening = 1000;
-  double relax_time = 5.0;     // at the final k_n, after the last raise: the pop is over (above)
+  double relax_time = 5.0;     // sqrt(<d>/g) at the final k_n after the last raise: the pop is over (above)
   int dt_divisor = 50;
   std::uint64_t seed = 1;
 };
