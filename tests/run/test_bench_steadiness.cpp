@@ -12,13 +12,12 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
-#include "granflow/run/contact_steadiness.hpp"
-
 #include "granflow/io/checkpoint.hpp"
+#include "granflow/run/contact_steadiness.hpp"
 #include "granflow/solver/soft_sphere/step.hpp"
 #include "granflow/solver/soft_sphere/time_step.hpp"
+#include "../analysis/cli_support.hpp"  // run_granflow
 #include "../support/dense_world.hpp"
-#include "../support/read_text.hpp"
 #include "../support/world_builder.hpp"
 
 namespace granflow {
@@ -42,11 +41,10 @@ BenchContacts bench_contacts(World w, const std::string& name, int steps) {
   write_checkpoint(state, w, "");
   BenchContacts c;
   c.start = static_cast<long>(w.stats.contacts);
-  const std::string cmd = fmt::format("OMP_NUM_THREADS=1 {} bench --state {} --steps {} > {} 2>&1", GRANFLOW_BINARY,
-                                      state.string(), steps, log.string());
-  const int rc = std::system(cmd.c_str());
-  c.log = test::read_text(log);
-  EXPECT_EQ(rc, 0) << c.log;
+  const test::Result r =
+      test::run_granflow(fmt::format("bench --state '{}' --steps {} --threads 1", state.string(), steps), log);
+  c.log = r.output;
+  EXPECT_EQ(r.code, 0) << c.log;
   std::smatch m;
   if (std::regex_search(c.log, m, std::regex(R"(contacts: (\d+) after half the steps, (\d+) at the end)"))) {
     c.mid = std::stol(m[1]);
