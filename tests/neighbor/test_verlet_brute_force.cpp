@@ -26,6 +26,8 @@
 
 #include "../support/world_builder.hpp"
 #include "granflow/core/rng.hpp"
+#include "granflow/neighbor/near_list.hpp"
+#include "granflow/neighbor/row_share.hpp"
 #include "granflow/solver/soft_sphere/neighbor_update.hpp"
 #include "granflow/solver/soft_sphere/step.hpp"
 #include "granflow/solver/soft_sphere/time_step.hpp"
@@ -275,9 +277,11 @@ TEST(VerletList, MatchesBruteForceOnRandomPeriodicConfigurations) {
   }
 }
 
-// The build, the collection and the restore of the springs split rows between threads:
-// the same list, records and springs on 1, 2 and 3 threads (odd splits included).
-TEST(VerletList, SameListAndSpringsOnAnyThreadCount) {
+// The build, the collection and the restore of the springs split rows between threads,
+// evenly or by a given split (neighbor/row_share.hpp): the same list, records and springs
+// on 1, 2 and 3 threads, odd and lopsided splits included, into storage that held a longer
+// list with other springs (each thread zeroes its own rows').
+TEST(VerletList, SameListAndSpringsOnAnyThreadCountAndSplit) {
   World w = random_world(3);
   prepare(w);
   const Particles& p = w.particles;
@@ -289,17 +293,26 @@ TEST(VerletList, SameListAndSpringsOnAnyThreadCount) {
   CellGrid grid;
   one.build(p, w.skin, grid, 1);
   restore_history(one, p, records, 1);
-  for (const int threads : {2, 3}) {
-    SCOPED_TRACE(::testing::Message() << threads << " threads");
-    const std::vector<HistoryRecord> again = collect_history(w.list, p, HistoryOrder::list, threads);
+  const auto n = static_cast<std::uint32_t>(p.n_real);
+  struct Case {
+    int threads;
+    std::vector<std::uint32_t> split;
+  };
+  const std::vector<Case> cases = {{2, {}}, {3, {}}, {2, {0, n / 7, n}}, {3, {0, n / 2, n / 2 + 3, n}},
+                                   {2, {0, 0, n}}, {2, {0, n / 3, n + 1}} /* covers other rows: even shares */};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(::testing::Message() << c.threads << " threads, split of " << c.split.size() << " bounds");
+    const std::vector<HistoryRecord> again = collect_history(w.list, p, HistoryOrder::list, c.threads, c.split);
     ASSERT_EQ(again.size(), records.size());
     for (std::size_t r = 0; r < records.size(); ++r) {
       EXPECT_EQ(again[r].key, records[r].key);
       EXPECT_EQ(again[r].xi, records[r].xi);
     }
     VerletList many;
-    many.build(p, w.skin, grid, threads);
-    restore_history(many, p, records, threads);
+    many.shear.assign(one.shear.size() + 100, Vec3{7.0, 7.0, 7.0});
+    many.neighbor.assign(one.neighbor.size() + 100, 3u);
+    many.build(p, w.skin, grid, c.threads, c.split);
+    restore_history(many, p, records, c.threads, c.split);
     EXPECT_EQ(many.row_start, one.row_start);
     EXPECT_EQ(many.neighbor, one.neighbor);
     ASSERT_EQ(many.shear.size(), one.shear.size());
@@ -307,6 +320,63 @@ TEST(VerletList, SameListAndSpringsOnAnyThreadCount) {
   }
   // The rebuilt list holds the pairs of w.list, so every record found its entry again.
   EXPECT_EQ(collect_history(one, p, HistoryOrder::by_key).size(), records.size());
+}
+
+// A split is taken when it covers the rows for the team, else even shares.
+TEST(RowShare, TakesACoveringSplitElseEvenShares) {
+  const std::vector<std::uint32_t> split{0, 3, 10};
+  EXPECT_EQ(row_share(split, 10, 0, 2).begin, 0u);
+  EXPECT_EQ(row_share(split, 10, 0, 2).end, 3u);
+  EXPECT_EQ(row_share(split, 10, 1, 2).begin, 3u);
+  EXPECT_EQ(row_share(split, 10, 1, 2).end, 10u);
+  EXPECT_EQ(row_share(split, 11, 0, 2).end, 5u) << "a split of other rows";
+  EXPECT_EQ(row_share(split, 10, 1, 3).end, 6u) << "a split for another team: 10 * 2 / 3";
+  EXPECT_EQ(row_share(split, 10, 2, 3).end, 10u);
+  EXPECT_EQ(row_share({}, 10, 0, 2).end, 5u);
+}
+
+// The near list's choice, its springs written back and its damping gathered split rows
+// between threads the same way: the same near list, springs and coefficients as one thread.
+TEST(NearList, SameChoiceOnAnyThreadCountAndSplit) {
+  World w = random_world(4);
+  prepare(w);
+  Rng rng(9);
+  Particles p = w.particles;  // moved a little since the list's build: a drift to find
+  for (std::size_t i = 0; i < p.n_real; ++i) p.pos[i] += Vec3{rng.uniform(-0.03, 0.03), rng.uniform(-0.03, 0.03), 0.0};
+  for (Vec3& xi : w.list.shear) xi = rng.uniform(0, 1) < 0.5 ? Vec3{} : Vec3{rng.uniform(-1, 1), 0.5, 0.25};
+  std::vector<double> gamma(w.list.num_entries());
+  for (double& g : gamma) g = rng.uniform(0, 1);
+  const auto choose = [&](int threads, const std::vector<std::uint32_t>& split) {
+    VerletList list = w.list;
+    NearList near;
+    choose_near(near, list, p, w.ref_pos, 0.05, w.skin, 0.05, threads, split);
+    gather_damping(near, gamma, threads, split);
+    for (std::size_t q = 0; q < near.num_entries(); ++q) near.shear[q] = near.shear[q] + Vec3{1.0, 0.0, 0.0};
+    near.springs_ahead = true;
+    store_springs(near, list, threads, split);
+    return std::make_pair(near, list.shear);
+  };
+  const auto [near1, shear1] = choose(1, {});
+  ASSERT_GT(near1.num_entries(), 16u);
+  ASSERT_LT(near1.num_entries(), w.list.num_entries()) << "a near skin that leaves entries out";
+  const auto n = static_cast<std::uint32_t>(p.n_real);
+  for (const auto& [threads, split] : std::vector<std::pair<int, std::vector<std::uint32_t>>>{
+           {2, {}}, {3, {}}, {2, {0, n / 5, n}}, {3, {0, 1, n - 1, n}}}) {
+    SCOPED_TRACE(::testing::Message() << threads << " threads, split of " << split.size() << " bounds");
+    const auto [near, shear] = choose(threads, split);
+    EXPECT_EQ(near.row_start, near1.row_start);
+    EXPECT_EQ(near.first, near1.first);
+    EXPECT_EQ(near.neighbor, near1.neighbor);
+    EXPECT_EQ(near.entry, near1.entry);
+    EXPECT_EQ(near.touched, near1.touched);
+    EXPECT_EQ(near.gamma_n, near1.gamma_n);
+    EXPECT_EQ(near.drift, near1.drift);
+    EXPECT_GT(near.drift, 0.0);
+    ASSERT_EQ(near.ref_pos.size(), near1.ref_pos.size());
+    for (std::size_t i = 0; i < near.ref_pos.size(); ++i) EXPECT_EQ(near.ref_pos[i], near1.ref_pos[i]);
+    ASSERT_EQ(shear.size(), shear1.size());
+    for (std::size_t k = 0; k < shear.size(); ++k) EXPECT_EQ(shear[k], shear1[k]) << "entry " << k;
+  }
 }
 
 // Random walks by hand (glued grains stay), with update_neighbors after every move, as the

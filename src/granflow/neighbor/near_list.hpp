@@ -31,6 +31,7 @@
 //
 // near_skin <= 0 or >= the list's skin keeps every entry (the near list is the whole list).
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "granflow/core/vec3.hpp"
@@ -84,13 +85,17 @@ bool near_outdated(const NearList& near, const VerletList& list, double near_ski
 // real grains' positions at the list's build (for `drift`); requested: the configured near
 // skin it stands for (near_skin >= requested: the pair loop widens it in fast flows,
 // solver/soft_sphere/neighbor_update.cpp).
+// `split`: which rows each thread takes (row_share.hpp); the same near list on any.
 void choose_near(NearList& near, VerletList& list, const Particles& p, const std::vector<Vec3>& list_ref,
-                 double near_skin, double list_skin, double requested, int threads = 1);
+                 double near_skin, double list_skin, double requested, int threads = 1,
+                 std::span<const std::uint32_t> split = {});
 
-// Writes the near entries' springs back into list.shear if they are ahead of it.
-void store_springs(NearList& near, VerletList& list);
+// Writes the near entries' springs back into list.shear if they are ahead of it, each
+// thread those of its rows (row_share.hpp).
+void store_springs(NearList& near, VerletList& list, int threads = 1, std::span<const std::uint32_t> split = {});
 
 // Copies the near entries' dashpot coefficients from the Verlet list's (PairDamping::gamma_n).
-void gather_damping(NearList& near, const std::vector<double>& gamma_n);
+void gather_damping(NearList& near, const std::vector<double>& gamma_n, int threads = 1,
+                    std::span<const std::uint32_t> split = {});
 
 }  // namespace granflow

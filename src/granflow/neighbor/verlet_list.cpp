@@ -5,6 +5,7 @@
 #include <omp.h>
 
 #include "granflow/neighbor/history_index.hpp"
+#include "granflow/neighbor/row_share.hpp"
 
 namespace granflow {
 
@@ -21,11 +22,6 @@ std::size_t row_bound(const CellGrid& grid) {
   std::uint32_t fullest = 0;
   for (std::size_t c = 0; c < grid.num_cells(); ++c) fullest = std::max(fullest, grid.start(c + 1) - grid.start(c));
   return 27 * std::size_t{fullest};
-}
-
-// Rows [begin, end) of thread t of nt: contiguous, in order.
-std::size_t row_split(std::size_t rows, int t, int nt) {
-  return rows * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
 }
 
 // Finds the rows of the list one at a time, with short dependency chains, as a fast flow
@@ -102,24 +98,26 @@ class RowFinder {
 
 }  // namespace
 
-// Each thread finds a contiguous range of rows into its own part; the parts are then laid
-// end to end in row order, so the list is the same on any number of threads.
-void VerletList::build(const Particles& p, double skin, CellGrid& grid, int threads) {
+// Each thread finds its rows (row_share.hpp) into its own part; the parts are then laid
+// end to end in row order, so the list is the same on any number of threads. Each thread
+// also zeroes its own rows' springs: a serial zeroing by one thread left every spring's line
+// in that core's caches, for the other to fetch back (row_share.hpp).
+void VerletList::build(const Particles& p, double skin, CellGrid& grid, int threads,
+                       std::span<const std::uint32_t> split) {
   grid.build(p.pos, neighbor_cutoff(p, skin), 2 * p.size() + 64);
   const std::size_t rows = p.n_real;
-  row_start.assign(rows + 1, 0);
+  row_start.resize(rows + 1);
   const int team = std::max(threads, 1);
   std::vector<std::vector<std::uint32_t>> part(static_cast<std::size_t>(team));
   std::vector<std::size_t> part_start(static_cast<std::size_t>(team) + 1, 0);
 #pragma omp parallel num_threads(team)
   {
     const int t = omp_get_thread_num();
-    const int nt = omp_get_num_threads();
-    const std::size_t begin = row_split(rows, t, nt), end = row_split(rows, t + 1, nt);
+    const RowShare mine = row_share(split, rows, t, omp_get_num_threads());
     std::vector<std::uint32_t>& out = part[static_cast<std::size_t>(t)];
-    out.reserve(8 * (end - begin));
+    out.reserve(8 * (mine.end - mine.begin));
     RowFinder finder(p, skin, grid);
-    for (std::size_t i = begin; i < end; ++i) {
+    for (std::size_t i = mine.begin; i < mine.end; ++i) {
       row_start[i] = static_cast<std::uint32_t>(out.size());  // within the part, for now
       finder.append(static_cast<std::uint32_t>(i), out);
     }
@@ -128,13 +126,14 @@ void VerletList::build(const Particles& p, double skin, CellGrid& grid, int thre
     {
       for (std::size_t u = 0; u < part.size(); ++u) part_start[u + 1] = part_start[u] + part[u].size();
       neighbor.resize(part_start[part.size()]);
+      shear.resize(neighbor.size());  // only a longer list writes (its new tail)
       row_start[rows] = static_cast<std::uint32_t>(neighbor.size());
     }
     const std::size_t offset = part_start[static_cast<std::size_t>(t)];
-    for (std::size_t i = begin; i < end; ++i) row_start[i] += static_cast<std::uint32_t>(offset);
+    for (std::size_t i = mine.begin; i < mine.end; ++i) row_start[i] += static_cast<std::uint32_t>(offset);
     std::copy(out.begin(), out.end(), neighbor.begin() + static_cast<std::ptrdiff_t>(offset));
+    std::fill_n(shear.begin() + static_cast<std::ptrdiff_t>(offset), out.size(), Vec3{});
   }
-  shear.assign(neighbor.size(), Vec3{});
   ++builds;
 }
 
@@ -144,19 +143,19 @@ std::uint64_t pair_key(std::uint32_t id_a, std::uint32_t id_b) {
   return (lo << 32) | hi;
 }
 
-// Threads take contiguous row ranges and their records are laid end to end: list order on
-// any number of threads.
+// Threads take their rows (row_share.hpp) and their records are laid end to end: list
+// order on any number of threads.
 std::vector<HistoryRecord> collect_history(const VerletList& list, const Particles& p, HistoryOrder order,
-                                           int threads) {
+                                           int threads, std::span<const std::uint32_t> split) {
   const std::size_t rows = list.num_rows();
   const int team = std::max(threads, 1);
   std::vector<std::vector<HistoryRecord>> part(static_cast<std::size_t>(team));  // a smaller team leaves some empty
 #pragma omp parallel num_threads(team)
   {
     const int t = omp_get_thread_num();
-    const int nt = omp_get_num_threads();
+    const RowShare mine = row_share(split, rows, t, omp_get_num_threads());
     std::vector<HistoryRecord>& out = part[static_cast<std::size_t>(t)];
-    for (std::size_t i = row_split(rows, t, nt); i < row_split(rows, t + 1, nt); ++i) {
+    for (std::size_t i = mine.begin; i < mine.end; ++i) {
       for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
         const Vec3& xi = list.shear[k];
         if (xi == Vec3{}) continue;
@@ -173,17 +172,21 @@ std::vector<HistoryRecord> collect_history(const VerletList& list, const Particl
   return out;
 }
 
-void restore_history(VerletList& list, const Particles& p, const std::vector<HistoryRecord>& records, int threads) {
+void restore_history(VerletList& list, const Particles& p, const std::vector<HistoryRecord>& records, int threads,
+                     std::span<const std::uint32_t> split) {
   if (records.empty()) return;
   const HistoryIndex index(records);
-  const auto rows = static_cast<std::ptrdiff_t>(list.num_rows());
-#pragma omp parallel for schedule(static) num_threads(std::max(threads, 1))
-  for (std::ptrdiff_t i = 0; i < rows; ++i) {
-    const std::uint32_t a = p.id[i];
-    for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
-      const std::uint32_t b = p.id[list.neighbor[k]];
-      const std::size_t r = index.find(pair_key(a, b));
-      if (r != HistoryIndex::kNotFound) list.shear[k] = a < b ? records[r].xi : -records[r].xi;
+  const std::size_t rows = list.num_rows();
+#pragma omp parallel num_threads(std::max(threads, 1))
+  {
+    const RowShare mine = row_share(split, rows, omp_get_thread_num(), omp_get_num_threads());
+    for (std::size_t i = mine.begin; i < mine.end; ++i) {
+      const std::uint32_t a = p.id[i];
+      for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
+        const std::uint32_t b = p.id[list.neighbor[k]];
+        const std::size_t r = index.find(pair_key(a, b));
+        if (r != HistoryIndex::kNotFound) list.shear[k] = a < b ? records[r].xi : -records[r].xi;
+      }
     }
   }
 }

@@ -10,6 +10,7 @@
 // The list is valid while no grain has moved more than skin/2 since the build
 // (two grains then close by at most `skin`), so it is rebuilt only then.
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "granflow/core/vec3.hpp"
@@ -37,8 +38,9 @@ struct VerletList {
   std::size_t num_rows() const { return row_start.empty() ? 0 : row_start.size() - 1; }
 
   // Builds the rows from the particles' current positions (ghosts included); history is
-  // zeroed. The same list on any number of threads.
-  void build(const Particles& p, double skin, CellGrid& grid, int threads = 1);
+  // zeroed. The same list on any number of threads; `split`: which rows each thread takes
+  // (row_share.hpp).
+  void build(const Particles& p, double skin, CellGrid& grid, int threads = 1, std::span<const std::uint32_t> split = {});
 };
 
 // One active contact's history, keyed by the permanent ids of its grains so it survives
@@ -52,10 +54,12 @@ std::uint64_t pair_key(std::uint32_t id_a, std::uint32_t id_b);
 // The nonzero history of a list, sorted by key (for files: a canonical order), or in list
 // order (enough for restore_history, which looks keys up).
 enum class HistoryOrder { by_key, list };
+// `split`: which rows each thread takes (row_share.hpp); the same records on any.
 std::vector<HistoryRecord> collect_history(const VerletList& list, const Particles& p,
-                                           HistoryOrder order = HistoryOrder::by_key, int threads = 1);
+                                           HistoryOrder order = HistoryOrder::by_key, int threads = 1,
+                                           std::span<const std::uint32_t> split = {});
 // Puts the records' history back onto the matching entries of a freshly built list.
 void restore_history(VerletList& list, const Particles& p, const std::vector<HistoryRecord>& records,
-                     int threads = 1);
+                     int threads = 1, std::span<const std::uint32_t> split = {});
 
 }  // namespace granflow

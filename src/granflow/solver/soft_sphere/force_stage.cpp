@@ -200,19 +200,22 @@ void split_rows(World& w, std::size_t ranges) {
   const auto rows = static_cast<std::uint32_t>(p.n_real);
   std::vector<double> cost(rows + 1, 0.0);  // each row's cost, then the cumulative cost before each row
   if (ranges > 1) {
-    // Rows on the threads (a fast flow rebuilds every few steps), summed in order after.
-#pragma omp parallel for schedule(static) num_threads(static_cast<int>(ranges))
-    for (std::ptrdiff_t r = 0; r < static_cast<std::ptrdiff_t>(rows); ++r) {
-      const auto i = static_cast<std::uint32_t>(r);
-      double c = kRowCost;
-      for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
-        const std::uint32_t j = list.neighbor[k];
-        const double rsum = p.radius[i] + p.radius[j];
-        const double d2 = norm2(w.ref_pos[i] - ref_of(j));
-        const double reach = rsum + kCostReach;
-        c += d2 < rsum * rsum ? kContactCost : (d2 < reach * reach ? kNearCost : 0.0);
+    // Rows on the threads (a fast flow rebuilds every few steps), each its rows of the last
+    // split (row_share.hpp), summed in order after.
+#pragma omp parallel num_threads(static_cast<int>(ranges))
+    {
+      const GrainRange g = grain_share(s, rows, omp_get_thread_num(), omp_get_num_threads());
+      for (auto i = static_cast<std::uint32_t>(g.begin); i < g.end; ++i) {
+        double c = kRowCost;
+        for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
+          const std::uint32_t j = list.neighbor[k];
+          const double rsum = p.radius[i] + p.radius[j];
+          const double d2 = norm2(w.ref_pos[i] - ref_of(j));
+          const double reach = rsum + kCostReach;
+          c += d2 < rsum * rsum ? kContactCost : (d2 < reach * reach ? kNearCost : 0.0);
+        }
+        cost[i + 1] = c;
       }
-      cost[i + 1] = c;
     }
     for (std::uint32_t i = 0; i < rows; ++i) cost[i + 1] += cost[i];
   }
@@ -356,7 +359,8 @@ void wall_contacts_of_range(World& w, const RowRange& r, Vec3* wall_force, Conta
 // brought up to date, the split, the wall candidates and the per-range buffers.
 void prepare_ranges(World& w, int threads) {
   if (near_outdated(w.near, w.list, w.near_skin)) choose_near(w);
-  if (refresh_pair_damping(w) || w.near.gamma_choice != w.near.choices) gather_damping(w.near, w.pair_damping.gamma_n);
+  if (refresh_pair_damping(w) || w.near.gamma_choice != w.near.choices)
+    gather_damping(w.near, w.pair_damping.gamma_n, threads, w.scratch.row_split);
   w.near.springs_ahead = true;
   ThreadScratch& s = w.scratch;
   const auto ranges = static_cast<std::size_t>(threads);

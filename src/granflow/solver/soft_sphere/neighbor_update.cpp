@@ -27,14 +27,32 @@ void sort_by_cell(World& w) {
   w.wall_shear.swap(shear);
 }
 
+// The rows each thread takes in the neighbour passes: the force stage's (row_share.hpp).
+std::span<const std::uint32_t> thread_rows(const World& w) { return w.scratch.row_split; }
+
+// The list built from the reference positions (the real grains' positions must equal them
+// already); ghosts start there too.
 void build_list(World& w, const std::vector<HistoryRecord>& history) {
   Particles& p = w.particles;
-  // The list is built from the reference positions; ghosts start there too.
-  std::copy(w.ref_pos.begin(), w.ref_pos.end(), p.pos.begin());
   create_ghosts(p, w.ref_pos, w.domain, neighbor_cutoff(w.particles, w.skin));
   const int threads = stage_threads(p.n_real);
-  w.list.build(p, w.skin, w.grid, threads);
-  restore_history(w.list, p, history, threads);
+  w.list.build(p, w.skin, w.grid, threads, thread_rows(w));
+  restore_history(w.list, p, history, threads, thread_rows(w));
+}
+
+// Wraps the real grains' positions into the periodic cell and takes them as the list's
+// reference, each thread its own grains.
+void wrap_and_take_reference(World& w) {
+  Particles& p = w.particles;
+  w.ref_pos.resize(p.n_real);
+#pragma omp parallel num_threads(stage_threads(p.n_real))
+  {
+    const GrainRange g = grain_share(w.scratch, p.n_real, omp_get_thread_num(), omp_get_num_threads());
+    for (std::size_t i = g.begin; i < g.end; ++i) {
+      p.pos[i].x = w.domain.wrap_x(p.pos[i].x);
+      w.ref_pos[i] = p.pos[i];
+    }
+  }
 }
 
 // True when some real grain is farther than sqrt(limit2) from its position in `ref`.
@@ -141,19 +159,22 @@ double next_skin(const World& w) {
 
 void choose_near(World& w) {
   choose_near(w.near, w.list, w.particles, w.ref_pos, near_skin_for(w), w.skin, w.near_skin,
-              stage_threads(w.particles.n_real));
+              stage_threads(w.particles.n_real), thread_rows(w));
 }
 
 void rebuild_neighbors(World& w) {
   Particles& p = w.particles;
   w.scratch.ghosts_refreshed = false;  // the ghosts are made again
-  store_springs(w.near, w.list);
-  const std::vector<HistoryRecord> history = collect_history(w.list, p, HistoryOrder::list, stage_threads(p.n_real));
+  const int threads = stage_threads(p.n_real);
+  store_springs(w.near, w.list, threads, thread_rows(w));
+  const std::vector<HistoryRecord> history = collect_history(w.list, p, HistoryOrder::list, threads, thread_rows(w));
   w.skin = next_skin(w);
   p.clear_ghosts();
-  for (std::size_t i = 0; i < p.n_real; ++i) p.pos[i].x = w.domain.wrap_x(p.pos[i].x);
-  if (w.sort_every > 0 && w.rebuilds % static_cast<std::uint64_t>(w.sort_every) == 0) sort_by_cell(w);
-  w.ref_pos.assign(p.pos.begin(), p.pos.begin() + static_cast<std::ptrdiff_t>(p.n_real));
+  if (w.sort_every > 0 && w.rebuilds % static_cast<std::uint64_t>(w.sort_every) == 0) {
+    for (std::size_t i = 0; i < p.n_real; ++i) p.pos[i].x = w.domain.wrap_x(p.pos[i].x);
+    sort_by_cell(w);
+  }
+  wrap_and_take_reference(w);
   build_list(w, history);
   choose_near(w);
   ++w.rebuilds;
@@ -171,6 +192,7 @@ void rebuild_from_reference(World& w, const std::vector<HistoryRecord>& history)
     for (std::size_t i = 0; i < p.n_real; ++i) v2 = std::max(v2, norm2(p.vel[i]));
   w.max_speed = std::sqrt(v2);
   std::vector<Vec3> current(p.pos.begin(), p.pos.begin() + static_cast<std::ptrdiff_t>(p.n_real));
+  std::copy(w.ref_pos.begin(), w.ref_pos.end(), p.pos.begin());
   build_list(w, history);
   std::copy(current.begin(), current.end(), p.pos.begin());
   refresh_ghosts(p, w.domain);

@@ -13,11 +13,14 @@ bool refresh_pair_damping(World& w) {
     return false;
   const Particles& p = w.particles;
   d.gamma_n.resize(list.num_entries());
-  const auto rows = static_cast<std::ptrdiff_t>(list.num_rows());
-#pragma omp parallel for schedule(static) num_threads(stage_threads(p.n_real))
-  for (std::ptrdiff_t i = 0; i < rows; ++i) {
-    for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k)
-      d.gamma_n[k] = law.damping(1.0 / (p.inv_mass[i] + p.inv_mass[list.neighbor[k]]));
+  // each thread its own rows (neighbor/row_share.hpp)
+#pragma omp parallel num_threads(stage_threads(p.n_real))
+  {
+    const GrainRange g = grain_share(w.scratch, list.num_rows(), omp_get_thread_num(), omp_get_num_threads());
+    for (std::size_t i = g.begin; i < g.end; ++i) {
+      for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k)
+        d.gamma_n[k] = law.damping(1.0 / (p.inv_mass[i] + p.inv_mass[list.neighbor[k]]));
+    }
   }
   d.list_build = list.builds;
   d.kn = law.kn;

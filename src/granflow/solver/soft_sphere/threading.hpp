@@ -7,6 +7,7 @@
 
 #include <omp.h>
 
+#include "granflow/neighbor/row_share.hpp"
 #include "granflow/state/thread_scratch.hpp"
 
 namespace granflow {
@@ -23,22 +24,17 @@ inline int stage_threads(std::size_t n) { return n < kMinGrainsForThreads ? 1 : 
 // the kicks took even shares and the force stage its rows, the kick passes on two threads
 // of Zen 1 ran ~2.4x slower per grain than on one (docs/performance.md, "Two threads on
 // Zen 1"). Any partition gives the same results: these stages treat each grain alone.
-struct GrainRange {
-  std::size_t begin;
-  std::size_t end;
-};
+// The neighbour updates take the same shares (neighbor/row_share.hpp).
+using GrainRange = RowShare;
 
 // Whether the force stage's split is for a team of `team` over n grains, so that each
 // thread's share is its force range.
 inline bool shares_are_ranges(const ThreadScratch& s, std::size_t n, int team) {
-  return s.row_split.size() == static_cast<std::size_t>(team) + 1 && s.row_split.back() == n;
+  return split_covers(s.row_split, n, team);
 }
 
 inline GrainRange grain_share(const ThreadScratch& s, std::size_t n, int me, int team) {
-  const auto t = static_cast<std::size_t>(me);
-  const auto k = static_cast<std::size_t>(team);
-  if (shares_are_ranges(s, n, team)) return {s.row_split[t], s.row_split[t + 1]};
-  return {n * t / k, n * (t + 1) / k};
+  return row_share(s.row_split, n, me, team);
 }
 
 }  // namespace granflow
