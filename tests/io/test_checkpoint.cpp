@@ -369,6 +369,46 @@ TEST_F(CheckpointTest, CorruptCountsWithValidChecksumAreRejectedWithoutHugeAlloc
   expect_rejected(file, "truncated: expected 4611686018427387904 bytes for run blob");
 }
 
+// Random corruptions behind a valid checksum (resealed, so the parser itself meets them):
+// bytes set to any value, a word set to a huge or small count, the payload cut short. Each
+// file is read or refused with an InputError naming it; nothing else escapes (no bad_alloc
+// from a forged count, and under the sanitizer build no read past the buffer).
+TEST_F(CheckpointTest, ResealedRandomCorruptionsAreReadOrRefusedByName) {
+  const World w = warmed_world();
+  const fs::path good = dir_ / "good.gfckpt";
+  write_checkpoint(good, w, "blob");
+  const std::string bytes = test::read_text(good);
+  const std::size_t payload = bytes.size() - 8;  // the checksum is the last 8 bytes
+  const fs::path file = dir_ / "fuzzed.gfckpt";
+  Rng rng(77);
+  const auto below = [&rng](std::size_t n) { return static_cast<std::size_t>(rng.uniform() * static_cast<double>(n)); };
+  int read = 0, refused = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    std::string b = bytes;
+    const double op = rng.uniform();
+    if (op < 0.4) {
+      for (std::size_t k = 1 + below(4); k > 0; --k) b[below(payload)] = static_cast<char>(below(256));
+    } else if (op < 0.8) {
+      const std::uint64_t values[] = {0, 1, 2, 0xffffffffULL, std::uint64_t{1} << 40, ~std::uint64_t{0}, below(1000)};
+      store_le64(b, below(payload - 8), values[below(std::size(values))]);
+    } else {
+      b = b.substr(0, below(payload)) + std::string(8, '\0');
+    }
+    reseal(b);
+    write_bytes(file, b);
+    SCOPED_TRACE(::testing::Message() << "trial " << trial << " (op " << op << ")");
+    try {
+      read_checkpoint(file);
+      ++read;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.where(), file.string()) << e.what();
+      ++refused;
+    }
+  }
+  EXPECT_GT(refused, 50) << "the corruptions reach the parser's checks";
+  EXPECT_GT(read, 5) << "some corruptions only change a value";
+}
+
 TEST_F(CheckpointTest, InvalidGrainsAreRejected) {
   const fs::path file = dir_ / "grains.gfckpt";
   {
