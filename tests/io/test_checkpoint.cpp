@@ -24,6 +24,7 @@
 #include "granflow/scene/shear_cell.hpp"
 #include "granflow/solver/soft_sphere/step.hpp"
 #include "granflow/solver/soft_sphere/time_step.hpp"
+#include "../support/random_index.hpp"
 #include "../support/read_text.hpp"
 
 namespace granflow {
@@ -381,7 +382,7 @@ TEST_F(CheckpointTest, ResealedRandomCorruptionsAreReadOrRefusedByName) {
   const std::size_t payload = bytes.size() - 8;  // the checksum is the last 8 bytes
   const fs::path file = dir_ / "fuzzed.gfckpt";
   Rng rng(77);
-  const auto below = [&rng](std::size_t n) { return static_cast<std::size_t>(rng.uniform() * static_cast<double>(n)); };
+  const auto below = [&rng](std::size_t n) { return test::random_index(rng, n); };
   int read = 0, refused = 0;
   for (int trial = 0; trial < 300; ++trial) {
     std::string b = bytes;
@@ -390,7 +391,9 @@ TEST_F(CheckpointTest, ResealedRandomCorruptionsAreReadOrRefusedByName) {
       for (std::size_t k = 1 + below(4); k > 0; --k) b[below(payload)] = static_cast<char>(below(256));
     } else if (op < 0.8) {
       const std::uint64_t values[] = {0, 1, 2, 0xffffffffULL, std::uint64_t{1} << 40, ~std::uint64_t{0}, below(1000)};
-      store_le64(b, below(payload - 8), values[below(std::size(values))]);
+      const std::size_t at = below(payload - 8);  // drawn one by one: argument order is unspecified
+      const std::uint64_t value = values[below(std::size(values))];
+      store_le64(b, at, value);
     } else {
       b = b.substr(0, below(payload)) + std::string(8, '\0');
     }

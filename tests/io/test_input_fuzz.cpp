@@ -6,6 +6,7 @@
 // An accepted config must also survive its own round trip (to_toml, io/config.hpp).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cstdint>
 #include <filesystem>
@@ -18,6 +19,7 @@
 #include "granflow/io/config.hpp"
 #include "granflow/io/lammps_data.hpp"
 #include "granflow/io/read_file.hpp"
+#include "../support/random_index.hpp"
 
 namespace granflow {
 namespace {
@@ -27,7 +29,7 @@ namespace fs = std::filesystem;
 const fs::path kData = fs::path(GRANFLOW_TEST_DATA_DIR);
 const fs::path kExamples = kData.parent_path().parent_path() / "examples";
 
-std::size_t below(Rng& rng, std::size_t n) { return static_cast<std::size_t>(rng.uniform() * static_cast<double>(n)); }
+using test::random_index;
 
 std::vector<std::string> split_lines(const std::string& text) {
   std::vector<std::string> lines;
@@ -60,15 +62,16 @@ std::string mutate(const std::string& text, Rng& rng, bool toml) {
   static const std::vector<std::string> kDataLines = {"Velocities", "Atoms # sphere", "7 atoms", "1 2", "Bonds", "",
                                                       "# c", "3 atom types", "0 1 xlo xhi"};
   std::vector<std::string> lines = split_lines(text);
-  const std::size_t edits = 1 + below(rng, 3);
+  const std::size_t edits = 1 + random_index(rng, 3);
   for (std::size_t e = 0; e < edits && !lines.empty(); ++e) {
-    const std::size_t k = below(rng, lines.size());
+    const std::size_t k = random_index(rng, lines.size());
     const double op = rng.uniform();
     std::string& line = lines[k];
     if (op < 0.5) {
       if (toml) {
         const std::size_t eq = line.find('=');
-        if (eq != std::string::npos && line.find('#') != 0) line = line.substr(0, eq) + "= " + kTomlValues[below(rng, kTomlValues.size())];
+        if (eq != std::string::npos && line.find('#') != 0)
+          line = line.substr(0, eq) + "= " + kTomlValues[random_index(rng, kTomlValues.size())];
       } else {
         std::vector<std::string> tokens;
         for (std::size_t at = 0; at < line.size();) {
@@ -77,7 +80,7 @@ std::string mutate(const std::string& text, Rng& rng, bool toml) {
           at = end + 1;
         }
         if (!tokens.empty()) {
-          tokens[below(rng, tokens.size())] = kTokens[below(rng, kTokens.size())];
+          tokens[random_index(rng, tokens.size())] = kTokens[random_index(rng, kTokens.size())];
           line.clear();
           for (const std::string& t : tokens) line += (line.empty() ? "" : " ") + t;
         }
@@ -88,23 +91,24 @@ std::string mutate(const std::string& text, Rng& rng, bool toml) {
       lines.insert(lines.begin() + static_cast<std::ptrdiff_t>(k), lines[k]);
     } else if (op < 0.82) {
       const std::vector<std::string>& stray = toml ? kTomlLines : kDataLines;
-      lines.insert(lines.begin() + static_cast<std::ptrdiff_t>(k), stray[below(rng, stray.size())]);
+      lines.insert(lines.begin() + static_cast<std::ptrdiff_t>(k), stray[random_index(rng, stray.size())]);
     } else if (op < 0.91) {
       const std::string all = join_lines(lines);
-      return all.substr(0, below(rng, all.size() + 1));
+      return all.substr(0, random_index(rng, all.size() + 1));
     } else {
       std::string all = join_lines(lines);
-      if (!all.empty()) all[below(rng, all.size())] = static_cast<char>(below(rng, 256));
+      if (!all.empty()) all[random_index(rng, all.size())] = static_cast<char>(random_index(rng, 256));
       return all;
     }
   }
   return join_lines(lines);
 }
 
-// where() of a refusal: source:line (and :column for TOML syntax), or for a config a key
-// path whose first name is in the text, as "chute.theta_deg" or "bogus_key".
+// where() of a refusal: source:line (and :column for TOML syntax); for a data file also the
+// file alone (a section missing from the whole file); for a config a key path whose first
+// name is in the text, as "chute.theta_deg" or "bogus_key".
 testing::AssertionResult names_a_place(const InputError& e, const std::string& source, const std::string& text,
-                                       bool key_allowed) {
+                                       bool config) {
   const std::string& where = e.where();
   if (where.empty()) return testing::AssertionFailure() << "empty where(): " << e.what();
   if (where.rfind(source + ":", 0) == 0) {
@@ -112,8 +116,8 @@ testing::AssertionResult names_a_place(const InputError& e, const std::string& s
     if (!rest.empty() && std::isdigit(static_cast<unsigned char>(rest[0]))) return testing::AssertionSuccess();
     return testing::AssertionFailure() << "no line after the source: " << e.what();
   }
-  if (where == source) return testing::AssertionSuccess();
-  if (key_allowed) {
+  if (where == source && !config) return testing::AssertionSuccess();
+  if (config) {
     const std::string first = where.substr(0, where.find_first_of(".["));
     if (!first.empty() && text.find(first) != std::string::npos) return testing::AssertionSuccess();
   }
@@ -125,6 +129,7 @@ TEST(InputFuzz, MutatedConfigsAreReadOrRefusedWithTheirPlace) {
   for (const auto& entry : fs::directory_iterator(kExamples))
     if (entry.path().extension() == ".toml") files.push_back(entry.path());
   ASSERT_GE(files.size(), 6u);
+  std::sort(files.begin(), files.end());  // the same mutations of each file on any file system
   Rng rng(2026);
   int accepted = 0, refused = 0;
   for (const fs::path& file : files) {
@@ -132,14 +137,19 @@ TEST(InputFuzz, MutatedConfigsAreReadOrRefusedWithTheirPlace) {
     for (int trial = 0; trial < 150; ++trial) {
       const std::string text = mutate(base, rng, true);
       SCOPED_TRACE(::testing::Message() << file.filename() << " trial " << trial << ":\n" << text);
+      std::string once;
       try {
-        const SimulationSpec spec = parse_config(text, "fuzz.toml");
-        const std::string once = to_toml(spec);
-        EXPECT_EQ(to_toml(parse_config(once, "again.toml")), once) << "an accepted config's round trip";
+        once = to_toml(parse_config(text, "fuzz.toml"));
         ++accepted;
       } catch (const InputError& e) {
         EXPECT_TRUE(names_a_place(e, "fuzz.toml", text, true));
         ++refused;
+        continue;
+      }
+      try {
+        EXPECT_EQ(to_toml(parse_config(once, "again.toml")), once) << "an accepted config's round trip";
+      } catch (const InputError& e) {
+        ADD_FAILURE() << "an accepted config, written out, is refused: " << e.what();
       }
     }
   }

@@ -27,7 +27,6 @@
 #include "../support/world_builder.hpp"
 #include "granflow/core/rng.hpp"
 #include "granflow/neighbor/near_list.hpp"
-#include "granflow/neighbor/row_share.hpp"
 #include "granflow/solver/soft_sphere/neighbor_update.hpp"
 #include "granflow/solver/soft_sphere/step.hpp"
 #include "granflow/solver/soft_sphere/time_step.hpp"
@@ -322,19 +321,6 @@ TEST(VerletList, SameListAndSpringsOnAnyThreadCountAndSplit) {
   EXPECT_EQ(collect_history(one, p, HistoryOrder::by_key).size(), records.size());
 }
 
-// A split is taken when it covers the rows for the team, else even shares.
-TEST(RowShare, TakesACoveringSplitElseEvenShares) {
-  const std::vector<std::uint32_t> split{0, 3, 10};
-  EXPECT_EQ(row_share(split, 10, 0, 2).begin, 0u);
-  EXPECT_EQ(row_share(split, 10, 0, 2).end, 3u);
-  EXPECT_EQ(row_share(split, 10, 1, 2).begin, 3u);
-  EXPECT_EQ(row_share(split, 10, 1, 2).end, 10u);
-  EXPECT_EQ(row_share(split, 11, 0, 2).end, 5u) << "a split of other rows";
-  EXPECT_EQ(row_share(split, 10, 1, 3).end, 6u) << "a split for another team: 10 * 2 / 3";
-  EXPECT_EQ(row_share(split, 10, 2, 3).end, 10u);
-  EXPECT_EQ(row_share({}, 10, 0, 2).end, 5u);
-}
-
 // The near list's choice, its springs written back and its damping gathered split rows
 // between threads the same way: the same near list, springs and coefficients as one thread.
 TEST(NearList, SameChoiceOnAnyThreadCountAndSplit) {
@@ -348,7 +334,8 @@ TEST(NearList, SameChoiceOnAnyThreadCountAndSplit) {
   for (double& g : gamma) g = rng.uniform(0, 1);
   const auto choose = [&](int threads, const std::vector<std::uint32_t>& split) {
     VerletList list = w.list;
-    NearList near;
+    NearList near;  // first chosen wider, so the second choice reuses longer storage
+    choose_near(near, list, p, w.ref_pos, 0.15, w.skin, 0.15, threads, split);
     choose_near(near, list, p, w.ref_pos, 0.05, w.skin, 0.05, threads, split);
     gather_damping(near, gamma, threads, split);
     for (std::size_t q = 0; q < near.num_entries(); ++q) near.shear[q] = near.shear[q] + Vec3{1.0, 0.0, 0.0};

@@ -117,6 +117,10 @@ TEST(Threads, GrainSharesFollowTheRowSplitOfTheirTeam) {
     }
     EXPECT_EQ(next, n);
   }
+  // bounds that decrease do not cover the grains: even shares
+  s.row_split = {0, 7, 5, 10};
+  EXPECT_EQ(grain_share(s, 10, 1, 3).begin, 3u);
+  EXPECT_EQ(grain_share(s, 10, 1, 3).end, 6u);
 }
 
 // The split-phase stage kicks a range's waiting grains after the others and merges the two

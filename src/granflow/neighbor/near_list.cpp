@@ -1,6 +1,7 @@
 #include "granflow/neighbor/near_list.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstring>
 
@@ -13,14 +14,9 @@ namespace granflow {
 namespace {
 constexpr Vec3 kZero{};
 
-// The near entries of thread me's rows: [first, last).
-struct EntryShare {
-  std::size_t first = 0;
-  std::size_t last = 0;
-};
-
-EntryShare entry_share(const NearList& near, std::span<const std::uint32_t> split, int me, int team) {
-  if (near.row_start.size() < 2) return me == 0 ? EntryShare{0, near.num_entries()} : EntryShare{};
+// The near entries [begin, end) of thread me's rows.
+RowShare entry_share(const NearList& near, std::span<const std::uint32_t> split, int me, int team) {
+  if (near.row_start.size() < 2) return me == 0 ? RowShare{0, near.num_entries()} : RowShare{};
   const RowShare rows = row_share(split, near.row_start.size() - 1, me, team);
   return {near.row_start[rows.begin], near.row_start[rows.end]};
 }
@@ -38,6 +34,7 @@ bool near_outdated(const NearList& near, const VerletList& list, double near_ski
 void choose_near(NearList& near, VerletList& list, const Particles& p, const std::vector<Vec3>& list_ref,
                  double near_skin, double list_skin, double requested, int threads,
                  std::span<const std::uint32_t> split) {
+  assert(list.num_rows() == p.n_real);  // a row per real grain: its reference and drift are taken by row
   store_springs(near, list, threads, split);
   const bool all = near_keeps_all(near_skin, list_skin);
   const std::size_t rows = list.num_rows();
@@ -109,8 +106,8 @@ void store_springs(NearList& near, VerletList& list, int threads, std::span<cons
   if (!near.springs_ahead) return;
 #pragma omp parallel num_threads(std::max(threads, 1))
   {
-    const EntryShare mine = entry_share(near, split, omp_get_thread_num(), omp_get_num_threads());
-    for (std::size_t q = mine.first; q < mine.last; ++q) list.shear[near.entry[q]] = near.shear[q];
+    const RowShare mine = entry_share(near, split, omp_get_thread_num(), omp_get_num_threads());
+    for (std::size_t q = mine.begin; q < mine.end; ++q) list.shear[near.entry[q]] = near.shear[q];
   }
   near.springs_ahead = false;
 }
@@ -121,8 +118,8 @@ void gather_damping(NearList& near, const std::vector<double>& gamma_n, int thre
   near.gamma_n.resize(near.num_entries());
 #pragma omp parallel num_threads(std::max(threads, 1))
   {
-    const EntryShare mine = entry_share(near, split, omp_get_thread_num(), omp_get_num_threads());
-    for (std::size_t q = mine.first; q < mine.last; ++q) near.gamma_n[q] = gamma_n[near.entry[q]];
+    const RowShare mine = entry_share(near, split, omp_get_thread_num(), omp_get_num_threads());
+    for (std::size_t q = mine.begin; q < mine.end; ++q) near.gamma_n[q] = gamma_n[near.entry[q]];
   }
   near.gamma_choice = near.choices;
 }

@@ -85,7 +85,8 @@ bool near_outdated(const NearList& near, const VerletList& list, double near_ski
 // real grains' positions at the list's build (for `drift`); requested: the configured near
 // skin it stands for (near_skin >= requested: the pair loop widens it in fast flows,
 // solver/soft_sphere/neighbor_update.cpp).
-// `split`: which rows each thread takes (row_share.hpp); the same near list on any.
+// `split`: which rows each thread takes (row_share.hpp); the same near list on any. The list
+// has a row per real grain of p (as built from them).
 void choose_near(NearList& near, VerletList& list, const Particles& p, const std::vector<Vec3>& list_ref,
                  double near_skin, double list_skin, double requested, int threads = 1,
                  std::span<const std::uint32_t> split = {});

@@ -22,9 +22,13 @@ struct RowShare {
   std::size_t end = 0;
 };
 
-// Whether `split` (team + 1 bounds, thread t taking [split[t], split[t+1])) covers `rows`.
+// Whether `split` (team + 1 bounds, thread t taking [split[t], split[t+1])) covers `rows`:
+// from 0 to rows, never decreasing.
 inline bool split_covers(std::span<const std::uint32_t> split, std::size_t rows, int team) {
-  return split.size() == static_cast<std::size_t>(team) + 1 && split.front() == 0 && split.back() == rows;
+  if (split.size() != static_cast<std::size_t>(team) + 1 || split.front() != 0 || split.back() != rows) return false;
+  for (std::size_t t = 1; t < split.size(); ++t)
+    if (split[t] < split[t - 1]) return false;
+  return true;
 }
 
 // Thread me's rows of `rows` in a team of `team`: its part of `split` if that covers them,

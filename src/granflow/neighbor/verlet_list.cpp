@@ -126,7 +126,9 @@ void VerletList::build(const Particles& p, double skin, CellGrid& grid, int thre
     {
       for (std::size_t u = 0; u < part.size(); ++u) part_start[u + 1] = part_start[u] + part[u].size();
       neighbor.resize(part_start[part.size()]);
-      shear.resize(neighbor.size());  // only a longer list writes (its new tail)
+      // A list no longer than the storage writes nothing here: each thread zeroes its own
+      // rows' springs below.
+      shear.resize(neighbor.size());
       row_start[rows] = static_cast<std::uint32_t>(neighbor.size());
     }
     const std::size_t offset = part_start[static_cast<std::size_t>(t)];

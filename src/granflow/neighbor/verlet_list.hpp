@@ -40,7 +40,8 @@ struct VerletList {
   // Builds the rows from the particles' current positions (ghosts included); history is
   // zeroed. The same list on any number of threads; `split`: which rows each thread takes
   // (row_share.hpp).
-  void build(const Particles& p, double skin, CellGrid& grid, int threads = 1, std::span<const std::uint32_t> split = {});
+  void build(const Particles& p, double skin, CellGrid& grid, int threads = 1,
+             std::span<const std::uint32_t> split = {});
 };
 
 // One active contact's history, keyed by the permanent ids of its grains so it survives

@@ -27,17 +27,15 @@ void sort_by_cell(World& w) {
   w.wall_shear.swap(shear);
 }
 
-// The rows each thread takes in the neighbour passes: the force stage's (row_share.hpp).
-std::span<const std::uint32_t> thread_rows(const World& w) { return w.scratch.row_split; }
-
 // The list built from the reference positions (the real grains' positions must equal them
-// already); ghosts start there too.
+// already); ghosts start there too. Every neighbour pass gives each thread the rows of the
+// force stage's split (neighbor/row_share.hpp).
 void build_list(World& w, const std::vector<HistoryRecord>& history) {
   Particles& p = w.particles;
   create_ghosts(p, w.ref_pos, w.domain, neighbor_cutoff(w.particles, w.skin));
   const int threads = stage_threads(p.n_real);
-  w.list.build(p, w.skin, w.grid, threads, thread_rows(w));
-  restore_history(w.list, p, history, threads, thread_rows(w));
+  w.list.build(p, w.skin, w.grid, threads, w.scratch.row_split);
+  restore_history(w.list, p, history, threads, w.scratch.row_split);
 }
 
 // Wraps the real grains' positions into the periodic cell and takes them as the list's
@@ -159,22 +157,23 @@ double next_skin(const World& w) {
 
 void choose_near(World& w) {
   choose_near(w.near, w.list, w.particles, w.ref_pos, near_skin_for(w), w.skin, w.near_skin,
-              stage_threads(w.particles.n_real), thread_rows(w));
+              stage_threads(w.particles.n_real), w.scratch.row_split);
 }
 
 void rebuild_neighbors(World& w) {
   Particles& p = w.particles;
   w.scratch.ghosts_refreshed = false;  // the ghosts are made again
   const int threads = stage_threads(p.n_real);
-  store_springs(w.near, w.list, threads, thread_rows(w));
-  const std::vector<HistoryRecord> history = collect_history(w.list, p, HistoryOrder::list, threads, thread_rows(w));
+  store_springs(w.near, w.list, threads, w.scratch.row_split);
+  const std::vector<HistoryRecord> history =
+      collect_history(w.list, p, HistoryOrder::list, threads, w.scratch.row_split);
   w.skin = next_skin(w);
   p.clear_ghosts();
-  if (w.sort_every > 0 && w.rebuilds % static_cast<std::uint64_t>(w.sort_every) == 0) {
-    for (std::size_t i = 0; i < p.n_real; ++i) p.pos[i].x = w.domain.wrap_x(p.pos[i].x);
-    sort_by_cell(w);
-  }
   wrap_and_take_reference(w);
+  if (w.sort_every > 0 && w.rebuilds % static_cast<std::uint64_t>(w.sort_every) == 0) {
+    sort_by_cell(w);
+    wrap_and_take_reference(w);  // the reference in the new order (the wrap changes nothing now)
+  }
   build_list(w, history);
   choose_near(w);
   ++w.rebuilds;
