@@ -75,6 +75,17 @@ std::string thread_balance(const std::vector<ThreadTiming>& timing) {
                      busy, waiting, most * static_cast<double>(timing.size()) / total);
 }
 
+// Where the timed steps' wall-clock time went (state/stage_times.hpp): the force stage, the
+// neighbour updates, and the rest (the steps' own bookkeeping and each run of steps' last,
+// unfused stages).
+std::string stage_times(const StageTimes& t, double total, std::uint64_t rebuilds) {
+  const double rest = total - t.force_stage - t.list_rebuilds - t.near_choices - t.neighbor_tests;
+  return fmt::format("stages: force stage {:.3f} s, list rebuilds {:.3f} s ({}), near choices between them {:.3f} s "
+                     "({}), neighbour tests {:.3f} s, the rest {:.3f} s\n",
+                     t.force_stage, t.list_rebuilds, rebuilds, t.near_choices, t.near_choice_count, t.neighbor_tests,
+                     rest);
+}
+
 // The contacts after the first half of the timed steps and at the end, and a warning when
 // they are not steady (run/contact_steadiness.hpp).
 std::string contact_drift(std::size_t mid, std::size_t end) {
@@ -176,6 +187,7 @@ Command add_bench_command(CLI::App& app) {
     const std::uint64_t choices0 = w.near.choices;
     const double skin = w.skin;
     w.scratch.timing.assign(w.scratch.timing.size(), ThreadTiming{});
+    w.times = {};
     steps(w, args->steps / 2, SafetyLimits{});  // two calls give the bits of one (step.hpp)
     const std::size_t mid_contacts = w.stats.contacts;
     steps(w, args->steps - args->steps / 2, SafetyLimits{});
@@ -190,6 +202,7 @@ Command add_bench_command(CLI::App& app) {
         static_cast<double>(w.list.num_entries()) / static_cast<double>(n), w.rebuilds - rebuilds0, w.near_skin,
         static_cast<double>(w.near.num_entries()) / static_cast<double>(n), w.near.choices - choices0, secs, rate);
     if (args->steps >= 2) std::cout << contact_drift(mid_contacts, w.stats.contacts);
+    std::cout << stage_times(w.times, secs, w.rebuilds - rebuilds0);
     if (w.scratch.timing.size() >= 2) std::cout << thread_balance(w.scratch.timing);
     if (omp_get_max_threads() >= 2)
       std::cout << fmt::format(

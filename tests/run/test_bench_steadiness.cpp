@@ -29,6 +29,11 @@ struct BenchContacts {
   long end = -1;
   bool warned = false;
   std::string log;
+  // the bench line's rebuilds, near choices and seconds, and its "stages:" line
+  long rebuilds = -1, choices = -1;
+  double seconds = -1;
+  double force_stage = -1, list_rebuilds = -1, near_choices = -1, tests = -1, rest = -1;
+  long stage_rebuilds = -1, stage_choices = -1;
 };
 
 BenchContacts bench_contacts(World w, const std::string& name, int steps) {
@@ -51,6 +56,22 @@ BenchContacts bench_contacts(World w, const std::string& name, int steps) {
     c.end = std::stol(m[2]);
   }
   c.warned = c.log.find("warning: the contacts changed by more than 10 %") != std::string::npos;
+  if (std::regex_search(c.log, m, std::regex(R"((\d+) list rebuilds, .* (\d+) near choices, ([0-9.]+) s:)"))) {
+    c.rebuilds = std::stol(m[1]);
+    c.choices = std::stol(m[2]);
+    c.seconds = std::stod(m[3]);
+  }
+  const std::regex stages(R"(stages: force stage ([0-9.]+) s, list rebuilds ([0-9.]+) s \((\d+)\), near choices )"
+                          R"(between them ([0-9.]+) s \((\d+)\), neighbour tests ([0-9.]+) s, the rest (-?[0-9.]+) s)");
+  if (std::regex_search(c.log, m, stages)) {
+    c.force_stage = std::stod(m[1]);
+    c.list_rebuilds = std::stod(m[2]);
+    c.stage_rebuilds = std::stol(m[3]);
+    c.near_choices = std::stod(m[4]);
+    c.stage_choices = std::stol(m[5]);
+    c.tests = std::stod(m[6]);
+    c.rest = std::stod(m[7]);
+  }
   std::filesystem::remove_all(dir);
   return c;
 }
@@ -81,6 +102,22 @@ TEST(BenchSteadiness, WarnsOnAPackingThatBurstsUnderTheTimedSteps) {
 }
 
 // One grain resting on the base at its static overlap m g / k_n keeps its one contact.
+// The stages' line (state/stage_times.hpp) accounts for the timed steps: its parts add up to
+// the bench's time, it counts the same rebuilds, and each rebuild's own near choice is left
+// to the rebuild's time.
+TEST(BenchSteadiness, StageTimesAddUpToTheTimedSteps) {
+  const BenchContacts c = bench_contacts(test::dense_world(), "stages", 200);
+  ASSERT_GT(c.seconds, 0) << c.log;
+  ASSERT_GE(c.force_stage, 0) << c.log;
+  EXPECT_GT(c.force_stage, 0.5 * c.seconds) << c.log;
+  EXPECT_GT(c.rebuilds, 0) << "a bursting packing rebuilds its list: " << c.log;
+  EXPECT_EQ(c.stage_rebuilds, c.rebuilds) << c.log;
+  EXPECT_EQ(c.stage_choices + c.rebuilds, c.choices) << c.log;
+  const double parts = c.force_stage + c.list_rebuilds + c.near_choices + c.tests;
+  EXPECT_LE(parts, c.seconds + 0.002) << c.log;  // printed to the millisecond
+  EXPECT_NEAR(parts + c.rest, c.seconds, 0.003) << c.log;
+}
+
 TEST(BenchSteadiness, DoesNotWarnOnAGrainAtRest) {
   World w = test::make_world(1.0e5, 0.5, 0.5);
   w.domain.lx = 10.0;

@@ -15,6 +15,7 @@
 #include "granflow/state/loaded_body.hpp"
 #include "granflow/state/pair_damping.hpp"
 #include "granflow/state/particles.hpp"
+#include "granflow/state/stage_times.hpp"
 #include "granflow/state/thread_scratch.hpp"
 #include "granflow/state/wall.hpp"
 
@@ -88,6 +89,7 @@ struct World {
   std::vector<Vec3> wall_contact_force;
 
   ThreadScratch scratch;    // force-stage buffers of the threads (not part of the state)
+  StageTimes times;         // seconds in the soft-sphere stages (not part of the state)
 
   double dt = 0;            // time step, sqrt(<d>/g)
   double time = 0;

@@ -555,6 +555,7 @@ void step_forces(World& w) {
 
 KinematicsCheck step_forces_and_kick(World& w) {
   assert(w.bodies.empty());
+  const StageTimer timer(w.times.force_stage);
   const int threads = stage_threads(w.particles.n_real);
   prepare_ranges(w, threads);
   const NextDriftTest test = next_drift_test(w);

@@ -199,16 +199,23 @@ void rebuild_from_reference(World& w, const std::vector<HistoryRecord>& history)
 }
 
 void update_neighbors(World& w) {
-  const Staleness stale = staleness(w);
-  w.near.moved = -1;
-  const bool ghosts_done = w.scratch.ghosts_refreshed;
-  w.scratch.ghosts_refreshed = false;
-  if (stale.list) {
-    rebuild_neighbors(w);
-    return;
+  Staleness stale;
+  {
+    const StageTimer timer(w.times.neighbor_tests);
+    stale = staleness(w);
+    w.near.moved = -1;
+    const bool ghosts_done = w.scratch.ghosts_refreshed;
+    w.scratch.ghosts_refreshed = false;
+    if (!stale.list && !ghosts_done) refresh_ghosts_threaded(w);
   }
-  if (!ghosts_done) refresh_ghosts_threaded(w);
-  if (stale.near) choose_near(w);
+  if (stale.list) {
+    const StageTimer timer(w.times.list_rebuilds);
+    rebuild_neighbors(w);
+  } else if (stale.near) {
+    const StageTimer timer(w.times.near_choices);
+    choose_near(w);
+    ++w.times.near_choice_count;
+  }
 }
 
 }  // namespace granflow
