@@ -26,6 +26,7 @@
 
 #include "../support/world_builder.hpp"
 #include "granflow/core/rng.hpp"
+#include "granflow/neighbor/ghosts.hpp"
 #include "granflow/neighbor/near_list.hpp"
 #include "granflow/solver/soft_sphere/neighbor_update.hpp"
 #include "granflow/solver/soft_sphere/step.hpp"
@@ -319,6 +320,60 @@ TEST(VerletList, SameListAndSpringsOnAnyThreadCountAndSplit) {
   }
   // The rebuilt list holds the pairs of w.list, so every record found its entry again.
   EXPECT_EQ(collect_history(one, p, HistoryOrder::by_key).size(), records.size());
+}
+
+// A rebuild without a sort restores each entry's spring from the records of its two grains'
+// rows (restore_row_history): the same springs as the key table gives, on any split, also
+// for pairs that moved to the other grain's row (a grain wrapped across the period, so the
+// pair's ghost changed sides).
+TEST(VerletList, RowHistoryRestoresWhatTheKeyTableRestores) {
+  World w = random_world(6);
+  prepare(w);
+  Rng rng(11);
+  for (Vec3& xi : w.list.shear) xi = rng.uniform(0, 1) < 0.7 ? Vec3{rng.uniform(-1, 1), 0.5, -0.25} : Vec3{};
+  Particles p = w.particles;
+  const auto n = static_cast<std::uint32_t>(p.n_real);
+  const RowHistory rows = collect_row_history(w.list, p, 2, std::vector<std::uint32_t>{0, n / 4, n});
+  const std::vector<HistoryRecord> flat = collect_history(w.list, p, HistoryOrder::list, 1);
+  ASSERT_EQ(rows.records.size(), flat.size());
+  for (std::size_t r = 0; r < flat.size(); ++r) {
+    EXPECT_EQ(rows.records[r].key, flat[r].key);
+    EXPECT_EQ(rows.records[r].xi, flat[r].xi);
+  }
+  ASSERT_EQ(rows.row_start.size(), n + 1u);
+  EXPECT_EQ(rows.row_start.back(), flat.size());
+  // every grain moved along x by up to 0.3, across the period near its ends, indices kept
+  p.clear_ghosts();
+  for (std::uint32_t i = 0; i < n; ++i) p.pos[i].x = w.domain.wrap_x(p.pos[i].x + rng.uniform(-0.3, 0.3));
+  const std::vector<Vec3> ref(p.pos.begin(), p.pos.begin() + n);
+  create_ghosts(p, ref, w.domain, neighbor_cutoff(p, w.skin));
+  CellGrid grid;
+  VerletList by_table;
+  by_table.build(p, w.skin, grid, 1);
+  restore_history(by_table, p, flat, 1);
+  std::size_t restored = 0, from_partner_row = 0;
+  for (std::uint32_t i = 0; i < n; ++i)
+    for (std::uint32_t k = by_table.row_start[i]; k < by_table.row_start[i + 1]; ++k) {
+      if (by_table.shear[k] == Vec3{}) continue;
+      ++restored;
+      const std::uint64_t key = pair_key(p.id[i], p.id[by_table.neighbor[k]]);
+      bool in_own_row = false;
+      for (std::uint32_t r = rows.row_start[i]; r < rows.row_start[i + 1]; ++r)
+        in_own_row |= rows.records[r].key == key;
+      from_partner_row += in_own_row ? 0 : 1;
+    }
+  ASSERT_GT(restored, 50u);
+  ASSERT_GT(from_partner_row, 0u) << "no pair changed rows: the test would not see the partner's row searched";
+  for (const auto& [threads, split] : std::vector<std::pair<int, std::vector<std::uint32_t>>>{
+           {1, {}}, {2, {}}, {2, {0, n / 3, n}}, {3, {0, 1, n - 1, n}}}) {
+    SCOPED_TRACE(::testing::Message() << threads << " threads, split of " << split.size() << " bounds");
+    VerletList by_rows;
+    by_rows.build(p, w.skin, grid, 1);
+    restore_row_history(by_rows, p, rows, threads, split);
+    ASSERT_EQ(by_rows.shear.size(), by_table.shear.size());
+    for (std::size_t k = 0; k < by_table.shear.size(); ++k)
+      EXPECT_EQ(by_rows.shear[k], by_table.shear[k]) << "entry " << k;
+  }
 }
 
 // The near list's choice, its springs written back and its damping gathered split rows

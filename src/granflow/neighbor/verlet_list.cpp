@@ -1,6 +1,7 @@
 #include "granflow/neighbor/verlet_list.hpp"
 
 #include <algorithm>
+#include <cassert>
 
 #include <omp.h>
 
@@ -188,6 +189,78 @@ void restore_history(VerletList& list, const Particles& p, const std::vector<His
         const std::uint32_t b = p.id[list.neighbor[k]];
         const std::size_t r = index.find(pair_key(a, b));
         if (r != HistoryIndex::kNotFound) list.shear[k] = a < b ? records[r].xi : -records[r].xi;
+      }
+    }
+  }
+}
+
+// Two passes, each thread its rows: the records of each row counted, then, at the offsets
+// their counts give, written. No per-thread parts to join on one thread afterwards.
+RowHistory collect_row_history(const VerletList& list, const Particles& p, int threads,
+                               std::span<const std::uint32_t> split) {
+  const std::size_t rows = list.num_rows();
+  RowHistory h;
+  h.row_start.assign(rows + 1, 0);
+  const int team = std::max(threads, 1);
+#pragma omp parallel num_threads(team)
+  {
+    const RowShare mine = row_share(split, rows, omp_get_thread_num(), omp_get_num_threads());
+    for (std::size_t i = mine.begin; i < mine.end; ++i) {
+      std::uint32_t n = 0;
+      for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) n += list.shear[k] == Vec3{} ? 0 : 1;
+      h.row_start[i + 1] = n;
+    }
+  }
+  for (std::size_t i = 0; i < rows; ++i) h.row_start[i + 1] += h.row_start[i];
+  h.records.resize(h.row_start[rows]);
+#pragma omp parallel num_threads(team)
+  {
+    const RowShare mine = row_share(split, rows, omp_get_thread_num(), omp_get_num_threads());
+    for (std::size_t i = mine.begin; i < mine.end; ++i) {
+      std::uint32_t r = h.row_start[i];
+      const std::uint32_t a = p.id[i];
+      for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
+        const Vec3& xi = list.shear[k];
+        if (xi == Vec3{}) continue;
+        const std::uint32_t b = p.id[list.neighbor[k]];
+        h.records[r++] = {pair_key(a, b), a < b ? xi : -xi};
+      }
+    }
+  }
+  return h;
+}
+
+namespace {
+
+// The record of `key` among records [first, last), or nullptr.
+const HistoryRecord* find_in(const std::vector<HistoryRecord>& records, std::uint32_t first, std::uint32_t last,
+                             std::uint64_t key) {
+  for (std::uint32_t r = first; r < last; ++r)
+    if (records[r].key == key) return &records[r];
+  return nullptr;
+}
+
+}  // namespace
+
+void restore_row_history(VerletList& list, const Particles& p, const RowHistory& history, int threads,
+                         std::span<const std::uint32_t> split) {
+  const std::size_t rows = list.num_rows();
+  assert(history.row_start.size() == rows + 1 && rows == p.n_real);
+  if (history.records.empty()) return;
+  const std::vector<std::uint32_t>& at = history.row_start;
+#pragma omp parallel num_threads(std::max(threads, 1))
+  {
+    const RowShare mine = row_share(split, rows, omp_get_thread_num(), omp_get_num_threads());
+    for (std::size_t i = mine.begin; i < mine.end; ++i) {
+      const std::uint32_t a = p.id[i];
+      for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
+        const std::uint32_t j = list.neighbor[k];
+        const std::uint32_t o = j < p.n_real ? j : p.ghost_owner[j - p.n_real];
+        const std::uint32_t b = p.id[j];
+        const std::uint64_t key = pair_key(a, b);
+        const HistoryRecord* rec = find_in(history.records, at[i], at[i + 1], key);
+        if (rec == nullptr) rec = find_in(history.records, at[o], at[o + 1], key);
+        if (rec != nullptr) list.shear[k] = a < b ? rec->xi : -rec->xi;
       }
     }
   }

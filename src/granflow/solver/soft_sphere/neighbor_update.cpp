@@ -30,12 +30,16 @@ void sort_by_cell(World& w) {
 // The list built from the reference positions (the real grains' positions must equal them
 // already); ghosts start there too. Every neighbour pass gives each thread the rows of the
 // force stage's split (neighbor/row_share.hpp).
-void build_list(World& w, const std::vector<HistoryRecord>& history) {
+void make_ghosts_and_list(World& w) {
   Particles& p = w.particles;
   create_ghosts(p, w.ref_pos, w.domain, neighbor_cutoff(w.particles, w.skin));
-  const int threads = stage_threads(p.n_real);
-  w.list.build(p, w.skin, w.grid, threads, w.scratch.row_split);
-  restore_history(w.list, p, history, threads, w.scratch.row_split);
+  w.list.build(p, w.skin, w.grid, stage_threads(p.n_real), w.scratch.row_split);
+}
+
+// The same, with the springs of `history` (any order) put back.
+void build_list(World& w, const std::vector<HistoryRecord>& history) {
+  make_ghosts_and_list(w);
+  restore_history(w.list, w.particles, history, stage_threads(w.particles.n_real), w.scratch.row_split);
 }
 
 // Wraps the real grains' positions into the periodic cell and takes them as the list's
@@ -165,16 +169,22 @@ void rebuild_neighbors(World& w) {
   w.scratch.ghosts_refreshed = false;  // the ghosts are made again
   const int threads = stage_threads(p.n_real);
   store_springs(w.near, w.list, threads, w.scratch.row_split);
-  const std::vector<HistoryRecord> history =
-      collect_history(w.list, p, HistoryOrder::list, threads, w.scratch.row_split);
+  const RowHistory history = collect_row_history(w.list, p, threads, w.scratch.row_split);
   w.skin = next_skin(w);
   p.clear_ghosts();
   wrap_and_take_reference(w);
-  if (w.sort_every > 0 && w.rebuilds % static_cast<std::uint64_t>(w.sort_every) == 0) {
+  const bool sorts = w.sort_every > 0 && w.rebuilds % static_cast<std::uint64_t>(w.sort_every) == 0;
+  if (sorts) {
     sort_by_cell(w);
     wrap_and_take_reference(w);  // the reference in the new order (the wrap changes nothing now)
   }
-  build_list(w, history);
+  make_ghosts_and_list(w);
+  // After a sort the grains have new indices, and only the key table finds their records.
+  if (sorts) {
+    restore_history(w.list, p, history.records, threads, w.scratch.row_split);
+  } else {
+    restore_row_history(w.list, p, history, threads, w.scratch.row_split);
+  }
   choose_near(w);
   ++w.rebuilds;
 }
