@@ -374,6 +374,20 @@ TEST(VerletList, RowHistoryRestoresWhatTheKeyTableRestores) {
     for (std::size_t k = 0; k < by_table.shear.size(); ++k)
       EXPECT_EQ(by_rows.shear[k], by_table.shear[k]) << "entry " << k;
   }
+  // A history of another number of rows (grains added since) goes through the key table;
+  // one of an empty list (the first build) restores nothing.
+  RowHistory other = rows;
+  other.row_start.push_back(other.row_start.back());
+  VerletList by_fallback;
+  by_fallback.build(p, w.skin, grid, 1);
+  restore_row_history(by_fallback, p, other, 2);
+  for (std::size_t k = 0; k < by_table.shear.size(); ++k) EXPECT_EQ(by_fallback.shear[k], by_table.shear[k]);
+  const RowHistory none = collect_row_history(VerletList{}, p, 2);
+  EXPECT_EQ(none.row_start.size(), 1u);
+  VerletList fresh;
+  fresh.build(p, w.skin, grid, 1);
+  restore_row_history(fresh, p, none, 2);
+  for (const Vec3& xi : fresh.shear) EXPECT_EQ(xi, Vec3{});
 }
 
 // The near list's choice, its springs written back and its damping gathered split rows

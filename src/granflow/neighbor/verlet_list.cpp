@@ -245,8 +245,12 @@ const HistoryRecord* find_in(const std::vector<HistoryRecord>& records, std::uin
 void restore_row_history(VerletList& list, const Particles& p, const RowHistory& history, int threads,
                          std::span<const std::uint32_t> split) {
   const std::size_t rows = list.num_rows();
-  assert(history.row_start.size() == rows + 1 && rows == p.n_real);
+  assert(rows == p.n_real);
   if (history.records.empty()) return;
+  if (history.row_start.size() != rows + 1) {  // collected from a list of other rows
+    restore_history(list, p, history.records, threads, split);
+    return;
+  }
   const std::vector<std::uint32_t>& at = history.row_start;
 #pragma omp parallel num_threads(std::max(threads, 1))
   {

@@ -64,8 +64,8 @@ void restore_history(VerletList& list, const Particles& p, const std::vector<His
                      int threads = 1, std::span<const std::uint32_t> split = {});
 
 // The nonzero history of a list in list order, with where each row's records start: a
-// pair's record sits in the row of one of its two grains (the lower index, or the real
-// grain of a pair through a ghost).
+// pair's record sits in the row of one of its two grains (the lower index for a direct
+// pair, the row's own grain for a pair through a ghost).
 struct RowHistory {
   std::vector<HistoryRecord> records;
   std::vector<std::uint32_t> row_start;  // size rows + 1: row i's records are [row_start[i], row_start[i+1])
@@ -75,8 +75,9 @@ RowHistory collect_row_history(const VerletList& list, const Particles& p, int t
 // restore_history for a list built from the same grains at the same indices (no reordering
 // since the collection): each entry (i, j) looks for its pair among the records of row i
 // and of row j's grain (its owner, for a ghost). Those are the only rows that can hold it,
-// so it finds what the key table would, with no table to build: the rebuilds of a fast
-// flow, every few steps, spent most of their restore building the table on one thread.
+// so it finds what the key table would, with no table to build (no list holds a pair
+// twice: the period clears two neighbour reaches, run/validate_spec.cpp). A history of
+// another number of rows (the first build, grains added) is restored by the key table.
 void restore_row_history(VerletList& list, const Particles& p, const RowHistory& history, int threads = 1,
                          std::span<const std::uint32_t> split = {});
 
