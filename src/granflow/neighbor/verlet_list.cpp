@@ -146,30 +146,11 @@ std::uint64_t pair_key(std::uint32_t id_a, std::uint32_t id_b) {
   return (lo << 32) | hi;
 }
 
-// Threads take their rows (row_share.hpp) and their records are laid end to end: list
-// order on any number of threads.
+// The records of collect_row_history (list order on any number of threads), sorted by key
+// for files.
 std::vector<HistoryRecord> collect_history(const VerletList& list, const Particles& p, HistoryOrder order,
                                            int threads, std::span<const std::uint32_t> split) {
-  const std::size_t rows = list.num_rows();
-  const int team = std::max(threads, 1);
-  std::vector<std::vector<HistoryRecord>> part(static_cast<std::size_t>(team));  // a smaller team leaves some empty
-#pragma omp parallel num_threads(team)
-  {
-    const int t = omp_get_thread_num();
-    const RowShare mine = row_share(split, rows, t, omp_get_num_threads());
-    std::vector<HistoryRecord>& out = part[static_cast<std::size_t>(t)];
-    for (std::size_t i = mine.begin; i < mine.end; ++i) {
-      for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
-        const Vec3& xi = list.shear[k];
-        if (xi == Vec3{}) continue;
-        const std::uint32_t a = p.id[i];
-        const std::uint32_t b = p.id[list.neighbor[k]];
-        out.push_back({pair_key(a, b), a < b ? xi : -xi});
-      }
-    }
-  }
-  std::vector<HistoryRecord> out = std::move(part[0]);
-  for (std::size_t t = 1; t < part.size(); ++t) out.insert(out.end(), part[t].begin(), part[t].end());
+  std::vector<HistoryRecord> out = collect_row_history(list, p, threads, split).records;
   if (order == HistoryOrder::by_key)
     std::sort(out.begin(), out.end(), [](const HistoryRecord& l, const HistoryRecord& r) { return l.key < r.key; });
   return out;
