@@ -23,7 +23,7 @@
 namespace granflow {
 namespace {
 
-struct BenchContacts {
+struct BenchReport {
   long start = -1;  // of the state's first force evaluation (prepare)
   long mid = -1;
   long end = -1;
@@ -36,7 +36,7 @@ struct BenchContacts {
   long stage_rebuilds = -1, stage_choices = -1;
 };
 
-BenchContacts bench_contacts(World w, const std::string& name, int steps) {
+BenchReport bench_report(World w, const std::string& name, int steps) {
   const auto dir = std::filesystem::temp_directory_path() / ("granflow_bench_steadiness_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
@@ -44,7 +44,7 @@ BenchContacts bench_contacts(World w, const std::string& name, int steps) {
   const auto log = dir / (name + ".txt");
   prepare(w);
   write_checkpoint(state, w, "");
-  BenchContacts c;
+  BenchReport c;
   c.start = static_cast<long>(w.stats.contacts);
   const test::Result r =
       test::run_granflow(fmt::format("bench --state '{}' --steps {} --threads 1", state.string(), steps), log);
@@ -93,7 +93,7 @@ TEST(BenchSteadiness, TenPercentOfTheLargerCountIsTheLimit) {
 // times). The count after half the steps lies between the first evaluation's and the
 // end's, so it was taken in the middle.
 TEST(BenchSteadiness, WarnsOnAPackingThatBurstsUnderTheTimedSteps) {
-  const BenchContacts c = bench_contacts(test::dense_world(), "burst", 200);
+  const BenchReport c = bench_report(test::dense_world(), "burst", 200);
   ASSERT_GT(c.mid, 0) << c.log;
   EXPECT_LT(c.mid, c.start) << c.log;
   EXPECT_GT(c.mid, c.end) << c.log;
@@ -101,12 +101,11 @@ TEST(BenchSteadiness, WarnsOnAPackingThatBurstsUnderTheTimedSteps) {
   EXPECT_TRUE(c.warned) << c.log;
 }
 
-// One grain resting on the base at its static overlap m g / k_n keeps its one contact.
 // The stages' line (state/stage_times.hpp) accounts for the timed steps: its parts add up to
 // the bench's time, it counts the same rebuilds, and each rebuild's own near choice is left
 // to the rebuild's time.
 TEST(BenchSteadiness, StageTimesAddUpToTheTimedSteps) {
-  const BenchContacts c = bench_contacts(test::dense_world(), "stages", 200);
+  const BenchReport c = bench_report(test::dense_world(), "stages", 200);
   ASSERT_GT(c.seconds, 0) << c.log;
   ASSERT_GE(c.force_stage, 0) << c.log;
   EXPECT_GT(c.force_stage, 0.5 * c.seconds) << c.log;
@@ -118,6 +117,7 @@ TEST(BenchSteadiness, StageTimesAddUpToTheTimedSteps) {
   EXPECT_NEAR(parts + c.rest, c.seconds, 0.003) << c.log;
 }
 
+// One grain resting on the base at its static overlap m g / k_n keeps its one contact.
 TEST(BenchSteadiness, DoesNotWarnOnAGrainAtRest) {
   World w = test::make_world(1.0e5, 0.5, 0.5);
   w.domain.lx = 10.0;
@@ -128,7 +128,7 @@ TEST(BenchSteadiness, DoesNotWarnOnAGrainAtRest) {
   const double overlap = w.particles.mass[0] / w.contact.normal.kn;
   w.particles.pos[0].z = r - overlap;
   w.dt = shortest_collision_time(w) / 50.0;
-  const BenchContacts c = bench_contacts(w, "rest", 200);
+  const BenchReport c = bench_report(w, "rest", 200);
   EXPECT_EQ(c.mid, 1) << c.log;
   EXPECT_EQ(c.end, 1) << c.log;
   EXPECT_FALSE(c.warned) << c.log;
