@@ -260,12 +260,22 @@ World random_world(std::uint64_t seed) {
   return w;
 }
 
+// The SIMD levels this CPU runs, scalar first (the row finder's vector version, row_finder.hpp).
+std::vector<SimdLevel> levels_run() {
+  std::vector<SimdLevel> out{SimdLevel::scalar};
+  for (const SimdLevel l : kVectorLevels)
+    if (cpu_runs(l)) out.push_back(l);
+  return out;
+}
+
 TEST(VerletList, MatchesBruteForceOnRandomPeriodicConfigurations) {
-  for (const std::uint64_t seed : {1u, 2u, 3u, 4u, 5u}) {
+  for (const std::uint64_t seed : {1u, 2u, 3u, 4u, 5u})
+    for (const SimdLevel level : levels_run()) {
     World w = random_world(seed);
+    w.simd = level;
     const auto before = by_id(w);
     prepare(w);
-    SCOPED_TRACE(::testing::Message() << "seed " << seed);
+    SCOPED_TRACE(::testing::Message() << "seed " << seed << ", " << simd_name(level));
     expect_list_exact(w, "after prepare");
     expect_same_grains(before, w, false);
     // The high pair is found although both sit in the clamped top cell.
@@ -274,6 +284,38 @@ TEST(VerletList, MatchesBruteForceOnRandomPeriodicConfigurations) {
     EXPECT_TRUE(std::binary_search(listed.begin(), listed.end(), pair_key(n - 3, n - 2)));
     EXPECT_FALSE(is_identity_order(w.particles)) << "sort_every = 1: the first build sorts by cell";
     EXPECT_GT(w.particles.size(), w.particles.n_real) << "grains near x = lx must have ghosts";
+    }
+}
+
+// Small grains beside a few large ones (the cell edge follows the largest): a cell holds
+// tens of grains, so the vector row finder reads runs of many 8-lane chunks, and a chunk's
+// j > i boundary falls inside runs. The same list at every level, and the brute-force one.
+TEST(VerletList, SameListAtEverySimdLevelWithFullCells) {
+  World w = test::make_world(1.0e5, 0.5, 0.5);
+  w.domain.lx = 8.0;
+  w.sort_every = 0;  // cells unsorted: members of every index in every cell
+  Rng rng(17);
+  for (int k = 0; k < 1500; ++k) {
+    const Vec3 c{rng.uniform(0.0, w.domain.lx), rng.uniform(0.0, 4.0), rng.uniform(0.0, 4.0)};
+    test::add_grain(w, k % 300 == 0 ? 0.6 : rng.uniform(0.05, 0.12), c, {}, {}, rng.uniform() < 0.2);
+  }
+  w.dt = 1e-4;
+  VerletList first;
+  for (const SimdLevel level : levels_run()) {
+    SCOPED_TRACE(simd_name(level));
+    World v = w;
+    v.simd = level;
+    prepare(v);
+    expect_list_exact(v, "after prepare");
+    std::uint32_t fullest = 0;
+    for (std::size_t c = 0; c < v.grid.num_cells(); ++c) fullest = std::max(fullest, v.grid.start(c + 1) - v.grid.start(c));
+    EXPECT_GT(fullest, 2 * 8u) << "a cell's run spans several chunks of 8 lanes";
+    if (level == SimdLevel::scalar) {
+      first = v.list;
+      continue;
+    }
+    EXPECT_EQ(v.list.row_start, first.row_start);
+    EXPECT_EQ(v.list.neighbor, first.neighbor);
   }
 }
 

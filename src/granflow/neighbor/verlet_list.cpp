@@ -6,6 +6,7 @@
 #include <omp.h>
 
 #include "granflow/neighbor/history_index.hpp"
+#include "granflow/neighbor/row_finder.hpp"
 #include "granflow/neighbor/row_share.hpp"
 
 namespace granflow {
@@ -16,96 +17,15 @@ double neighbor_cutoff(const Particles& p, double skin) {
   return 2.0 * r_max + skin;
 }
 
-namespace {
-
-// The most grains a row can meet: 27 cells of the fullest cell's count.
-std::size_t row_bound(const CellGrid& grid) {
-  std::uint32_t fullest = 0;
-  for (std::size_t c = 0; c < grid.num_cells(); ++c) fullest = std::max(fullest, grid.start(c + 1) - grid.start(c));
-  return 27 * std::size_t{fullest};
-}
-
-// Finds the rows of the list one at a time, with short dependency chains, as a fast flow
-// rebuilds every few steps. A row's candidates are gathered first: a cell whose members all
-// precede i (they ascend, ghosts last) is passed over whole, one that follows i is taken
-// whole, and only a cell that holds i's place in the index order is searched. Their
-// distances are then tested independently of each other, and the kept ones written out
-// last: one loop that tested and appended had each store wait for the test before it
-// (~20 cycles a candidate on Zen 1).
-class RowFinder {
- public:
-  RowFinder(const Particles& p, double skin, const CellGrid& grid)
-      : p_(p), skin_(skin), grid_(grid), candidate_(row_bound(grid)), keep_(candidate_.size()) {}
-
-  // Appends row i, sorted (the same list whatever the cell layout, so forces sum in a fixed order).
-  void append(std::uint32_t i, std::vector<std::uint32_t>& out) {
-    const std::size_t n = gather(i);
-    const bool glued_i = p_.glued[i] != 0;
-    const Vec3 x_i = p_.pos[i];
-    const double r_i = p_.radius[i];
-    for (std::size_t k = 0; k < n; ++k) {
-      const std::uint32_t j = candidate_[k];
-      const double reach = r_i + p_.radius[j] + skin_;
-      keep_[k] = static_cast<std::uint8_t>((norm2(x_i - p_.pos[j]) < reach * reach) & !(glued_i && p_.glued[j] != 0));
-    }
-    const std::size_t row_begin = out.size();
-    std::size_t count = row_begin;
-    out.resize(row_begin + n);
-    for (std::size_t k = 0; k < n; ++k) {
-      out[count] = candidate_[k];
-      count += keep_[k];
-    }
-    out.resize(count);
-    std::sort(out.begin() + static_cast<std::ptrdiff_t>(row_begin), out.end());
-  }
-
- private:
-  // The grains j > i of the 27 cells around i's, into candidate_; returns how many.
-  std::size_t gather(std::uint32_t i) {
-    const auto dims = grid_.dims();
-    const std::uint32_t* members = grid_.members().data();
-    const std::size_t own = grid_.point_cell()[i];
-    const auto nx = static_cast<std::size_t>(dims[0]);
-    const auto ny = static_cast<std::size_t>(dims[1]);
-    const int c[3] = {static_cast<int>(own % nx), static_cast<int>(own / nx % ny), static_cast<int>(own / (nx * ny))};
-    std::size_t n = 0;
-    for (int dz = -1; dz <= 1; ++dz) {
-      const int cz = c[2] + dz;
-      if (cz < 0 || cz >= dims[2]) continue;
-      for (int dy = -1; dy <= 1; ++dy) {
-        const int cy = c[1] + dy;
-        if (cy < 0 || cy >= dims[1]) continue;
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int cx = c[0] + dx;
-          if (cx < 0 || cx >= dims[0]) continue;
-          const std::size_t cell = grid_.linear(cx, cy, cz);
-          const std::uint32_t* first = members + grid_.start(cell);
-          const std::uint32_t* last = members + grid_.start(cell + 1);
-          if (first == last || last[-1] <= i) continue;
-          if (*first <= i) first = std::upper_bound(first, last, i);  // the partners j > i start here
-          n = static_cast<std::size_t>(std::copy(first, last, candidate_.data() + n) - candidate_.data());
-        }
-      }
-    }
-    return n;
-  }
-
-  const Particles& p_;
-  double skin_;
-  const CellGrid& grid_;
-  std::vector<std::uint32_t> candidate_;
-  std::vector<std::uint8_t> keep_;
-};
-
-}  // namespace
-
 // Each thread finds its rows (row_share.hpp) into its own part; the parts are then laid
 // end to end in row order, so the list is the same on any number of threads. Each thread
 // also zeroes its own rows' springs: a serial zeroing by one thread left every spring's line
 // in that core's caches, for the other to fetch back (row_share.hpp).
 void VerletList::build(const Particles& p, double skin, CellGrid& grid, int threads,
-                       std::span<const std::uint32_t> split) {
+                       std::span<const std::uint32_t> split, SimdLevel level) {
   grid.build(p.pos, neighbor_cutoff(p, skin), 2 * p.size() + 64);
+  const bool columns = level == SimdLevel::avx512;
+  if (columns) member_columns.resize(grid);
   const std::size_t rows = p.n_real;
   row_start.resize(rows + 1);
   const int team = std::max(threads, 1);
@@ -117,7 +37,12 @@ void VerletList::build(const Particles& p, double skin, CellGrid& grid, int thre
     const RowShare mine = row_share(split, rows, t, omp_get_num_threads());
     std::vector<std::uint32_t>& out = part[static_cast<std::size_t>(t)];
     out.reserve(8 * (mine.end - mine.begin));
-    RowFinder finder(p, skin, grid);
+    if (columns) {
+      const RowShare part_of_members = row_share({}, grid.members().size(), t, omp_get_num_threads());
+      member_columns.fill_part(p, grid, part_of_members.begin, part_of_members.end);
+#pragma omp barrier
+    }
+    RowFinder finder(p, skin, grid, member_columns, level);
     for (std::size_t i = mine.begin; i < mine.end; ++i) {
       row_start[i] = static_cast<std::uint32_t>(out.size());  // within the part, for now
       finder.append(static_cast<std::uint32_t>(i), out);

@@ -14,7 +14,9 @@
 #include <vector>
 
 #include "granflow/core/vec3.hpp"
+#include "granflow/core/simd_level.hpp"
 #include "granflow/neighbor/cell_grid.hpp"
+#include "granflow/neighbor/row_finder.hpp"
 #include "granflow/state/particles.hpp"
 
 namespace granflow {
@@ -33,15 +35,16 @@ struct VerletList {
   std::vector<std::uint32_t> neighbor;   // index into Particles (real or ghost)
   std::vector<Vec3> shear;               // contact history of each entry
   std::uint64_t builds = 0;              // times built: tells a near list (near_list.hpp) it is stale
+  MemberColumns member_columns;          // scratch of the vector row finder (row_finder.hpp)
 
   std::size_t num_entries() const { return neighbor.size(); }
   std::size_t num_rows() const { return row_start.empty() ? 0 : row_start.size() - 1; }
 
   // Builds the rows from the particles' current positions (ghosts included); history is
-  // zeroed. The same list on any number of threads; `split`: which rows each thread takes
-  // (row_share.hpp).
+  // zeroed. The same list on any number of threads and at any SIMD level (the row finder's,
+  // row_finder.hpp); `split`: which rows each thread takes (row_share.hpp).
   void build(const Particles& p, double skin, CellGrid& grid, int threads = 1,
-             std::span<const std::uint32_t> split = {});
+             std::span<const std::uint32_t> split = {}, SimdLevel level = SimdLevel::scalar);
 };
 
 // One active contact's history, keyed by the permanent ids of its grains so it survives

@@ -19,7 +19,7 @@ MemoryFootprint memory_footprint(const World& w) {
                    bytes(w.near.row_start) + bytes(w.near.first) + bytes(w.near.neighbor) + bytes(w.near.entry) +
                    bytes(w.near.touched) + bytes(w.near.keep) + bytes(w.near.ref_pos) + bytes(w.near.shear) +
                    bytes(w.near.gamma_n) +
-                   bytes(w.pair_damping.gamma_n);
+                   bytes(w.pair_damping.gamma_n) + w.list.member_columns.heap_bytes();
   m.cell_grid = w.grid.heap_bytes();
   m.walls = bytes(w.wall_shear) + bytes(w.wall_force) + bytes(w.wall_contact_force);
   const ThreadScratch& s = w.scratch;

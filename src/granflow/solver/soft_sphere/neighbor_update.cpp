@@ -33,7 +33,7 @@ void sort_by_cell(World& w) {
 void make_ghosts_and_list(World& w) {
   Particles& p = w.particles;
   create_ghosts(p, w.ref_pos, w.domain, neighbor_cutoff(w.particles, w.skin));
-  w.list.build(p, w.skin, w.grid, stage_threads(p.n_real), w.scratch.row_split);
+  w.list.build(p, w.skin, w.grid, stage_threads(p.n_real), w.scratch.row_split, w.simd);
 }
 
 // The same, with the springs of `history` (any order) put back.
