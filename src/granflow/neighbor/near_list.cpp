@@ -52,10 +52,9 @@ void choose_near(NearList& near, VerletList& list, const Particles& p, const std
         const std::uint32_t j = list.neighbor[k];
         const double reach = p.radius[i] + p.radius[j] + near_skin;
         // Not (|d|² >= reach²): a NaN distance is kept, as the check counts it as touching.
-        const bool keep = all || !(norm2(x_i - p.pos[j]) >= reach * reach);
+        const bool keep = all | !(norm2(x_i - p.pos[j]) >= reach * reach);
         near.keep[k] = static_cast<std::uint8_t>(keep);
         kept += keep ? 1u : 0u;
-        if (!keep) list.shear[k] = {};
       }
       near.row_start[i + 1] = kept;
     }
@@ -78,17 +77,26 @@ void choose_near(NearList& near, VerletList& list, const Particles& p, const std
 #pragma omp parallel num_threads(team) reduction(max : drift2)
   {
     const RowShare mine = row_share(split, rows, omp_get_thread_num(), omp_get_num_threads());
+    // Every entry is written at the next slot, and only a kept one advances it, so that no
+    // branch waits on the test (an entry left out is overwritten by the next kept one). The
+    // slot past this share's last is the next share's: an entry left out at the end of the
+    // share is not written there.
+    const std::uint32_t q_end = near.row_start[mine.end];
     for (std::size_t i = mine.begin; i < mine.end; ++i) {
       std::uint32_t q = near.row_start[i];
       for (std::uint32_t k = list.row_start[i]; k < list.row_start[i + 1]; ++k) {
-        if (near.keep[k] == 0) continue;
-        near.first[q] = static_cast<std::uint32_t>(i);
-        near.neighbor[q] = list.neighbor[k];
-        near.entry[q] = k;
-        // by the bits: a spring of -0 components is flagged too, so it is zeroed as before
-        near.touched[q] = std::memcmp(&list.shear[k], &kZero, sizeof(Vec3)) == 0 ? 0 : 1;
-        near.shear[q] = list.shear[k];
-        ++q;
+        const bool keep = near.keep[k] != 0;
+        const Vec3 xi = list.shear[k];
+        if (q < q_end) {
+          near.first[q] = static_cast<std::uint32_t>(i);
+          near.neighbor[q] = list.neighbor[k];
+          near.entry[q] = k;
+          // by the bits: a spring of -0 components is flagged too, so it is zeroed as before
+          near.touched[q] = std::memcmp(&xi, &kZero, sizeof(Vec3)) == 0 ? 0 : 1;
+          near.shear[q] = xi;
+        }
+        list.shear[k] = keep ? xi : kZero;  // an entry left out forgets its spring
+        q += keep ? 1u : 0u;
       }
       near.ref_pos[i] = p.pos[i];
       if (ref_known) drift2 = std::max(drift2, norm2(p.pos[i] - list_ref[i]));

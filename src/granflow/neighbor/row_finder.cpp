@@ -1,6 +1,8 @@
 #include "granflow/neighbor/row_finder.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cassert>
 
 #include <immintrin.h>
 
@@ -27,11 +29,10 @@ struct CellRuns {
   std::uint32_t members = 0;  // their total length
 };
 
-CellRuns runs_around(const CellGrid& grid, std::size_t own) {
+// `c`: the cell's coordinates (CellGrid::cell_of of the point it was built from: three
+// products, where taking them from its linear index took three integer divisions a row).
+CellRuns runs_around(const CellGrid& grid, const std::array<int, 3>& c) {
   const auto dims = grid.dims();
-  const auto nx = static_cast<std::size_t>(dims[0]);
-  const auto ny = static_cast<std::size_t>(dims[1]);
-  const int c[3] = {static_cast<int>(own % nx), static_cast<int>(own / nx % ny), static_cast<int>(own / (nx * ny))};
   const int x_lo = std::max(c[0] - 1, 0);
   const int x_hi = std::min(c[0] + 1, dims[0] - 1);
   CellRuns r;
@@ -83,6 +84,17 @@ CellRuns runs_around(const CellGrid& grid, std::size_t own) {
   return n;
 }
 
+// Sorts a row in place: insertion, as a row holds a few entries (2-8 at the usual skins)
+// and std::sort's setup cost more than the sort.
+void sort_short(std::uint32_t* row, std::size_t n) {
+  for (std::size_t k = 1; k < n; ++k) {
+    const std::uint32_t v = row[k];
+    std::size_t m = k;
+    for (; m > 0 && row[m - 1] > v; --m) row[m] = row[m - 1];
+    row[m] = v;
+  }
+}
+
 }  // namespace
 
 void MemberColumns::resize(const CellGrid& grid) {
@@ -114,22 +126,22 @@ RowFinder::RowFinder(const Particles& p, double skin, const CellGrid& grid, cons
       candidate_(vector_ ? 0 : row_bound(grid)),
       keep_(candidate_.size()) {}
 
-void RowFinder::append(std::uint32_t i, std::vector<std::uint32_t>& out) {
+void RowFinder::append(std::uint32_t i, RowBuffer& out) {
   if (!vector_) {
     append_scalar(i, out);
     return;
   }
-  const CellRuns runs = runs_around(grid_, grid_.point_cell()[i]);
-  const std::size_t row_begin = out.size();
-  out.resize(row_begin + runs.members + kLanes);
-  std::uint32_t* row = out.data() + row_begin;
+  const std::array<int, 3> c = grid_.cell_of(p_.pos[i]);
+  assert(grid_.linear(c[0], c[1], c[2]) == grid_.point_cell()[i]);
+  const CellRuns runs = runs_around(grid_, c);
+  std::uint32_t* row = out.room(runs.members + kLanes);
   const std::size_t n = find_row_avx512(i, p_.pos[i], p_.radius[i], p_.glued[i] != 0, skin_, runs,
                                         grid_.members().data(), columns_, row);
-  out.resize(row_begin + n);
-  std::sort(row, row + n);
+  sort_short(row, n);
+  out.size += n;
 }
 
-void RowFinder::append_scalar(std::uint32_t i, std::vector<std::uint32_t>& out) {
+void RowFinder::append_scalar(std::uint32_t i, RowBuffer& out) {
   const std::size_t n = gather(i);
   const bool glued_i = p_.glued[i] != 0;
   const Vec3 x_i = p_.pos[i];
@@ -139,15 +151,14 @@ void RowFinder::append_scalar(std::uint32_t i, std::vector<std::uint32_t>& out) 
     const double reach = r_i + p_.radius[j] + skin_;
     keep_[k] = static_cast<std::uint8_t>((norm2(x_i - p_.pos[j]) < reach * reach) & !(glued_i && p_.glued[j] != 0));
   }
-  const std::size_t row_begin = out.size();
-  std::size_t count = row_begin;
-  out.resize(row_begin + n);
+  std::uint32_t* row = out.room(n);
+  std::size_t count = 0;
   for (std::size_t k = 0; k < n; ++k) {
-    out[count] = candidate_[k];
+    row[count] = candidate_[k];
     count += keep_[k];
   }
-  out.resize(count);
-  std::sort(out.begin() + static_cast<std::ptrdiff_t>(row_begin), out.end());
+  sort_short(row, count);
+  out.size += count;
 }
 
 // The grains j > i of the 27 cells around i's, into candidate_; returns how many.

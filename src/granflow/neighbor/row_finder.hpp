@@ -20,6 +20,7 @@
 //   scalar version's choice per cell saves tests, but in 8 lanes a run costs what one of its
 //   cells does; the loop ran ~35 instructions per candidate in scalar (docs/performance.md,
 //   "The list build in 8 lanes").
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -43,17 +44,32 @@ struct MemberColumns {
   }
 };
 
+// A thread's rows as they are found: entries [0, size) of `data`. A row takes room for all
+// its candidates before the test and keeps only the kept ones, so `data` grows by doubling
+// and is not written past what the rows write (a std::vector resized per row zeroed its
+// ~50 candidates' slots every row). Kept across builds, it allocates only when it grows.
+struct RowBuffer {
+  std::vector<std::uint32_t> data;
+  std::size_t size = 0;
+
+  // Room for n more entries after the first `size`; returns where they start.
+  std::uint32_t* room(std::size_t n) {
+    if (data.size() < size + n) data.resize(std::max(2 * data.size(), size + n));
+    return data.data() + size;
+  }
+};
+
 class RowFinder {
  public:
   // `columns` must be filled for `grid` when `level` is avx512 (it is not read otherwise).
   RowFinder(const Particles& p, double skin, const CellGrid& grid, const MemberColumns& columns, SimdLevel level);
 
   // Appends row i to `out`.
-  void append(std::uint32_t i, std::vector<std::uint32_t>& out);
+  void append(std::uint32_t i, RowBuffer& out);
 
  private:
   std::size_t gather(std::uint32_t i);
-  void append_scalar(std::uint32_t i, std::vector<std::uint32_t>& out);
+  void append_scalar(std::uint32_t i, RowBuffer& out);
 
   const Particles& p_;
   double skin_;

@@ -29,14 +29,14 @@ void VerletList::build(const Particles& p, double skin, CellGrid& grid, int thre
   const std::size_t rows = p.n_real;
   row_start.resize(rows + 1);
   const int team = std::max(threads, 1);
-  std::vector<std::vector<std::uint32_t>> part(static_cast<std::size_t>(team));
+  parts.resize(static_cast<std::size_t>(team));
+  for (RowBuffer& b : parts) b.size = 0;  // also those of threads the runtime may not start
   std::vector<std::size_t> part_start(static_cast<std::size_t>(team) + 1, 0);
 #pragma omp parallel num_threads(team)
   {
     const int t = omp_get_thread_num();
     const RowShare mine = row_share(split, rows, t, omp_get_num_threads());
-    std::vector<std::uint32_t>& out = part[static_cast<std::size_t>(t)];
-    out.reserve(8 * (mine.end - mine.begin));
+    RowBuffer& out = parts[static_cast<std::size_t>(t)];
     if (columns) {
       const RowShare part_of_members = row_share({}, grid.members().size(), t, omp_get_num_threads());
       member_columns.fill_part(p, grid, part_of_members.begin, part_of_members.end);
@@ -44,14 +44,14 @@ void VerletList::build(const Particles& p, double skin, CellGrid& grid, int thre
     }
     RowFinder finder(p, skin, grid, member_columns, level);
     for (std::size_t i = mine.begin; i < mine.end; ++i) {
-      row_start[i] = static_cast<std::uint32_t>(out.size());  // within the part, for now
+      row_start[i] = static_cast<std::uint32_t>(out.size);  // within the part, for now
       finder.append(static_cast<std::uint32_t>(i), out);
     }
 #pragma omp barrier
 #pragma omp single
     {
-      for (std::size_t u = 0; u < part.size(); ++u) part_start[u + 1] = part_start[u] + part[u].size();
-      neighbor.resize(part_start[part.size()]);
+      for (std::size_t u = 0; u < static_cast<std::size_t>(team); ++u) part_start[u + 1] = part_start[u] + parts[u].size;
+      neighbor.resize(part_start[static_cast<std::size_t>(team)]);
       // A list no longer than the storage writes nothing here: each thread zeroes its own
       // rows' springs below.
       shear.resize(neighbor.size());
@@ -59,8 +59,8 @@ void VerletList::build(const Particles& p, double skin, CellGrid& grid, int thre
     }
     const std::size_t offset = part_start[static_cast<std::size_t>(t)];
     for (std::size_t i = mine.begin; i < mine.end; ++i) row_start[i] += static_cast<std::uint32_t>(offset);
-    std::copy(out.begin(), out.end(), neighbor.begin() + static_cast<std::ptrdiff_t>(offset));
-    std::fill_n(shear.begin() + static_cast<std::ptrdiff_t>(offset), out.size(), Vec3{});
+    std::copy_n(out.data.begin(), out.size, neighbor.begin() + static_cast<std::ptrdiff_t>(offset));
+    std::fill_n(shear.begin() + static_cast<std::ptrdiff_t>(offset), out.size, Vec3{});
   }
   ++builds;
 }

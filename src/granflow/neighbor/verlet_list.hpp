@@ -36,6 +36,7 @@ struct VerletList {
   std::vector<Vec3> shear;               // contact history of each entry
   std::uint64_t builds = 0;              // times built: tells a near list (near_list.hpp) it is stale
   MemberColumns member_columns;          // scratch of the vector row finder (row_finder.hpp)
+  std::vector<RowBuffer> parts;          // scratch of build: each thread's rows (row_finder.hpp)
 
   std::size_t num_entries() const { return neighbor.size(); }
   std::size_t num_rows() const { return row_start.empty() ? 0 : row_start.size() - 1; }
