@@ -6,13 +6,6 @@
 
 namespace granflow {
 
-namespace {
-int clamp_index(double u, int n) {
-  if (!(u > 0.0)) return 0;  // also catches NaN
-  if (u >= static_cast<double>(n)) return n - 1;
-  return static_cast<int>(u);
-}
-}  // namespace
 
 void CellGrid::build(const std::vector<Vec3>& points, double cutoff, std::size_t max_cells) {
   const double inf = std::numeric_limits<double>::infinity();
@@ -51,11 +44,6 @@ void CellGrid::build(const std::vector<Vec3>& points, double cutoff, std::size_t
   members_.resize(points.size());
   std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
   for (std::size_t i = 0; i < points.size(); ++i) members_[fill[point_cell_[i]]++] = static_cast<std::uint32_t>(i);
-}
-
-std::array<int, 3> CellGrid::cell_of(const Vec3& p) const {
-  return {clamp_index((p.x - lo_.x) * inv_edge_[0], dims_[0]), clamp_index((p.y - lo_.y) * inv_edge_[1], dims_[1]),
-          clamp_index((p.z - lo_.z) * inv_edge_[2], dims_[2])};
 }
 
 }  // namespace granflow

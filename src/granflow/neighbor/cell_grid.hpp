@@ -23,7 +23,11 @@ class CellGrid {
   void build(const std::vector<Vec3>& points, double cutoff, std::size_t max_cells);
 
   std::array<int, 3> dims() const { return dims_; }
-  std::array<int, 3> cell_of(const Vec3& p) const;
+  // Inline: the list build's row finder takes every row's cell from it.
+  std::array<int, 3> cell_of(const Vec3& p) const {
+    return {clamp_index((p.x - lo_.x) * inv_edge_[0], dims_[0]), clamp_index((p.y - lo_.y) * inv_edge_[1], dims_[1]),
+            clamp_index((p.z - lo_.z) * inv_edge_[2], dims_[2])};
+  }
   std::size_t linear(int cx, int cy, int cz) const {
     return (static_cast<std::size_t>(cz) * dims_[1] + cy) * dims_[0] + cx;
   }
@@ -39,6 +43,14 @@ class CellGrid {
   }
 
  private:
+  // The cell of coordinate u (in cells) along an axis of n cells: points beyond the grid
+  // are clamped into its end cells, and a NaN goes to cell 0.
+  static int clamp_index(double u, int n) {
+    if (!(u > 0.0)) return 0;
+    if (u >= static_cast<double>(n)) return n - 1;
+    return static_cast<int>(u);
+  }
+
   Vec3 lo_;
   std::array<double, 3> inv_edge_{};
   std::array<int, 3> dims_{1, 1, 1};
