@@ -36,7 +36,7 @@ struct BenchArgs {
   int tile = 1;     // copies of the state along x (scene/tile_along_x.hpp)
   std::string save_file;  // the measured state (tiled) as a checkpoint, for export
   std::string save_end_file;  // the state after the measured steps (to compare two builds bit for bit)
-  std::string simd = "auto";  // level of the overlap check (core/simd_level.hpp)
+  std::string simd = "auto";  // level of the overlap check and the row finder (core/simd_level.hpp)
 };
 
 // The --simd choice: "auto" is the CPU's best; a level the CPU lacks is refused.
@@ -155,7 +155,7 @@ Command add_bench_command(CLI::App& app) {
                   "Near skin of the pair loop, <d> (neighbor/near_list.hpp; same results; 0: check the whole list; "
                   "default: the built-in one)")
       ->check(finite_number());
-  sub->add_option("--simd", args->simd, "Level of the overlap check: auto, scalar, avx2 or avx512 (same results; the contact law always takes the CPU's best clone)")
+  sub->add_option("--simd", args->simd, "Level of the overlap check and of the list build's row finder: auto, scalar, avx2 or avx512 (same results; the row finder has no avx2 version; the contact law always takes the CPU's best clone)")
       ->capture_default_str();
   return [args]() {
     if (args->threads > 0) omp_set_num_threads(args->threads);

@@ -269,22 +269,23 @@ std::vector<SimdLevel> levels_run() {
 }
 
 TEST(VerletList, MatchesBruteForceOnRandomPeriodicConfigurations) {
-  for (const std::uint64_t seed : {1u, 2u, 3u, 4u, 5u})
+  for (const std::uint64_t seed : {1u, 2u, 3u, 4u, 5u}) {
     for (const SimdLevel level : levels_run()) {
-    World w = random_world(seed);
-    w.simd = level;
-    const auto before = by_id(w);
-    prepare(w);
-    SCOPED_TRACE(::testing::Message() << "seed " << seed << ", " << simd_name(level));
-    expect_list_exact(w, "after prepare");
-    expect_same_grains(before, w, false);
-    // The high pair is found although both sit in the clamped top cell.
-    const std::vector<std::uint64_t> listed = listed_pairs(w);
-    const auto n = static_cast<std::uint32_t>(w.particles.n_real);
-    EXPECT_TRUE(std::binary_search(listed.begin(), listed.end(), pair_key(n - 3, n - 2)));
-    EXPECT_FALSE(is_identity_order(w.particles)) << "sort_every = 1: the first build sorts by cell";
-    EXPECT_GT(w.particles.size(), w.particles.n_real) << "grains near x = lx must have ghosts";
+      World w = random_world(seed);
+      w.simd = level;
+      const auto before = by_id(w);
+      prepare(w);
+      SCOPED_TRACE(::testing::Message() << "seed " << seed << ", " << simd_name(level));
+      expect_list_exact(w, "after prepare");
+      expect_same_grains(before, w, false);
+      // The high pair is found although both sit in the clamped top cell.
+      const std::vector<std::uint64_t> listed = listed_pairs(w);
+      const auto n = static_cast<std::uint32_t>(w.particles.n_real);
+      EXPECT_TRUE(std::binary_search(listed.begin(), listed.end(), pair_key(n - 3, n - 2)));
+      EXPECT_FALSE(is_identity_order(w.particles)) << "sort_every = 1: the first build sorts by cell";
+      EXPECT_GT(w.particles.size(), w.particles.n_real) << "grains near x = lx must have ghosts";
     }
+  }
 }
 
 // Small grains beside a few large ones (the cell edge follows the largest): a cell holds
@@ -300,6 +301,11 @@ TEST(VerletList, SameListAtEverySimdLevelWithFullCells) {
     test::add_grain(w, k % 300 == 0 ? 0.6 : rng.uniform(0.05, 0.12), c, {}, {}, rng.uniform() < 0.2);
   }
   w.dt = 1e-4;
+  // On a CPU with AVX-512 the vector row finder is what this compares with the scalar one.
+  if (cpu_runs(SimdLevel::avx512)) {
+    ASSERT_TRUE(row_finder_vectorised(SimdLevel::avx512));
+  }
+  ASSERT_FALSE(row_finder_vectorised(SimdLevel::scalar));
   VerletList first;
   for (const SimdLevel level : levels_run()) {
     SCOPED_TRACE(simd_name(level));
@@ -321,8 +327,9 @@ TEST(VerletList, SameListAtEverySimdLevelWithFullCells) {
 
 // The build, the collection and the restore of the springs split rows between threads,
 // evenly or by a given split (neighbor/row_share.hpp): the same list, records and springs
-// on 1, 2 and 3 threads, odd and lopsided splits included, into storage that held a longer
-// list with other springs (each thread zeroes its own rows').
+// on 1, 2 and 3 threads, odd and lopsided splits included, at every SIMD level of the row
+// finder against the scalar one on one thread, into storage that held a longer list with
+// other springs (each thread zeroes its own rows').
 TEST(VerletList, SameListAndSpringsOnAnyThreadCountAndSplit) {
   World w = random_world(3);
   prepare(w);
@@ -342,23 +349,26 @@ TEST(VerletList, SameListAndSpringsOnAnyThreadCountAndSplit) {
   };
   const std::vector<Case> cases = {{2, {}}, {3, {}}, {2, {0, n / 7, n}}, {3, {0, n / 2, n / 2 + 3, n}},
                                    {2, {0, 0, n}}, {2, {0, n / 3, n + 1}} /* covers other rows: even shares */};
-  for (const Case& c : cases) {
-    SCOPED_TRACE(::testing::Message() << c.threads << " threads, split of " << c.split.size() << " bounds");
-    const std::vector<HistoryRecord> again = collect_history(w.list, p, HistoryOrder::list, c.threads, c.split);
-    ASSERT_EQ(again.size(), records.size());
-    for (std::size_t r = 0; r < records.size(); ++r) {
-      EXPECT_EQ(again[r].key, records[r].key);
-      EXPECT_EQ(again[r].xi, records[r].xi);
+  for (const SimdLevel level : levels_run()) {
+    for (const Case& c : cases) {
+      SCOPED_TRACE(::testing::Message() << c.threads << " threads, split of " << c.split.size() << " bounds, "
+                                        << simd_name(level));
+      const std::vector<HistoryRecord> again = collect_history(w.list, p, HistoryOrder::list, c.threads, c.split);
+      ASSERT_EQ(again.size(), records.size());
+      for (std::size_t r = 0; r < records.size(); ++r) {
+        EXPECT_EQ(again[r].key, records[r].key);
+        EXPECT_EQ(again[r].xi, records[r].xi);
+      }
+      VerletList many;
+      many.shear.assign(one.shear.size() + 100, Vec3{7.0, 7.0, 7.0});
+      many.neighbor.assign(one.neighbor.size() + 100, 3u);
+      many.build(p, w.skin, grid, c.threads, c.split, level);
+      restore_history(many, p, records, c.threads, c.split);
+      EXPECT_EQ(many.row_start, one.row_start);
+      EXPECT_EQ(many.neighbor, one.neighbor);
+      ASSERT_EQ(many.shear.size(), one.shear.size());
+      for (std::size_t k = 0; k < one.shear.size(); ++k) EXPECT_EQ(many.shear[k], one.shear[k]) << "entry " << k;
     }
-    VerletList many;
-    many.shear.assign(one.shear.size() + 100, Vec3{7.0, 7.0, 7.0});
-    many.neighbor.assign(one.neighbor.size() + 100, 3u);
-    many.build(p, w.skin, grid, c.threads, c.split);
-    restore_history(many, p, records, c.threads, c.split);
-    EXPECT_EQ(many.row_start, one.row_start);
-    EXPECT_EQ(many.neighbor, one.neighbor);
-    ASSERT_EQ(many.shear.size(), one.shear.size());
-    for (std::size_t k = 0; k < one.shear.size(); ++k) EXPECT_EQ(many.shear[k], one.shear[k]) << "entry " << k;
   }
   // The rebuilt list holds the pairs of w.list, so every record found its entry again.
   EXPECT_EQ(collect_history(one, p, HistoryOrder::by_key).size(), records.size());

@@ -6,7 +6,6 @@
 
 namespace granflow {
 
-
 void CellGrid::build(const std::vector<Vec3>& points, double cutoff, std::size_t max_cells) {
   const double inf = std::numeric_limits<double>::infinity();
   Vec3 lo{inf, inf, inf};

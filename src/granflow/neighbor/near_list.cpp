@@ -28,9 +28,9 @@ bool near_outdated(const NearList& near, const VerletList& list, double near_ski
          near.row_start.size() != list.row_start.size();
 }
 
-// Two passes over the rows, each thread its rows (row_share.hpp): which entries stay (and
-// the springs of the others zeroed), then, at the offsets their counts give, the kept
-// entries written out. The same near list on any number of threads.
+// Two passes over the rows, each thread its rows (row_share.hpp): which entries stay, then,
+// at the offsets their counts give, the kept entries written out and the springs of the
+// others zeroed. The same near list on any number of threads.
 void choose_near(NearList& near, VerletList& list, const Particles& p, const std::vector<Vec3>& list_ref,
                  double near_skin, double list_skin, double requested, int threads,
                  std::span<const std::uint32_t> split) {

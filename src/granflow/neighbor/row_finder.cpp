@@ -84,9 +84,14 @@ CellRuns runs_around(const CellGrid& grid, const std::array<int, 3>& c) {
   return n;
 }
 
-// Sorts a row in place: insertion, as a row holds a few entries (2-8 at the usual skins)
-// and std::sort's setup cost more than the sort.
+// Sorts a row in place: by insertion when it is short, as rows hold 2-8 entries at the
+// usual skins and std::sort's setup cost more than the sort; a large grain among small ones
+// can have hundreds, for std::sort.
 void sort_short(std::uint32_t* row, std::size_t n) {
+  if (n > 32) {
+    std::sort(row, row + n);
+    return;
+  }
   for (std::size_t k = 1; k < n; ++k) {
     const std::uint32_t v = row[k];
     std::size_t m = k;
@@ -109,6 +114,7 @@ void MemberColumns::fill_part(const Particles& p, const CellGrid& grid, std::siz
   const std::uint32_t* members = grid.members().data();
   for (std::size_t m = begin; m < end; ++m) {
     const std::uint32_t j = members[m];
+    assert(p.radius[j] > 0.0);  // the sign is the glued flag
     x[m] = p.pos[j].x;
     y[m] = p.pos[j].y;
     z[m] = p.pos[j].z;
@@ -116,13 +122,15 @@ void MemberColumns::fill_part(const Particles& p, const CellGrid& grid, std::siz
   }
 }
 
+bool row_finder_vectorised(SimdLevel level) { return level == SimdLevel::avx512 && cpu_runs(SimdLevel::avx512); }
+
 RowFinder::RowFinder(const Particles& p, double skin, const CellGrid& grid, const MemberColumns& columns,
                      SimdLevel level)
     : p_(p),
       skin_(skin),
       grid_(grid),
       columns_(columns),
-      vector_(level == SimdLevel::avx512 && cpu_runs(SimdLevel::avx512)),
+      vector_(row_finder_vectorised(level)),
       candidate_(vector_ ? 0 : row_bound(grid)),
       keep_(candidate_.size()) {}
 

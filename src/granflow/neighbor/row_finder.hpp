@@ -19,7 +19,7 @@
 //   the 8 into a lane mask with j > i in it, and the kept lanes compressed into the row. The
 //   scalar version's choice per cell saves tests, but in 8 lanes a run costs what one of its
 //   cells does; the loop ran ~35 instructions per candidate in scalar (docs/performance.md,
-//   "The list build in 8 lanes").
+//   "The list build in 8 lanes"). There is no avx2 version: that level takes the scalar one.
 #include <algorithm>
 #include <cstdint>
 #include <vector>
@@ -31,7 +31,10 @@
 namespace granflow {
 
 // The grid's members in its order (CellGrid::members), as the vector row finder reads them:
-// positions, and radii negated for glued grains (radii are positive: run/validate_spec.cpp).
+// positions, and radii negated for glued grains. This needs every radius > 0 (the sign is
+// the flag; a radius of -0 or below would read as another flag and reach): every input
+// checks it (io/checkpoint.cpp, io/lammps_data.cpp, d_min > 0 in run/validate_spec.cpp),
+// and fill_part asserts it.
 struct MemberColumns {
   std::vector<double> x, y, z, signed_radius;
 
@@ -45,9 +48,10 @@ struct MemberColumns {
 };
 
 // A thread's rows as they are found: entries [0, size) of `data`. A row takes room for all
-// its candidates before the test and keeps only the kept ones, so `data` grows by doubling
-// and is not written past what the rows write (a std::vector resized per row zeroed its
-// ~50 candidates' slots every row). Kept across builds, it allocates only when it grows.
+// its candidates (and the vector store's slack) before the test and counts only the kept
+// ones, so `data` is resized only when it grows, by doubling: a std::vector resized per row
+// zeroed its ~50 candidates' slots every row. Kept across builds, it allocates only when
+// it grows.
 struct RowBuffer {
   std::vector<std::uint32_t> data;
   std::size_t size = 0;
@@ -59,9 +63,14 @@ struct RowBuffer {
   }
 };
 
+// Whether the row finder takes its vector version at `level` on this CPU; the list build
+// fills the member columns exactly then.
+bool row_finder_vectorised(SimdLevel level);
+
 class RowFinder {
  public:
-  // `columns` must be filled for `grid` when `level` is avx512 (it is not read otherwise).
+  // `columns` must be filled for `grid` when row_finder_vectorised(level) (it is not read
+  // otherwise).
   RowFinder(const Particles& p, double skin, const CellGrid& grid, const MemberColumns& columns, SimdLevel level);
 
   // Appends row i to `out`.

@@ -24,7 +24,7 @@ double neighbor_cutoff(const Particles& p, double skin) {
 void VerletList::build(const Particles& p, double skin, CellGrid& grid, int threads,
                        std::span<const std::uint32_t> split, SimdLevel level) {
   grid.build(p.pos, neighbor_cutoff(p, skin), 2 * p.size() + 64);
-  const bool columns = level == SimdLevel::avx512;
+  const bool columns = row_finder_vectorised(level);
   if (columns) member_columns.resize(grid);
   const std::size_t rows = p.n_real;
   row_start.resize(rows + 1);
@@ -37,7 +37,9 @@ void VerletList::build(const Particles& p, double skin, CellGrid& grid, int thre
     const int t = omp_get_thread_num();
     const RowShare mine = row_share(split, rows, t, omp_get_num_threads());
     RowBuffer& out = parts[static_cast<std::size_t>(t)];
-    if (columns) {
+    if (columns) {  // every thread takes this branch, so all reach the barrier
+      // even shares of the members (a cell's grains are anyone's rows), all written before
+      // any row reads them
       const RowShare part_of_members = row_share({}, grid.members().size(), t, omp_get_num_threads());
       member_columns.fill_part(p, grid, part_of_members.begin, part_of_members.end);
 #pragma omp barrier

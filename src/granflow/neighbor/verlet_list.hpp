@@ -13,8 +13,8 @@
 #include <span>
 #include <vector>
 
-#include "granflow/core/vec3.hpp"
 #include "granflow/core/simd_level.hpp"
+#include "granflow/core/vec3.hpp"
 #include "granflow/neighbor/cell_grid.hpp"
 #include "granflow/neighbor/row_finder.hpp"
 #include "granflow/state/particles.hpp"

@@ -20,11 +20,12 @@ MemoryFootprint memory_footprint(const World& w) {
                    bytes(w.near.touched) + bytes(w.near.keep) + bytes(w.near.ref_pos) + bytes(w.near.shear) +
                    bytes(w.near.gamma_n) +
                    bytes(w.pair_damping.gamma_n) + w.list.member_columns.heap_bytes();
-  for (const RowBuffer& b : w.list.parts) m.neighbor_list += bytes(b.data);
   m.cell_grid = w.grid.heap_bytes();
   m.walls = bytes(w.wall_shear) + bytes(w.wall_force) + bytes(w.wall_contact_force);
   const ThreadScratch& s = w.scratch;
   for (const ThreadSpill& t : s.spill) m.scratch += bytes(t.force) + bytes(t.torque);
+  for (const RowBuffer& b : w.list.parts) m.scratch += bytes(b.data);
+  m.scratch += bytes(w.list.parts);
   m.scratch += bytes(s.spill) + bytes(s.row_split) + bytes(s.spill_end) + bytes(s.wall.grain) + bytes(s.wall.normal) +
                bytes(s.wall.offset) + bytes(s.wall_partial) + bytes(s.pair_stats) + bytes(s.wall_stats);
   return m;

@@ -64,7 +64,9 @@ struct World {
   double skin_max = 0;        // <d>; 0 (or <= skin_base): the skin stays skin_base
   double rebuild_steps = 10;  // steps a list should last
   int sort_every = 20;        // reorder grains by cell every this many rebuilds (0: never)
-  SimdLevel simd = detect_simd_level();  // level of the overlap check (core/simd_level.hpp): any gives the same results
+  // level of the overlap check and of the list build's row finder (core/simd_level.hpp,
+  // neighbor/row_finder.hpp): any gives the same results
+  SimdLevel simd = detect_simd_level();
   // near skin of the pair loop (neighbor/near_list.hpp), <d>: any value gives the same results.
   // The smallest one used: a fast flow widens it (solver/soft_sphere/neighbor_update.cpp) so
   // that a near list lasts about near_lifetime steps (0: never widened).
