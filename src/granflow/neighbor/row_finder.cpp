@@ -104,6 +104,9 @@ void sort_short(std::uint32_t* row, std::size_t n) {
 
 void MemberColumns::resize(const CellGrid& grid) {
   const std::size_t n = grid.members().size();
+  // a sixteenth of headroom when they grow: a resize past the capacity doubles it
+  for (auto* v : {&x, &y, &z, &signed_radius})
+    if (v->capacity() < n) v->reserve(n + n / 16);
   x.resize(n);
   y.resize(n);
   z.resize(n);

@@ -49,16 +49,16 @@ struct MemberColumns {
 
 // A thread's rows as they are found: entries [0, size) of `data`. A row takes room for all
 // its candidates (and the vector store's slack) before the test and counts only the kept
-// ones, so `data` is resized only when it grows, by doubling: a std::vector resized per row
-// zeroed its ~50 candidates' slots every row. Kept across builds, it allocates only when
-// it grows.
+// ones, so `data` is resized only when it grows: a std::vector resized per row zeroed its
+// ~50 candidates' slots every row. Kept across builds, it allocates only when it grows, by
+// a quarter (doubling left up to twice the list's length held per thread, for good).
 struct RowBuffer {
   std::vector<std::uint32_t> data;
   std::size_t size = 0;
 
   // Room for n more entries after the first `size`; returns where they start.
   std::uint32_t* room(std::size_t n) {
-    if (data.size() < size + n) data.resize(std::max(2 * data.size(), size + n));
+    if (data.size() < size + n) data.resize(std::max(data.size() + data.size() / 4, size + n));
     return data.data() + size;
   }
 };
