@@ -155,7 +155,7 @@ Command add_bench_command(CLI::App& app) {
                   "Near skin of the pair loop, <d> (neighbor/near_list.hpp; same results; 0: check the whole list; "
                   "default: the built-in one)")
       ->check(finite_number());
-  sub->add_option("--simd", args->simd, "Level of the overlap check and of the list build's row finder: auto, scalar, avx2 or avx512 (same results; the row finder has no avx2 version; the contact law always takes the CPU's best clone)")
+  sub->add_option("--simd", args->simd, "Level of the overlap check and of the list build's row finder: auto, scalar, avx2 or avx512 (same results; the contact law always takes the CPU's best clone)")
       ->capture_default_str();
   return [args]() {
     if (args->threads > 0) omp_set_num_threads(args->threads);

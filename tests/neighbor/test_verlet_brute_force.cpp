@@ -301,9 +301,12 @@ TEST(VerletList, SameListAtEverySimdLevelWithFullCells) {
     test::add_grain(w, k % 300 == 0 ? 0.6 : rng.uniform(0.05, 0.12), c, {}, {}, rng.uniform() < 0.2);
   }
   w.dt = 1e-4;
-  // On a CPU with AVX-512 the vector row finder is what this compares with the scalar one.
-  if (cpu_runs(SimdLevel::avx512)) {
-    ASSERT_TRUE(row_finder_vectorised(SimdLevel::avx512));
+  // On a CPU with AVX2 or AVX-512 the vector row finders are what this compares with the
+  // scalar one.
+  for (const SimdLevel l : kVectorLevels) {
+    if (cpu_runs(l)) {
+      ASSERT_TRUE(row_finder_vectorised(l)) << simd_name(l);
+    }
   }
   ASSERT_FALSE(row_finder_vectorised(SimdLevel::scalar));
   VerletList first;

@@ -6,6 +6,8 @@
 
 #include <immintrin.h>
 
+#include "granflow/core/avx2_compress.hpp"
+
 namespace granflow {
 
 namespace {
@@ -84,6 +86,50 @@ CellRuns runs_around(const CellGrid& grid, const std::array<int, 3>& c) {
   return n;
 }
 
+// The same in 4 lanes (AVX2): masked loads, the unsigned j > i as a signed compare of both
+// sides with the sign bit flipped (AVX2 has no unsigned compare), the glued flag as the
+// lanes' sign bits, and the kept lanes moved to the front by a shuffle from a table
+// (core/avx2_compress.hpp) and stored whole (4 slots of slack).
+[[gnu::target("avx2,popcnt")]] std::size_t find_row_avx2(std::uint32_t i, const Vec3& x_i, double r_i, bool glued_i,
+                                                         double skin, const CellRuns& runs,
+                                                         const std::uint32_t* members, const MemberColumns& c,
+                                                         std::uint32_t* out) {
+  constexpr std::uint32_t kLanes4 = 4;
+  const __m256d xi = _mm256_set1_pd(x_i.x);
+  const __m256d yi = _mm256_set1_pd(x_i.y);
+  const __m256d zi = _mm256_set1_pd(x_i.z);
+  const __m256d ri = _mm256_set1_pd(r_i);
+  const __m256d sk = _mm256_set1_pd(skin);
+  const __m256d sign = _mm256_set1_pd(-0.0);
+  const __m128i flip = _mm_set1_epi32(static_cast<int>(0x80000000u));
+  const __m128i iv = _mm_xor_si128(_mm_set1_epi32(static_cast<int>(i)), flip);
+  const __m128i lane = _mm_setr_epi32(0, 1, 2, 3);
+  const unsigned both_glued_possible = glued_i ? 0xfu : 0x0u;
+  std::size_t n = 0;
+  for (int q = 0; q < runs.count; ++q) {
+    for (std::uint32_t m = runs.first[q]; m < runs.last[q]; m += kLanes4) {
+      const auto left = static_cast<int>(std::min(runs.last[q] - m, kLanes4));
+      const __m128i valid32 = _mm_cmpgt_epi32(_mm_set1_epi32(left), lane);
+      const __m256i valid64 = _mm256_cvtepi32_epi64(valid32);
+      const __m128i j = _mm_maskload_epi32(reinterpret_cast<const int*>(members + m), valid32);
+      const __m256d dx = _mm256_sub_pd(xi, _mm256_maskload_pd(c.x.data() + m, valid64));
+      const __m256d dy = _mm256_sub_pd(yi, _mm256_maskload_pd(c.y.data() + m, valid64));
+      const __m256d dz = _mm256_sub_pd(zi, _mm256_maskload_pd(c.z.data() + m, valid64));
+      const __m256d d2 = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), _mm256_mul_pd(dz, dz));
+      const __m256d signed_rj = _mm256_maskload_pd(c.signed_radius.data() + m, valid64);
+      const auto glued_j = static_cast<unsigned>(_mm256_movemask_pd(signed_rj));
+      const __m256d reach = _mm256_add_pd(_mm256_add_pd(ri, _mm256_andnot_pd(sign, signed_rj)), sk);
+      const auto close = static_cast<unsigned>(_mm256_movemask_pd(_mm256_cmp_pd(d2, _mm256_mul_pd(reach, reach), _CMP_LT_OQ)));
+      const auto after = static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpgt_epi32(_mm_xor_si128(j, flip), iv))));
+      const auto valid = static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(valid32)));
+      const unsigned keep = valid & close & after & ~(glued_j & both_glued_possible);
+      put4(out + n, keep, j);
+      n += static_cast<std::size_t>(_mm_popcnt_u32(keep));
+    }
+  }
+  return n;
+}
+
 // Sorts a row in place: by insertion when it is short, as rows hold 2-8 entries at the
 // usual skins and std::sort's setup cost more than the sort; a large grain among small ones
 // can have hundreds, for std::sort.
@@ -125,7 +171,7 @@ void MemberColumns::fill_part(const Particles& p, const CellGrid& grid, std::siz
   }
 }
 
-bool row_finder_vectorised(SimdLevel level) { return level == SimdLevel::avx512 && cpu_runs(SimdLevel::avx512); }
+bool row_finder_vectorised(SimdLevel level) { return level != SimdLevel::scalar && cpu_runs(level); }
 
 RowFinder::RowFinder(const Particles& p, double skin, const CellGrid& grid, const MemberColumns& columns,
                      SimdLevel level)
@@ -133,12 +179,12 @@ RowFinder::RowFinder(const Particles& p, double skin, const CellGrid& grid, cons
       skin_(skin),
       grid_(grid),
       columns_(columns),
-      vector_(row_finder_vectorised(level)),
-      candidate_(vector_ ? 0 : row_bound(grid)),
+      vector_(row_finder_vectorised(level) ? level : SimdLevel::scalar),
+      candidate_(vector_ != SimdLevel::scalar ? 0 : row_bound(grid)),
       keep_(candidate_.size()) {}
 
 void RowFinder::append(std::uint32_t i, RowBuffer& out) {
-  if (!vector_) {
+  if (vector_ == SimdLevel::scalar) {
     append_scalar(i, out);
     return;
   }
@@ -146,8 +192,8 @@ void RowFinder::append(std::uint32_t i, RowBuffer& out) {
   assert(grid_.linear(c[0], c[1], c[2]) == grid_.point_cell()[i]);
   const CellRuns runs = runs_around(grid_, c);
   std::uint32_t* row = out.room(runs.members + kLanes);
-  const std::size_t n = find_row_avx512(i, p_.pos[i], p_.radius[i], p_.glued[i] != 0, skin_, runs,
-                                        grid_.members().data(), columns_, row);
+  const auto find = vector_ == SimdLevel::avx512 ? find_row_avx512 : find_row_avx2;
+  const std::size_t n = find(i, p_.pos[i], p_.radius[i], p_.glued[i] != 0, skin_, runs, grid_.members().data(), columns_, row);
   sort_short(row, n);
   out.size += n;
 }

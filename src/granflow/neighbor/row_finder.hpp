@@ -5,7 +5,7 @@
 // less the pairs of two glued grains, sorted (the same row whatever the cell layout, so
 // forces sum in a fixed order). A fast flow rebuilds every few steps, so this is a hot loop.
 //
-// Two versions find the same rows, bit for bit (the same subtractions, |d|² = (dx dx +
+// Three versions find the same rows, bit for bit (the same subtractions, |d|² = (dx dx +
 // dy dy) + dz dz, no FMA: core/simd_level.hpp):
 // - scalar: a row's candidates are gathered first, cell by cell: a cell whose members all
 //   precede i (they ascend, ghosts last) is passed over whole, one that follows i is taken
@@ -19,7 +19,9 @@
 //   the 8 into a lane mask with j > i in it, and the kept lanes compressed into the row. The
 //   scalar version's choice per cell saves tests, but in 8 lanes a run costs what one of its
 //   cells does; the loop ran ~35 instructions per candidate in scalar (docs/performance.md,
-//   "The list build in 8 lanes"). There is no avx2 version: that level takes the scalar one.
+//   "The list build in 8 lanes").
+// - avx2: the same in 4 lanes, the kept lanes moved to the front by a table shuffle (AVX2
+//   has no compress: core/avx2_compress.hpp); for the CPUs without AVX-512.
 #include <algorithm>
 #include <cstdint>
 #include <vector>
@@ -84,7 +86,7 @@ class RowFinder {
   double skin_;
   const CellGrid& grid_;
   const MemberColumns& columns_;
-  bool vector_;
+  SimdLevel vector_;  // the level of the vector version taken, or scalar
   std::vector<std::uint32_t> candidate_;
   std::vector<std::uint8_t> keep_;
 };

@@ -5,6 +5,7 @@
 
 #include <immintrin.h>
 
+#include "granflow/core/avx2_compress.hpp"
 #include "granflow/core/avx2_halves.hpp"
 
 namespace granflow {
@@ -76,28 +77,9 @@ void zero_broken(ListColumns list, std::uint32_t k, unsigned was, unsigned touch
 // take the overhang. The flags go without BMI2: its pext and pdep are microcode on the
 // AMD CPUs before Zen 3, which are the AVX2-only ones this level is for.
 
-// The uint32 lanes of a touch mask moved to the front: _mm_shuffle_epi8 bytes per mask of
-// four lanes (AVX2 has no compress); unkept slots take anything in range.
-struct CompressTables {
-  std::uint8_t indices[16][16];
-};
-
-constexpr CompressTables make_compress_tables() {
-  CompressTables t{};
-  for (unsigned mask = 0; mask < 16; ++mask) {
-    int out = 0;
-    for (int lane = 0; lane < 4; ++lane) {
-      if (((mask >> lane) & 1u) == 0) continue;
-      for (int b = 0; b < 4; ++b) t.indices[mask][4 * out + b] = static_cast<std::uint8_t>(4 * lane + b);
-      ++out;
-    }
-    for (int rest = out; rest < 4; ++rest)
-      for (int b = 0; b < 4; ++b) t.indices[mask][4 * rest + b] = static_cast<std::uint8_t>(b);
-  }
-  return t;
-}
-
-constexpr CompressTables kCompress = make_compress_tables();
+// The touching uint32 lanes (i, j, entry) go to the front by core/avx2_compress.hpp; the
+// double lanes by the overload below.
+using granflow::put4;
 
 // The touching lanes of v to the front of slots, one 128-bit half at a time: the low
 // half's at slots[0, …), the high half's right after them. Why halves: a permutation
@@ -108,11 +90,6 @@ constexpr CompressTables kCompress = make_compress_tables();
   const auto pick = [](unsigned two) { return _mm_set_epi64x(2, (two & 1u) != 0 ? 0 : 2); };
   _mm_storeu_pd(slots, _mm_permutevar_pd(_mm256_castpd256_pd128(v), pick(touch & 3u)));
   _mm_storeu_pd(slots + _mm_popcnt_u32(touch & 3u), _mm_permutevar_pd(_mm256_extractf128_pd(v, 1), pick(touch >> 2)));
-}
-
-[[gnu::target("avx2")]] inline void put4(std::uint32_t* slots, unsigned touch, __m128i v) {
-  const __m128i shuffle = _mm_loadu_si128(reinterpret_cast<const __m128i*>(kCompress.indices[touch]));
-  _mm_storeu_si128(reinterpret_cast<__m128i*>(slots), _mm_shuffle_epi8(v, shuffle));
 }
 
 // Four grains' position and radius as vectors, lane l = grain g[l]. Loads, not gathers
