@@ -260,7 +260,7 @@ World random_world(std::uint64_t seed) {
   return w;
 }
 
-// The SIMD levels this CPU runs, scalar first (the row finder's vector version, row_finder.hpp).
+// The SIMD levels this CPU runs, scalar first (the row finder's vector versions, row_finder.hpp).
 std::vector<SimdLevel> levels_run() {
   std::vector<SimdLevel> out{SimdLevel::scalar};
   for (const SimdLevel l : kVectorLevels)
@@ -289,8 +289,8 @@ TEST(VerletList, MatchesBruteForceOnRandomPeriodicConfigurations) {
 }
 
 // Small grains beside a few large ones (the cell edge follows the largest): a cell holds
-// tens of grains, so the vector row finder reads runs of many 8-lane chunks, and a chunk's
-// j > i boundary falls inside runs. The same list at every level, and the brute-force one.
+// tens of grains, so the vector row finders read runs of many 8- or 4-lane chunks, and a
+// chunk's j > i boundary falls inside runs. The same list at every level, and the brute-force one.
 TEST(VerletList, SameListAtEverySimdLevelWithFullCells) {
   World w = test::make_world(1.0e5, 0.5, 0.5);
   w.domain.lx = 8.0;
@@ -318,7 +318,7 @@ TEST(VerletList, SameListAtEverySimdLevelWithFullCells) {
     expect_list_exact(v, "after prepare");
     std::uint32_t fullest = 0;
     for (std::size_t c = 0; c < v.grid.num_cells(); ++c) fullest = std::max(fullest, v.grid.start(c + 1) - v.grid.start(c));
-    EXPECT_GT(fullest, 2 * 8u) << "a cell's run spans several chunks of 8 lanes";
+    EXPECT_GT(fullest, 2 * 8u) << "a cell's run spans several chunks of 8 (and of 4) lanes";
     if (level == SimdLevel::scalar) {
       first = v.list;
       continue;

@@ -19,8 +19,8 @@ std::size_t row_bound(const CellGrid& grid) {
   return 27 * std::size_t{fullest};
 }
 
-// Lanes a vector compare takes, and the slack a row keeps after its last kept lane (a
-// compressed store writes all 8).
+// Lanes of the avx512 compare, and the slack a row keeps after its last kept lane: both
+// versions store whole vectors of indices (8 lanes, or 4 for avx2), the kept ones first.
 constexpr std::uint32_t kLanes = 8;
 
 // The runs of members [first, last) of the 27 cells around a cell, 9 rows of the grid along x.
@@ -89,7 +89,7 @@ CellRuns runs_around(const CellGrid& grid, const std::array<int, 3>& c) {
 // The same in 4 lanes (AVX2): masked loads, the unsigned j > i as a signed compare of both
 // sides with the sign bit flipped (AVX2 has no unsigned compare), the glued flag as the
 // lanes' sign bits, and the kept lanes moved to the front by a shuffle from a table
-// (core/avx2_compress.hpp) and stored whole (4 slots of slack).
+// (core/avx2_compress.hpp) and stored whole (up to 3 slots past the kept ones).
 [[gnu::target("avx2,popcnt")]] std::size_t find_row_avx2(std::uint32_t i, const Vec3& x_i, double r_i, bool glued_i,
                                                          double skin, const CellRuns& runs,
                                                          const std::uint32_t* members, const MemberColumns& c,
@@ -192,8 +192,12 @@ void RowFinder::append(std::uint32_t i, RowBuffer& out) {
   assert(grid_.linear(c[0], c[1], c[2]) == grid_.point_cell()[i]);
   const CellRuns runs = runs_around(grid_, c);
   std::uint32_t* row = out.room(runs.members + kLanes);
-  const auto find = vector_ == SimdLevel::avx512 ? find_row_avx512 : find_row_avx2;
-  const std::size_t n = find(i, p_.pos[i], p_.radius[i], p_.glued[i] != 0, skin_, runs, grid_.members().data(), columns_, row);
+  const Vec3& x_i = p_.pos[i];
+  const bool glued_i = p_.glued[i] != 0;
+  const std::uint32_t* members = grid_.members().data();
+  const std::size_t n = vector_ == SimdLevel::avx512
+                            ? find_row_avx512(i, x_i, p_.radius[i], glued_i, skin_, runs, members, columns_, row)
+                            : find_row_avx2(i, x_i, p_.radius[i], glued_i, skin_, runs, members, columns_, row);
   sort_short(row, n);
   out.size += n;
 }
