@@ -52,7 +52,7 @@ void choose_near(NearList& near, VerletList& list, const Particles& p, const std
         const std::uint32_t j = list.neighbor[k];
         const double reach = p.radius[i] + p.radius[j] + near_skin;
         // Not (|d|² >= reach²): a NaN distance is kept, as the check counts it as touching.
-        const bool keep = all | !(norm2(x_i - p.pos[j]) >= reach * reach);
+        const bool keep = all || !(norm2(x_i - p.pos[j]) >= reach * reach);
         near.keep[k] = static_cast<std::uint8_t>(keep);
         kept += keep ? 1u : 0u;
       }

@@ -31,8 +31,7 @@ struct CellRuns {
   std::uint32_t members = 0;  // their total length
 };
 
-// `c`: the cell's coordinates (CellGrid::cell_of of the point it was built from: three
-// products, where taking them from its linear index took three integer divisions a row).
+// `c`: the cell's coordinates (RowFinder::cell_coords).
 CellRuns runs_around(const CellGrid& grid, const std::array<int, 3>& c) {
   const auto dims = grid.dims();
   const int x_lo = std::max(c[0] - 1, 0);
@@ -150,13 +149,10 @@ void sort_short(std::uint32_t* row, std::size_t n) {
 
 void MemberColumns::resize(const CellGrid& grid) {
   const std::size_t n = grid.members().size();
-  // a sixteenth of headroom when they grow: a resize past the capacity doubles it
-  for (auto* v : {&x, &y, &z, &signed_radius})
-    if (v->capacity() < n) v->reserve(n + n / 16);
-  x.resize(n);
-  y.resize(n);
-  z.resize(n);
-  signed_radius.resize(n);
+  for (auto* v : {&x, &y, &z, &signed_radius}) {
+    if (v->capacity() < n) v->reserve(n + n / 16);  // a resize past the capacity doubles it
+    v->resize(n);
+  }
 }
 
 void MemberColumns::fill_part(const Particles& p, const CellGrid& grid, std::size_t begin, std::size_t end) {
@@ -188,9 +184,7 @@ void RowFinder::append(std::uint32_t i, RowBuffer& out) {
     append_scalar(i, out);
     return;
   }
-  const std::array<int, 3> c = grid_.cell_of(p_.pos[i]);
-  assert(grid_.linear(c[0], c[1], c[2]) == grid_.point_cell()[i]);
-  const CellRuns runs = runs_around(grid_, c);
+  const CellRuns runs = runs_around(grid_, cell_coords(i));
   std::uint32_t* row = out.room(runs.members + kLanes);
   const Vec3& x_i = p_.pos[i];
   const bool glued_i = p_.glued[i] != 0;
@@ -222,14 +216,19 @@ void RowFinder::append_scalar(std::uint32_t i, RowBuffer& out) {
   out.size += count;
 }
 
+// Row i's cell as coordinates: CellGrid::cell_of of the position it was built from (three
+// products, where taking them from its linear index took three integer divisions a row).
+std::array<int, 3> RowFinder::cell_coords(std::uint32_t i) const {
+  const std::array<int, 3> c = grid_.cell_of(p_.pos[i]);
+  assert(grid_.linear(c[0], c[1], c[2]) == grid_.point_cell()[i]);
+  return c;
+}
+
 // The grains j > i of the 27 cells around i's, into candidate_; returns how many.
 std::size_t RowFinder::gather(std::uint32_t i) {
   const auto dims = grid_.dims();
   const std::uint32_t* members = grid_.members().data();
-  const std::size_t own = grid_.point_cell()[i];
-  const auto nx = static_cast<std::size_t>(dims[0]);
-  const auto ny = static_cast<std::size_t>(dims[1]);
-  const int c[3] = {static_cast<int>(own % nx), static_cast<int>(own / nx % ny), static_cast<int>(own / (nx * ny))};
+  const std::array<int, 3> c = cell_coords(i);
   std::size_t n = 0;
   for (int dz = -1; dz <= 1; ++dz) {
     const int cz = c[2] + dz;

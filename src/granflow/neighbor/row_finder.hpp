@@ -23,6 +23,7 @@
 // - avx2: the same in 4 lanes, the kept lanes moved to the front by a table shuffle (AVX2
 //   has no compress: core/avx2_compress.hpp); for the CPUs without AVX-512.
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -79,6 +80,7 @@ class RowFinder {
   void append(std::uint32_t i, RowBuffer& out);
 
  private:
+  std::array<int, 3> cell_coords(std::uint32_t i) const;
   std::size_t gather(std::uint32_t i);
   void append_scalar(std::uint32_t i, RowBuffer& out);
 
